@@ -1,0 +1,7 @@
+"""``python -m brim_cli`` runs the ``brim`` command."""
+
+import sys
+
+from brim_cli.cli.main import main
+
+sys.exit(main())

@@ -1,0 +1,1 @@
+"""The brim command line."""

@@ -1,0 +1,163 @@
+"""Velocities of all points, and auxiliary speeds for noncontributing forces.
+
+Components only *position* points and *orient* frames. When the root model has
+defined its kinematics, this module computes the velocity of every point
+connected to the inertial point, breadth first along the tree of positions: a
+point's velocity is its tree parent's velocity plus the time derivative of the
+relative position in the inertial frame (sympy applies the two-point theorem
+for vectors fixed in a frame). Every velocity is therefore the true time
+derivative of a position: no component embeds a constraint in a velocity, which
+is what lets the equations of motion be formed without constraints and the
+constraints be enforced numerically (see `brim_cli.dynamics`).
+
+A noncontributing force, such as a tyre's normal force, is made visible to
+Kane's method by an auxiliary speed: a virtual velocity ``u_aux * direction``
+of the point where the force acts, carried along by every point positioned
+from it. The auxiliary speed is zero in every motion; its generalized
+equation determines the force.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+
+from sympy import Expr
+from sympy.physics.mechanics import Force, Point, ReferenceFrame, Vector
+
+__all__ = ["AuxiliaryData", "AuxiliaryDataHandler"]
+
+
+@dataclass(frozen=True)
+class AuxiliaryData:
+    """A noncontributing force: where it acts, along what, with which symbols."""
+
+    location: Point
+    direction: Vector
+    speed_symbol: Expr
+    load_symbol: Expr
+
+    def __post_init__(self) -> None:
+        if isinstance(self.location, ReferenceFrame):
+            raise NotImplementedError("Noncontributing torques are not supported.")
+        if not isinstance(self.location, Point):
+            raise TypeError(f"A noncontributing force acts at a Point, not {self.location!r}.")
+
+    def get_load(self, inertial_frame: ReferenceFrame) -> Force:
+        """The force, at a point that moves with the auxiliary speed only."""
+        point = self.location.locatenew(f"{self.location.name}_aux", 0)
+        point.set_vel(inertial_frame, self.speed_symbol * self.direction)
+        return Force(point, self.load_symbol * self.direction)
+
+
+class AuxiliaryDataHandler:
+    """Computes every point's velocity and adds the auxiliary velocities.
+
+    Parameters
+    ----------
+    inertial_frame : ReferenceFrame
+        The Newtonian frame of the root model.
+    inertial_point : Point
+        A point fixed in it, the root of the position tree.
+    """
+
+    def __init__(self, inertial_frame: ReferenceFrame, inertial_point: Point) -> None:
+        self.inertial_frame = inertial_frame
+        self.inertial_point = inertial_point
+        self.auxiliary_data: list[AuxiliaryData] = []
+        self._parent: dict[Point, Point | None] | None = None
+        self._aux_velocity: dict[Point, Vector] = {}
+
+    @classmethod
+    def from_system(cls, system) -> AuxiliaryDataHandler:
+        """Handler for the frame and fixed point of a sympy System."""
+        return cls(system.frame, system.fixed_point)
+
+    @property
+    def applied(self) -> bool:
+        """Whether `apply_speeds` has run."""
+        return self._parent is not None
+
+    def add_noncontributing_force(self, point: Point, direction: Vector,
+                                  speed_symbol: Expr, force_symbol: Expr) -> None:
+        """Register a noncontributing force of magnitude ``force_symbol``."""
+        if self.applied:
+            raise RuntimeError("Noncontributing forces must be added before the "
+                               "velocities are computed (in define_kinematics).")
+        self.auxiliary_data.append(
+            AuxiliaryData(point, direction, speed_symbol, force_symbol))
+
+    @property
+    def auxiliary_speeds(self) -> tuple[Expr, ...]:
+        """The auxiliary speeds of all registered forces."""
+        return tuple(data.speed_symbol for data in self.auxiliary_data)
+
+    def position_tree(self) -> dict[Point, Point | None]:
+        """Tree parent of every point connected to the inertial point.
+
+        Raises
+        ------
+        ValueError
+            If the positions form a loop: a point positioned from two points
+            that are already connected gives two velocities that need not agree.
+        """
+        parent: dict[Point, Point | None] = {self.inertial_point: None}
+        queue = deque([self.inertial_point])
+        while queue:
+            point = queue.popleft()
+            for neighbor in point._pos_dict:
+                if neighbor is parent[point]:
+                    continue
+                if neighbor in parent:
+                    raise ValueError(
+                        f"The positions of points form a loop through {point.name} and "
+                        f"{neighbor.name}: position each point from one other point "
+                        "only and close kinematic loops with constraints.")
+                parent[neighbor] = point
+                queue.append(neighbor)
+        return parent
+
+    def apply_speeds(self) -> None:
+        """Set the inertial velocity of every point in the position tree."""
+        if self.applied:
+            raise RuntimeError("The velocities have already been computed.")
+        frame = self.inertial_frame
+        parent = self.position_tree()
+        children: dict[Point, list[Point]] = {p: [] for p in parent}
+        for point, par in parent.items():
+            if par is not None:
+                children[par].append(point)
+        aux_velocity = dict.fromkeys(parent, Vector(0))
+        for data in self.auxiliary_data:
+            if data.location not in parent:
+                raise ValueError(f"The noncontributing force at {data.location.name} acts "
+                                 "on a point that is not positioned from the ground.")
+            stack = [data.location]
+            while stack:
+                point = stack.pop()
+                aux_velocity[point] += data.speed_symbol * data.direction
+                stack.extend(children[point])
+        self.inertial_point.set_vel(frame, 0)
+        true_velocity = {self.inertial_point: Vector(0)}
+        queue = deque(children[self.inertial_point])
+        while queue:
+            point = queue.popleft()
+            par = parent[point]
+            true_velocity[point] = true_velocity[par] + point.pos_from(par).dt(frame)
+            point.set_vel(frame, true_velocity[point] + aux_velocity[point])
+            queue.extend(children[point])
+        self._parent = parent
+        self._aux_velocity = aux_velocity
+
+    def get_auxiliary_velocity(self, point: Point) -> Vector:
+        """The auxiliary part of the velocity of ``point``."""
+        if not self.applied:
+            raise RuntimeError("The velocities have not been computed yet.")
+        try:
+            return self._aux_velocity[point]
+        except KeyError:
+            raise ValueError(f"Point {point.name} is not positioned from the ground.") from None
+
+    def create_loads(self) -> list[Force]:
+        """The noncontributing forces as loads."""
+        return [data.get_load(self.inertial_frame) for data in self.auxiliary_data]

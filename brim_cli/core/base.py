@@ -1,0 +1,855 @@
+"""The three kinds of component: models, connections and load groups.
+
+A component declares its slots (`brim_cli.core.slots`), creates its symbols,
+coordinates and bodies with the ``_add_*`` helpers (which make a missing
+description impossible) and implements some of five private hooks:
+
+``_define_connections``
+    A model hands its submodels to its connections.
+``_define_objects``
+    Symbols, coordinates, speeds, frames, points, bodies, the own ``System``.
+``_define_kinematics``
+    Positions and orientations (velocities follow automatically, see
+    `brim_cli.core.auxiliary`).
+``_define_loads``
+    Forces, torques and actuators.
+``_define_constraints``
+    Holonomic and nonholonomic constraints.
+
+The public ``define_<phase>()`` methods traverse the tree: submodels first,
+then the component itself, then its connections, then its load groups. A user
+may run the phases one by one and change ``symbols`` in between (tutorial cell
+3 renames the wheel radii after ``define_objects``).
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import sympy as sm
+from sympy.physics.mechanics import (
+    Particle, RigidBody, System, dynamicsymbols, find_dynamicsymbols, msubs)
+
+from brim_cli.core.auxiliary import AuxiliaryDataHandler
+from brim_cli.core.registry import REGISTRY
+from brim_cli.core.slots import ConnectionSlot, ModelSlot, Slot
+
+__all__ = ["BrimBase", "ConnectionBase", "LoadGroupBase", "ModelBase", "PHASES",
+           "SymbolInfo", "DefinitionError"]
+
+PHASES = ("define_connections", "define_objects", "define_kinematics",
+          "define_loads", "define_constraints")
+
+_t = dynamicsymbols._t
+
+
+class DefinitionError(ValueError):
+    """A model cannot be defined as configured; the message lists every problem."""
+
+
+@dataclass(frozen=True)
+class SymbolInfo:
+    """What a component says about one of its symbols.
+
+    ``kind`` is ``"parameter"`` (a constant), ``"input"`` (a specified function
+    of time) or ``"reaction"`` (a force the equations of motion determine).
+    """
+
+    description: str
+    kind: str = "parameter"
+
+
+def _symbols_of(expr: Any) -> set[sm.Basic]:
+    """Free symbols and dynamic symbols of an expression, without time."""
+    expr = sm.sympify(expr)
+    found = set(find_dynamicsymbols(expr)) if expr.has(_t) else set()
+    found |= {s for s in expr.free_symbols if s != _t}
+    return found
+
+
+def _is_named(value: Any) -> bool:
+    return isinstance(value, sm.Symbol) or (
+        isinstance(value, sm.core.function.AppliedUndef) and value.args == (_t,))
+
+
+class BrimBase:
+    """Common base of models, connections and load groups.
+
+    Parameters
+    ----------
+    name : str
+        Unique name of the component; it prefixes every symbol it creates.
+    """
+
+    kind: ClassVar[str] = ""
+    abstract: ClassVar[bool] = True
+    model_slots: ClassVar[dict[str, ModelSlot]] = {}
+    connection_slots: ClassVar[dict[str, ConnectionSlot]] = {}
+
+    def __init_subclass__(cls, *, abstract: bool = False, register: bool = True,
+                          **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        cls.abstract = abstract
+        slots: dict[str, Slot] = {}
+        for klass in reversed(cls.__mro__):
+            for key, value in vars(klass).items():
+                if isinstance(value, Slot):
+                    slots[key] = value
+        cls.model_slots = {k: s for k, s in slots.items() if isinstance(s, ModelSlot)}
+        cls.connection_slots = {k: s for k, s in slots.items()
+                                if isinstance(s, ConnectionSlot)}
+        if not abstract and register and cls.kind:
+            REGISTRY.register(cls)
+
+    def __init__(self, name: str) -> None:
+        if not isinstance(name, str) or not name.isidentifier():
+            raise ValueError(f"A component name must be a valid Python identifier "
+                             f"(letters, digits, underscores), not {name!r}.")
+        self._name = name
+        self.symbols: dict[str, Any] = {}
+        self._symbol_info: dict[str, SymbolInfo] = {}
+        self._state_descriptions: dict[sm.Basic, str] = {}
+        self._bodies: list[tuple[RigidBody | Particle, str]] = []
+        self.q = sm.Matrix()
+        self.u = sm.Matrix()
+        self.u_aux = sm.Matrix()
+        self._system: System | None = None
+        self._phases_done: set[str] = set()
+        self._auxiliary_handler: AuxiliaryDataHandler | None = None
+        self._load_groups: list[LoadGroupBase] = []
+
+    # Identity ---------------------------------------------------------------
+    @property
+    def name(self) -> str:
+        """Name of the component, the prefix of its symbols."""
+        return self._name
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self._name!r})"
+
+    def _add_prefix(self, names: str) -> str:
+        """Prefix sympy ``symbols`` names (ranges allowed) with the component name."""
+        syms = sm.symbols(names, seq=True)
+        return ", ".join(f"{self._name}_{s.name}" for s in syms)
+
+    # Declaring symbols, coordinates and bodies ------------------------------------
+    def _add_symbol(self, key: str, description: str, *, kind: str = "parameter") -> Any:
+        """Create ``symbols[key]`` named ``<name>_<key>`` with its description.
+
+        A value the user already put in ``symbols[key]`` is kept.
+        """
+        if kind not in ("parameter", "input", "reaction"):
+            raise ValueError(f"Unknown symbol kind {kind!r}.")
+        if not description:
+            raise ValueError(f"Symbol {key!r} of {self!r} needs a description.")
+        if key not in self.symbols:
+            name = f"{self._name}_{key}"
+            self.symbols[key] = (sm.Symbol(name) if kind == "parameter"
+                                 else dynamicsymbols(name))
+        self._symbol_info[key] = SymbolInfo(description, kind)
+        return self.symbols[key]
+
+    def _describe_state(self, symbol: sm.Basic, description: str) -> sm.Basic:
+        if not description:
+            raise ValueError(f"{symbol} of {self!r} needs a description.")
+        self._state_descriptions[symbol] = description
+        return symbol
+
+    def _add_coordinate(self, key: str, description: str) -> sm.Basic:
+        """Create generalized coordinate ``<name>_<key>`` and append it to ``q``."""
+        q = self._describe_state(dynamicsymbols(f"{self._name}_{key}"), description)
+        self.q = self.q.col_join(sm.Matrix([q]))
+        return q
+
+    def _add_speed(self, key: str, description: str) -> sm.Basic:
+        """Create generalized speed ``<name>_<key>`` and append it to ``u``."""
+        u = self._describe_state(dynamicsymbols(f"{self._name}_{key}"), description)
+        self.u = self.u.col_join(sm.Matrix([u]))
+        return u
+
+    def _add_auxiliary_speed(self, key: str, description: str) -> sm.Basic:
+        """Create auxiliary speed ``<name>_<key>`` and append it to ``u_aux``."""
+        ua = self._describe_state(dynamicsymbols(f"{self._name}_{key}"), description)
+        self.u_aux = self.u_aux.col_join(sm.Matrix([ua]))
+        return ua
+
+    def _add_body(self, body: RigidBody | Particle, label: str) -> RigidBody | Particle:
+        """Record a body whose mass and inertia symbols this component owns."""
+        self._bodies.append((body, label))
+        return body
+
+    @property
+    def bodies(self) -> tuple[RigidBody | Particle, ...]:
+        """Bodies owned by this component."""
+        return tuple(body for body, _ in self._bodies)
+
+    # Descriptions and symbols -------------------------------------------------------
+    @property
+    def symbol_info(self) -> dict[sm.Basic, SymbolInfo]:
+        """Own named symbols with their description and kind."""
+        return {self.symbols[key]: info for key, info in self._symbol_info.items()
+                if _is_named(self.symbols.get(key))}
+
+    @property
+    def descriptions(self) -> dict[sm.Basic, str]:
+        """Description of every own symbol, coordinate, speed, mass and inertia."""
+        result = {sym: info.description for sym, info in self.symbol_info.items()}
+        result.update(self._state_descriptions)
+        for body, label in self._bodies:
+            result.update(_body_descriptions(body, label))
+        return result
+
+    def _children(self) -> list[BrimBase]:
+        return list(self._load_groups)
+
+    def get_description(self, obj: Any) -> str | None:
+        """Description of a symbol, coordinate or speed of this component or below.
+
+        Examples
+        --------
+        >>> import brim_cli as bc
+        >>> wheel = bc.KnifeEdgeWheel("rear_wheel")
+        >>> wheel.define_objects()
+        >>> wheel.get_description(wheel.radius)
+        'Radius of the wheel.'
+        """
+        description = self.descriptions.get(obj)
+        if description is not None:
+            return description
+        for child in self._children():
+            description = child.get_description(obj)
+            if description is not None:
+                return description
+        return None
+
+    def _own_symbols(self) -> set[sm.Basic]:
+        found: set[sm.Basic] = set()
+        for key, value in self.symbols.items():
+            info = self._symbol_info.get(key)
+            if info is not None and info.kind == "reaction":
+                continue
+            found |= _symbols_of(value)
+        for body, _ in self._bodies:
+            found |= _symbols_of(body.mass)
+            if isinstance(body, RigidBody):
+                for value in inertia_entries(body).values():
+                    found |= _symbols_of(value)
+        return found
+
+    def _states(self) -> set[sm.Basic]:
+        return set(self.q) | set(self.u) | set(self.u_aux)
+
+    def _walk(self) -> Iterator[BrimBase]:
+        """This component and every component below it, each once."""
+        seen: set[int] = set()
+        stack: list[BrimBase] = [self]
+        while stack:
+            comp = stack.pop()
+            if id(comp) in seen:
+                continue
+            seen.add(id(comp))
+            yield comp
+            stack.extend(reversed(comp._children()))
+
+    def get_all_symbols(self) -> set[sm.Basic]:
+        """Every symbol this component and its children need a value for.
+
+        That is all parameters (geometry, masses, inertias) and inputs, but not
+        coordinates, speeds or the reaction forces the dynamics determine.
+        """
+        found: set[sm.Basic] = set()
+        states: set[sm.Basic] = set()
+        for comp in self._walk():
+            found |= comp._own_symbols()
+            states |= comp._states()
+        return found - states
+
+    # Parameters ---------------------------------------------------------------
+    def get_param_values(self, bicycle_parameters: Any, **options: Any) -> dict[sm.Basic, float]:
+        """Values of this component's symbols from a ``bicycleparameters.Bicycle``.
+
+        Models merge the values of their submodels and connections.
+        """
+        return {}
+
+    # System -------------------------------------------------------------------
+    @property
+    def system(self) -> System:
+        """The component's own ``System`` (its children have their own)."""
+        if self._system is None:
+            raise RuntimeError(f"{self!r} has no system yet: run define_objects() first.")
+        return self._system
+
+    @property
+    def auxiliary_handler(self) -> AuxiliaryDataHandler | None:
+        """The root model's handler of velocities and noncontributing forces."""
+        return self._auxiliary_handler
+
+    @property
+    def load_groups(self) -> tuple[LoadGroupBase, ...]:
+        """Load groups attached to this component."""
+        return tuple(self._load_groups)
+
+    def add_load_groups(self, *load_groups: LoadGroupBase) -> None:
+        """Attach load groups; each checks that this component is a valid parent."""
+        if self._phases_done - {"define_connections"}:
+            raise RuntimeError(f"Load groups must be added to {self!r} before define_objects().")
+        for lg in load_groups:
+            if not isinstance(lg, LoadGroupBase):
+                raise TypeError(f"{lg!r} is not a load group.")
+            if lg in self._load_groups:
+                raise ValueError(f"{lg!r} is already attached to {self!r}.")
+            lg.parent = self
+            self._load_groups.append(lg)
+
+    # Phases -------------------------------------------------------------------
+    def _hook(self, phase: str) -> None:
+        getattr(self, f"_{phase}")()
+
+    def _define_connections(self) -> None:
+        """Hand submodels to connections (models only)."""
+
+    def _define_objects(self) -> None:
+        """Create symbols, coordinates, frames, points, bodies and the own System."""
+
+    def _define_kinematics(self) -> None:
+        """Position points and orient frames."""
+
+    def _define_loads(self) -> None:
+        """Add forces, torques and actuators."""
+
+    def _define_constraints(self) -> None:
+        """Add holonomic and nonholonomic constraints."""
+
+    def _run_phase(self, phase: str) -> None:
+        raise NotImplementedError
+
+    def _require_previous(self, phase: str) -> None:
+        index = PHASES.index(phase)
+        if index and PHASES[index - 1] not in self._phases_done:
+            raise RuntimeError(f"Call {PHASES[index - 1]}() on {self!r} before {phase}().")
+
+
+def inertia_entries(body: RigidBody) -> dict[tuple[int, int], sm.Expr]:
+    """Upper-triangle entries ``(i, j) -> value`` of a body's central inertia matrix.
+
+    Read from the dyadic's terms when they are in the body frame (cheap),
+    otherwise from ``to_matrix``.
+    """
+    frame = body.frame
+    basis = {frame.x: 0, frame.y: 1, frame.z: 2}
+    full: dict[tuple[int, int], sm.Expr] = {}
+    for coefficient, first, second in body.central_inertia.args:
+        if first not in basis or second not in basis:
+            matrix = body.central_inertia.to_matrix(frame)
+            return {(i, j): matrix[i, j] for i in range(3) for j in range(i, 3)
+                    if matrix[i, j] != 0}
+        key = (basis[first], basis[second])
+        full[key] = full.get(key, 0) + coefficient
+    return {(i, j): value for (i, j), value in full.items() if i <= j and value != 0}
+
+
+def inertia_matrix(body: RigidBody) -> sm.Matrix:
+    """The central inertia matrix of ``body`` in its frame (symmetric)."""
+    matrix = sm.zeros(3, 3)
+    for (i, j), value in inertia_entries(body).items():
+        matrix[i, j] = matrix[j, i] = value
+    return matrix
+
+
+def _body_descriptions(body: RigidBody | Particle, label: str) -> dict[sm.Basic, str]:
+    result: dict[sm.Basic, str] = {}
+    if isinstance(body.mass, sm.Symbol):
+        result[body.mass] = f"Mass of the {label} (body '{body.name}')."
+    if not isinstance(body, RigidBody):
+        return result
+    axes = "xyz"
+    where: dict[sm.Symbol, list[tuple[int, int]]] = {}
+    for (i, j), value in inertia_entries(body).items():
+        if isinstance(value, sm.Symbol):
+            where.setdefault(value, []).append((i, j))
+    for sym, entries in where.items():
+        diagonal = [axes[i] for i, j in entries if i == j]
+        products = [axes[j] + axes[i] for i, j in entries if i != j]
+        parts = []
+        if diagonal:
+            about = " and ".join(diagonal)
+            same = " (equal moments)" if len(diagonal) > 1 else ""
+            parts.append(f"moment of inertia about the {about} "
+                         f"{'axes' if len(diagonal) > 1 else 'axis'}{same}")
+        if products:
+            parts.append("product of inertia " + " and ".join(products))
+        result[sym] = (f"Central {' and '.join(parts)} of the {label} (body "
+                       f"'{body.name}'), in its frame {body.frame}.")
+    return result
+
+
+class ModelBase(BrimBase, abstract=True):
+    """A (sub)system with its own boundary: a tree of submodels and connections.
+
+    Conventions: a subclass that implements a modelling convention sets the
+    class attribute ``convention`` (e.g. ``"moore"``); see `from_convention`.
+    """
+
+    kind = "model"
+    convention: ClassVar[str] = ""
+
+    def __init__(self, name: str) -> None:
+        super().__init__(name)
+        self._is_root: bool | None = None
+
+    # Structure ----------------------------------------------------------------
+    @property
+    def submodels(self) -> tuple[ModelBase, ...]:
+        """The assigned submodels, in slot order."""
+        return tuple(v for k in self.model_slots if (v := getattr(self, k)) is not None)
+
+    @property
+    def connections(self) -> tuple[ConnectionBase, ...]:
+        """The assigned connections, in slot order."""
+        return tuple(v for k in self.connection_slots
+                     if (v := getattr(self, k)) is not None)
+
+    def _children(self) -> list[BrimBase]:
+        return [*self.submodels, *self.connections, *self._load_groups]
+
+    @property
+    def is_root(self) -> bool | None:
+        """Whether this model is the root; ``None`` until define_objects."""
+        return self._is_root
+
+    @classmethod
+    def slots(cls) -> dict[str, Slot]:
+        """All slots, models first, in declaration order."""
+        return {**cls.model_slots, **cls.connection_slots}
+
+    def get_unspecified_components(self, optional: bool = False,
+                                   detailed: bool = False) -> list[Any]:
+        """Names (or slots, if ``detailed``) of empty required (or all) slots."""
+        empty = [slot for key, slot in self.slots().items()
+                 if getattr(self, key) is None and (optional or slot.required)]
+        return empty if detailed else [slot.name for slot in empty]
+
+    @classmethod
+    def from_convention(cls, convention: str, name: str, *args: Any, **kwargs: Any) -> ModelBase:
+        """Instantiate the registered subclass of ``cls`` that implements ``convention``.
+
+        Examples
+        --------
+        >>> import brim_cli as bc
+        >>> type(bc.RigidRearFrame.from_convention("moore", "rear_frame")).__name__
+        'RigidRearFrameMoore'
+        """
+        matches = [c for c in REGISTRY.models
+                   if issubclass(c, cls) and c.convention == convention]
+        if not matches:
+            known = sorted({c.convention for c in REGISTRY.models
+                            if issubclass(c, cls) and c.convention})
+            raise ValueError(
+                f"No {cls.__name__} implements the convention {convention!r}; "
+                f"known conventions: {', '.join(map(repr, known)) or 'none'}.")
+        if len(matches) > 1:
+            raise ValueError(f"Several classes implement {cls.__name__} in convention "
+                             f"{convention!r}: {', '.join(c.__name__ for c in matches)}.")
+        return matches[0](name, *args, **kwargs)
+
+    # Parameters ----------------------------------------------------------------
+    def _child_param_options(self, child: BrimBase) -> dict[str, Any]:
+        """Extra options a model passes to a child's get_param_values."""
+        return {}
+
+    def get_param_values(self, bicycle_parameters: Any, **options: Any) -> dict[sm.Basic, float]:
+        values: dict[sm.Basic, float] = {}
+        for child in (*self.submodels, *self.connections):
+            values.update(child.get_param_values(
+                bicycle_parameters, **{**options, **self._child_param_options(child)}))
+        return values
+
+    # Steady motion --------------------------------------------------------------
+    def steady_state_guess(self, speed: float, values: dict[sm.Basic, float]
+                           ) -> dict[sm.Basic, float]:
+        """Guess of upright, straight-ahead motion at forward ``speed`` (m/s).
+
+        Every component may contribute (the bicycle sets the wheel rates and
+        a pitch guess); the dependent coordinates and speeds are then solved
+        by `brim_cli.dynamics.steady_state`. ``values`` are parameter values.
+        """
+        guess: dict[sm.Basic, float] = {}
+        for comp in reversed(list(self._walk())):
+            hook = getattr(comp, "_upright_guess", None)
+            if hook is not None:
+                guess.update(hook(speed, values))
+        return guess
+
+    # Dependent coordinates and speeds --------------------------------------------
+    def _dependent_preference(self) -> tuple[list[sm.Basic], list[sm.Basic]]:
+        """Own coordinates and speeds to make dependent first, in order of preference."""
+        return [], []
+
+    # Phases ---------------------------------------------------------------------
+    def _tree_problems(self, connection_slots: bool = True) -> list[str]:
+        """Empty required slots and duplicate names in the whole tree.
+
+        The model slots of connections are filled by their parents in
+        define_connections, so they are only checked when ``connection_slots``.
+        """
+        problems: list[str] = []
+        names: dict[str, tuple[BrimBase, str]] = {}
+        stack: list[tuple[BrimBase, str]] = [(self, self.name)]
+        seen: set[int] = set()
+        while stack:
+            comp, path = stack.pop(0)
+            if id(comp) in seen:
+                continue
+            seen.add(id(comp))
+            if comp.name in names and names[comp.name][0] is not comp:
+                other = names[comp.name]
+                problems.append(
+                    f"two components are named {comp.name!r}: {other[1]} "
+                    f"({type(other[0]).__name__}) and {path} ({type(comp).__name__}); "
+                    "names prefix the symbols, so they must be unique")
+            else:
+                names[comp.name] = (comp, path)
+            if isinstance(comp, ModelBase) or (connection_slots and
+                                                isinstance(comp, ConnectionBase)):
+                slots = comp.slots()
+            else:
+                slots = {}
+            for key, slot in slots.items():
+                value = getattr(comp, key)
+                if value is None:
+                    if slot.required:
+                        problems.append(
+                            f"{path}: required slot '{key}' ({slot.type_names}: "
+                            f"{slot.description}) of {type(comp).__name__} "
+                            f"{comp.name!r} is empty")
+                    continue
+                if isinstance(comp, ModelBase):
+                    stack.append((value, f"{path}.{key}"))
+            for i, lg in enumerate(comp.load_groups):
+                stack.append((lg, f"{path}.load_groups[{i}]"))
+        return problems
+
+    def _public_phase(self, phase: str) -> None:
+        if phase in self._phases_done:
+            raise RuntimeError(f"{phase}() has already run for {self!r}.")
+        self._require_previous(phase)
+        if phase in ("define_connections", "define_objects"):
+            if self._is_root is False:
+                raise RuntimeError(f"{self!r} is a submodel; define the root model instead.")
+            problems = self._tree_problems(connection_slots=phase == "define_objects")
+            if problems:
+                raise DefinitionError(
+                    f"{type(self).__name__} {self.name!r} cannot be defined:\n  - "
+                    + "\n  - ".join(problems))
+        if phase == "define_objects":
+            self._is_root = True
+            for comp in self._walk():
+                if comp is not self and isinstance(comp, ModelBase):
+                    comp._is_root = False
+        self._run_phase(phase)
+
+    def _run_phase(self, phase: str) -> None:
+        if phase in self._phases_done:
+            return
+        self._require_previous(phase)
+        if phase == "define_connections":
+            self._hook(phase)
+            for sub in self.submodels:
+                sub._run_phase(phase)
+            for comp in (*self.connections, *self._load_groups):
+                comp._phases_done.add(phase)
+        else:
+            for sub in self.submodels:
+                sub._run_phase(phase)
+            self._hook(phase)
+            for comp in (*self.connections, *self._load_groups):
+                comp._run_phase(phase)
+        self._phases_done.add(phase)
+        if self._is_root:
+            self._root_phase_end(phase)
+
+    def _root_phase_end(self, phase: str) -> None:
+        if phase == "define_objects":
+            handler = AuxiliaryDataHandler.from_system(self.system)
+            for comp in self._walk():
+                comp._auxiliary_handler = handler
+        elif phase == "define_kinematics":
+            handler = self._auxiliary_handler
+            handler.apply_speeds()
+            if handler.auxiliary_speeds:
+                self.system.add_auxiliary_speeds(
+                    *[u for u in handler.auxiliary_speeds if u not in self.system.u_aux])
+        elif phase == "define_loads":
+            self.system.add_loads(*self._auxiliary_handler.create_loads())
+
+    def define_connections(self) -> None:
+        """Hand submodels to the connections that join them (top-down)."""
+        self._public_phase("define_connections")
+
+    def define_objects(self) -> None:
+        """Create the symbols, coordinates, frames, points and bodies (bottom-up)."""
+        self._public_phase("define_objects")
+
+    def define_kinematics(self) -> None:
+        """Position and orient everything; then every velocity is computed."""
+        self._public_phase("define_kinematics")
+
+    def define_loads(self) -> None:
+        """Add the forces, torques and actuators."""
+        self._public_phase("define_loads")
+
+    def define_constraints(self) -> None:
+        """Add the holonomic and nonholonomic constraints."""
+        self._public_phase("define_constraints")
+
+    def define_all(self) -> None:
+        """Run the phases that have not run yet, in order."""
+        for phase in PHASES:
+            if phase not in self._phases_done:
+                self._public_phase(phase)
+
+    # Export ----------------------------------------------------------------------
+    def _systems(self) -> Iterator[System]:
+        yield self.system
+        for conn in self.connections:
+            yield conn.system
+        for sub in self.submodels:
+            yield from sub._systems()
+
+    def to_system(self) -> System:
+        """One ``sympy.physics.mechanics.System`` with the whole model.
+
+        Coordinates and speeds are split into independent and dependent ones by
+        the preferences the components declare (a Whipple bicycle: pitch and
+        five speeds dependent), checked for a nonsingular constraint Jacobian.
+        The split can be changed on the returned System as usual.
+        """
+        missing = [p for p in PHASES if p not in self._phases_done]
+        if missing:
+            raise RuntimeError(f"to_system() needs a defined model; {missing[0]}() "
+                               f"has not run for {self!r} (call define_all()).")
+        if not self._is_root:
+            raise RuntimeError(f"{self!r} is a submodel; export the root model.")
+        merged = System(self.system.frame, self.system.fixed_point)
+        velocity_constraints: list[sm.Expr] = []
+        for system in self._systems():
+            _merge_into(merged, system)
+            velocity_constraints.extend(system.velocity_constraints)
+        merged.velocity_constraints = velocity_constraints
+        _apply_dependent_split(merged, self)
+        return merged
+
+    def _dependent_preferences(self) -> tuple[list[sm.Basic], list[sm.Basic]]:
+        q_pref: list[sm.Basic] = []
+        u_pref: list[sm.Basic] = []
+        for comp in self._walk():
+            if isinstance(comp, ModelBase):
+                q, u = comp._dependent_preference()
+                q_pref.extend(q)
+                u_pref.extend(u)
+        return q_pref, u_pref
+
+
+def _unique_add(existing: Iterable[Any], new: Iterable[Any]) -> list[Any]:
+    existing = list(existing)
+    return [item for item in new if item not in existing]
+
+
+def _merge_into(merged: System, system: System) -> None:
+    merged.add_coordinates(*_unique_add(merged.q, system.q))
+    merged.add_speeds(*_unique_add(merged.u, system.u))
+    merged.add_auxiliary_speeds(*_unique_add(merged.u_aux, system.u_aux))
+    merged.add_kdes(*_unique_add([*merged.kdes, *(-merged.kdes)], system.kdes))
+    merged.add_bodies(*_unique_add(merged.bodies, system.bodies))
+    # add_joints only adds the coordinates, speeds, kdes and bodies not yet known.
+    merged.add_joints(*_unique_add(merged.joints, system.joints))
+    merged.add_loads(*_unique_add(merged.loads, system.loads))
+    merged.add_actuators(*_unique_add(merged.actuators, system.actuators))
+    merged.add_holonomic_constraints(
+        *_unique_add(merged.holonomic_constraints, system.holonomic_constraints))
+    merged.add_nonholonomic_constraints(
+        *_unique_add(merged.nonholonomic_constraints, system.nonholonomic_constraints))
+
+
+def _random_values(exprs: Iterable[sm.Basic], seed: int = 1) -> dict[sm.Basic, float]:
+    rng = random.Random(seed)
+    symbols: set[sm.Basic] = set()
+    for expr in exprs:
+        symbols |= _symbols_of(expr)
+    return {s: rng.uniform(0.2, 0.8) for s in sorted(symbols, key=str)}
+
+
+def _numeric(matrix: sm.Matrix, values: dict[sm.Basic, float]) -> Any:
+    import numpy as np
+
+    return np.array(matrix.xreplace(values).evalf(), dtype=float).reshape(matrix.shape)
+
+
+def _numeric_jacobian(exprs: sm.Matrix, variables: list[sm.Basic],
+                      values: dict[sm.Basic, float], linear: bool) -> Any:
+    """Jacobian at ``values``: exact columns for linear expressions, else central
+    differences (good enough for a rank decision)."""
+    import numpy as np
+
+    base = {k: v for k, v in values.items() if k not in variables}
+    point = {v: values.get(v, 0.0) for v in variables}
+    if linear:
+        zero = _numeric(exprs, {**base, **dict.fromkeys(variables, 0.0)})[:, 0]
+    columns = []
+    for var in variables:
+        if linear:
+            unit = {**base, **dict.fromkeys(variables, 0.0), var: 1.0}
+            columns.append(_numeric(exprs, unit)[:, 0] - zero)
+        else:
+            step = 1e-6
+            plus = _numeric(exprs, {**base, **point, var: point[var] + step})[:, 0]
+            minus = _numeric(exprs, {**base, **point, var: point[var] - step})[:, 0]
+            columns.append((plus - minus) / (2 * step))
+    return np.array(columns).T.reshape(len(exprs), len(variables))
+
+
+def _choose(numeric: Any, candidates: list[sm.Basic], columns: list[sm.Basic],
+            count: int) -> list[sm.Basic] | None:
+    """Greedily choose ``count`` candidates whose Jacobian columns are independent."""
+    import numpy as np
+
+    if count == 0:
+        return []
+    chosen: list[int] = []
+    for var in candidates:
+        j = columns.index(var)
+        trial = [*chosen, j]
+        if np.linalg.matrix_rank(numeric[:, trial], tol=1e-6) == len(trial):
+            chosen = trial
+        if len(chosen) == count:
+            return [columns[j] for j in chosen]
+    return None
+
+
+def _apply_dependent_split(system: System, root: ModelBase) -> None:
+    """Make dependent the preferred coordinates and speeds, as many as constraints.
+
+    The choice is checked numerically at a random configuration: the
+    Jacobian columns of the dependent ones must be independent.
+    """
+    n_hol = len(system.holonomic_constraints)
+    n_vel = len(system.velocity_constraints)
+    if n_hol == 0 and n_vel == 0:
+        return
+    q_pref, u_pref = root._dependent_preferences()
+    q_all, u_all = list(system.q), list(system.u)
+    q_order = [q for q in q_pref if q in q_all] + [q for q in reversed(q_all) if q not in q_pref]
+    u_order = [u for u in u_pref if u in u_all] + [u for u in reversed(u_all) if u not in u_pref]
+    qdot_map = {q.diff(_t): u for q, u in _kinematic_map(system).items()}
+    vel = msubs(system.velocity_constraints, qdot_map, {u: 0 for u in system.u_aux})
+    hol = sm.Matrix(system.holonomic_constraints)
+    values = _random_values([*hol, *vel, *q_all, *u_all])
+    q_dep = _choose(_numeric_jacobian(hol, q_all, values, linear=False), q_order, q_all,
+                    n_hol) if n_hol else []
+    u_dep = _choose(_numeric_jacobian(vel, u_all, values, linear=True), u_order, u_all,
+                    n_vel) if n_vel else []
+    if q_dep is None or u_dep is None:
+        return
+    system.q_ind = [q for q in q_all if q not in q_dep]
+    system.q_dep = q_dep
+    system.u_ind = [u for u in u_all if u not in u_dep]
+    system.u_dep = u_dep
+
+
+def _kinematic_map(system: System) -> dict[sm.Basic, sm.Expr]:
+    """Solve the kinematic differential equations for the coordinate derivatives."""
+    qdots = [q.diff(_t) for q in system.q]
+    if not system.kdes:
+        return {}
+    solution = sm.solve_linear_system_LU(
+        sm.Matrix(system.kdes).jacobian(qdots).row_join(
+            -msubs(sm.Matrix(system.kdes), dict.fromkeys(qdots, 0))), qdots)
+    return {q: solution[qd] for q, qd in zip(system.q, qdots)}
+
+
+class ConnectionBase(BrimBase, abstract=True):
+    """The interaction between submodels of the parent model (a tyre, a joint).
+
+    The parent model assigns the connection's model slots in its
+    ``_define_connections``.
+    """
+
+    kind = "connection"
+
+    @property
+    def submodels(self) -> tuple[ModelBase, ...]:
+        """The assigned models the connection joins."""
+        return tuple(v for k in self.model_slots if (v := getattr(self, k)) is not None)
+
+    @classmethod
+    def slots(cls) -> dict[str, Slot]:
+        """The model slots."""
+        return dict(cls.model_slots)
+
+    def _run_phase(self, phase: str) -> None:
+        if phase in self._phases_done:
+            return
+        self._require_previous(phase)
+        if phase != "define_connections":
+            self._hook(phase)
+            for lg in self._load_groups:
+                lg._run_phase(phase)
+        self._phases_done.add(phase)
+
+
+class LoadGroupBase(BrimBase, abstract=True):
+    """A predefined set of loads and actuators attached to one model or connection.
+
+    Its loads go into the parent's System. ``required_parent_type`` says which
+    components it can be attached to.
+    """
+
+    kind = "load_group"
+    required_parent_type: ClassVar[type | tuple[type, ...]] = (ModelBase, ConnectionBase)
+
+    def __init__(self, name: str) -> None:
+        super().__init__(name)
+        self._parent: ModelBase | ConnectionBase | None = None
+
+    @classmethod
+    def accepts_parent(cls, parent: Any) -> bool:
+        """Whether ``parent`` (an instance or a class) can carry this load group."""
+        types = cls.required_parent_type
+        if isinstance(parent, type):
+            return issubclass(parent, types)
+        return isinstance(parent, types)
+
+    @property
+    def parent(self) -> ModelBase | ConnectionBase | None:
+        """The component the load group is attached to."""
+        return self._parent
+
+    @parent.setter
+    def parent(self, parent: ModelBase | ConnectionBase) -> None:
+        if self._parent is not None:
+            raise ValueError(f"{self!r} is already attached to {self._parent!r}.")
+        if not self.accepts_parent(parent):
+            types = self.required_parent_type
+            names = " or ".join(t.__name__ for t in (types if isinstance(types, tuple)
+                                                     else (types,)))
+            raise TypeError(f"{type(self).__name__} {self.name!r} can only be attached "
+                            f"to {names}, not to {parent!r}.")
+        self._parent = parent
+
+    @property
+    def system(self) -> System:
+        """The parent's System, which receives the loads."""
+        if self._parent is None:
+            raise RuntimeError(f"{self!r} is not attached to a component.")
+        return self._parent.system
+
+    def _run_phase(self, phase: str) -> None:
+        if phase in self._phases_done:
+            return
+        if phase != "define_connections":
+            self._hook(phase)
+        self._phases_done.add(phase)

@@ -1,0 +1,47 @@
+"""Numeric checks of symbolic expressions."""
+
+from __future__ import annotations
+
+import random
+from typing import Any
+
+import sympy as sm
+from sympy.physics.mechanics import dynamicsymbols, find_dynamicsymbols
+
+__all__ = ["check_zero"]
+
+_t = dynamicsymbols._t
+
+
+def check_zero(expr: Any, n_evaluations: int = 5, atol: float = 1e-10, seed: int = 0) -> bool:
+    """Whether ``expr`` is zero at random values of all its symbols.
+
+    Symbols and dynamic symbols (and their derivatives) get values in
+    [0.1, 0.9); a scalar, Vector or Matrix is accepted.
+
+    Examples
+    --------
+    >>> import sympy as sm
+    >>> x = sm.Symbol("x")
+    >>> check_zero(sm.sin(x)**2 + sm.cos(x)**2 - 1)
+    True
+    """
+    from sympy.physics.vector import Vector
+
+    if isinstance(expr, Vector):
+        frames = {part[1] for part in expr.args}
+        return all(check_zero(expr.to_matrix(frame), n_evaluations, atol, seed)
+                   for frame in list(frames)[:1]) if frames else True
+    expr = sm.Matrix([expr]) if not isinstance(expr, sm.MatrixBase) else sm.Matrix(expr)
+    derivatives = sorted(expr.atoms(sm.Derivative), key=str)
+    dummies = {d: sm.Dummy() for d in derivatives}
+    expr = expr.xreplace(dummies)
+    symbols = sorted(set(find_dynamicsymbols(expr)) | (expr.free_symbols - {_t}), key=str)
+    rng = random.Random(seed)
+    for _ in range(n_evaluations):
+        values = {s: rng.uniform(0.1, 0.9) for s in symbols}
+        values[_t] = rng.uniform(0.1, 0.9)
+        numeric = expr.xreplace(values).evalf()
+        if any(abs(complex(v)) > atol for v in numeric):
+            return False
+    return True

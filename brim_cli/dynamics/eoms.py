@@ -1,0 +1,542 @@
+"""Equations of motion with the constraints eliminated numerically.
+
+Eliminating the dependent speeds symbolically (Kane's method with dependent
+speeds, ``form_eoms(constraint_solver="CRAMER")``) is what makes the
+expressions of a bicycle huge. Here only small pieces are formed
+symbolically, all with every speed treated as independent:
+
+* the kinematic differential equations solved for ``q'``;
+* per body: the partial velocities ``Jv``, ``Jw`` (3 x n, in the body frame),
+  the accelerations with ``u' = 0`` and the angular velocity;
+* per load: partial velocities of its point or frame and the force or torque;
+* the velocity constraints ``A(q) u + b = 0``, the rest of their time
+  derivative ``c`` (so that ``A u' + c = 0``), the holonomic constraints and
+  their Jacobian.
+
+At evaluation the unconstrained mass matrix and forcing are assembled
+numerically, ``M = sum(m Jv^T Jv + Jw^T I Jw)``, and the constrained
+accelerations follow from one linear solve::
+
+    [ M  A^T ] [ u' ]   [  F ]
+    [ A   0  ] [ mu ] = [ -c ]
+
+For ideal constraints this gives the same ``u'`` as Kane's method with any
+choice of dependent speeds. The constraint forces ``lambda = -mu`` also give
+the noncontributing forces of auxiliary speeds (contact normal forces):
+``E_aux + G Fz + A_aux^T lambda = 0``.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import sympy as sm
+from sympy.physics.mechanics import (
+    Force, RigidBody, System, Torque, Vector, dynamicsymbols,
+    find_dynamicsymbols, msubs)
+
+from brim_cli.core.base import inertia_matrix as central_inertia
+from brim_cli.dynamics.codegen import (
+    NumericFunction, Program, count_operations, directional_derivative)
+
+__all__ = ["EquationsOfMotion", "NumericEquationsOfMotion", "form_eoms"]
+
+_t = dynamicsymbols._t
+
+
+def _dyn(expr: Any) -> set[sm.Basic]:
+    expr = sm.sympify(expr)
+    return set(find_dynamicsymbols(expr)) if expr.has(_t) else set()
+
+
+def _free(expr: Any) -> set[sm.Basic]:
+    return {s for s in sm.sympify(expr).free_symbols if s != _t}
+
+
+@dataclass
+class _BodyTerms:
+    name: str
+    mass: sm.Expr
+    inertia: sm.Matrix  # 3x3 central inertia in the body frame
+    jv: sm.Matrix  # 3 x n_all, partial velocities of the mass centre, body frame
+    jw: sm.Matrix  # 3 x n_all, partial angular velocities, body frame
+
+
+@dataclass
+class _LoadTerms:
+    """A force (``kind="force"``) or torque; generalized force ``J^T vector``.
+
+    When the force acts at a body's mass centre (or the torque on its frame)
+    ``body`` is that body's index and its partial velocities are reused;
+    otherwise ``jacobian`` holds them.
+    """
+
+    kind: str
+    vector: sm.Matrix  # 3
+    body: int | None = None
+    jacobian: sm.Matrix | None = None  # 3 x n_all
+
+
+@dataclass
+class EquationsOfMotion:
+    """The symbolic pieces of a system's equations of motion (see module doc).
+
+    Create with `form_eoms`. ``q``, ``u`` follow the System's order
+    (independent first), ``u_aux`` are the auxiliary speeds. The pieces are
+    expressed in plain symbols (``plain`` maps each coordinate and speed to
+    its symbol); `to_dynamic` maps an expression back. ``bias`` is a
+    straight-line program whose outputs are the rates, with the speeds held
+    constant, of each body's velocity and angular velocity (body-frame
+    components) and of the velocity constraints.
+    """
+
+    system: System
+    q: list[sm.Basic]
+    u: list[sm.Basic]
+    u_aux: list[sm.Basic]
+    plain: dict[sm.Basic, sm.Symbol]
+    q_dep: list[sm.Basic]
+    u_dep: list[sm.Basic]
+    qdot: sm.Matrix
+    bodies: list[_BodyTerms]
+    loads: list[_LoadTerms]
+    reactions: list[sm.Basic]
+    reaction_gains: sm.Matrix  # n_all x n_reactions
+    holonomic: sm.Matrix
+    holonomic_jacobian: sm.Matrix
+    velocity_jacobian: sm.Matrix  # n_c x n_all
+    velocity_bias: sm.Matrix
+    bias: Program
+    inputs: list[sm.Basic]
+    parameters: list[sm.Basic]
+    timings: dict[str, float] = field(default_factory=dict)
+
+    def to_dynamic(self, expr: Any) -> Any:
+        """An expression of the pieces in terms of the coordinates and speeds."""
+        return sm.sympify(expr).xreplace({v: k for k, v in self.plain.items()})
+
+    @property
+    def speeds_all(self) -> list[sm.Basic]:
+        """Speeds followed by auxiliary speeds."""
+        return [*self.u, *self.u_aux]
+
+    def expressions(self) -> dict[str, list[sm.Expr]]:
+        """The symbolic pieces by group, flattened (the bias as its program outputs)."""
+        body_exprs: list[sm.Expr] = []
+        for b in self.bodies:
+            body_exprs += [b.mass, *b.inertia, *b.jv, *b.jw]
+        load_jacobians = [e for ld in self.loads if ld.jacobian is not None
+                          for e in ld.jacobian]
+        return {
+            "kinematics": list(self.qdot),
+            "bodies": body_exprs,
+            "load_jacobians": load_jacobians,
+            "load_vectors": [e for ld in self.loads for e in ld.vector],
+            "reactions": list(self.reaction_gains),
+            "holonomic": [*self.holonomic, *self.holonomic_jacobian],
+            "velocity_constraints": [*self.velocity_jacobian, *self.velocity_bias],
+        }
+
+    def count_operations(self) -> int:
+        """Operations in all the symbolic pieces (the bias counted as its program)."""
+        return (count_operations([e for group in self.expressions().values() for e in group])
+                + self.bias.count_operations())
+
+    def compile(self, parameters: list[sm.Basic] | None = None,
+                inputs: list[sm.Basic] | None = None) -> NumericEquationsOfMotion:
+        """Numeric functions of the equations, see `NumericEquationsOfMotion`."""
+        return NumericEquationsOfMotion(self, parameters, inputs)
+
+
+def _kinematic_map(system: System) -> dict[sm.Basic, sm.Expr]:
+    qdots = [q.diff(_t) for q in system.q]
+    kdes = sm.Matrix(system.kdes)
+    if len(kdes) != len(qdots):
+        raise ValueError(f"The system has {len(qdots)} coordinates but {len(kdes)} "
+                         "kinematic differential equations.")
+    jac = kdes.jacobian(qdots)
+    rest = msubs(kdes, dict.fromkeys(qdots, 0))
+    if jac.is_diagonal():
+        solution = [-rest[i] / jac[i, i] for i in range(len(qdots))]
+    else:
+        solution = list(jac.LUsolve(-rest))
+    return dict(zip(qdots, solution))
+
+
+def _single_frame(vector: Vector, default: Any) -> Any:
+    frames = [frame for _, frame in vector.args]
+    return frames[0] if frames else default
+
+
+def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> EquationsOfMotion:
+    """Form the pieces of the equations of motion of ``system``.
+
+    Parameters
+    ----------
+    system : sympy.physics.mechanics.System
+        The model, e.g. from ``model.to_system()`` with gravity and extra
+        loads added. Its split into dependent and independent coordinates and
+        speeds is only used to know which ones to solve in projections.
+    reactions : list, optional
+        Noncontributing force symbols. Default: every dynamic symbol in the
+        loads that act at points moving only with auxiliary speeds.
+
+    Examples
+    --------
+    >>> import sympy as sm
+    >>> from sympy.physics.mechanics import (
+    ...     Particle, PrismaticJoint, RigidBody, System, dynamicsymbols)
+    >>> q, u = dynamicsymbols("q u")
+    >>> m, k = sm.symbols("m k")
+    >>> wall = RigidBody("wall")
+    >>> system = System.from_newtonian(wall)
+    >>> bob = Particle("bob", mass=m)
+    >>> system.add_joints(PrismaticJoint("slider", wall, bob, q, u))
+    >>> system.add_loads((bob.masscenter, -k * q * wall.x))
+    >>> numeric = form_eoms(system).compile([m, k])
+    >>> numeric.rhs(0.0, [0.1, 0.0], [], [2.0, 8.0]).tolist()
+    [0.0, -0.4]
+    """
+    times: dict[str, float] = {}
+    start = time.perf_counter()
+    N = system.frame
+    q, u, ua = list(system.q), list(system.u), list(system.u_aux)
+    speeds = [*u, *ua]
+    qdot_map = _kinematic_map(system)
+    # Differentiation with respect to plain symbols is several times faster than
+    # with respect to functions of time, so the pieces are formed in plain symbols.
+    plain = {x: sm.Symbol(f"_{x.func.__name__}") for x in [*q, *speeds]}
+    qs = [plain[x] for x in q]
+    ss = [plain[x] for x in speeds]
+    qdot = sm.Matrix([qdot_map[qi.diff(_t)] for qi in q]).xreplace(plain)
+    aux_zero = dict.fromkeys(ss[len(u):], 0)
+    times["kinematics"] = time.perf_counter() - start
+
+    def to_u(expr: Any) -> Any:
+        return msubs(expr, qdot_map).xreplace(plain)
+
+    start = time.perf_counter()
+    bodies: list[_BodyTerms] = []
+    body_frames: list[Any] = []
+    at_masscenter: dict[Any, int] = {}
+    of_frame: dict[Any, int] = {}
+    motion: list[sm.Expr] = []  # velocities with u_aux = 0, whose rates are the bias
+    for body in system.bodies:
+        is_rigid = isinstance(body, RigidBody)
+        inertia_matrix = central_inertia(body) if is_rigid else sm.zeros(3, 3)
+        if body.mass == 0 and inertia_matrix == sm.zeros(3, 3):
+            continue
+        frame = body.frame if is_rigid else N
+        v = to_u(body.masscenter.vel(N).to_matrix(frame))
+        w = to_u(body.frame.ang_vel_in(N).to_matrix(frame)) if is_rigid else sm.zeros(3, 1)
+        at_masscenter[body.masscenter] = len(bodies)
+        if is_rigid:
+            of_frame[body.frame] = len(bodies)
+        bodies.append(_BodyTerms(body.name, body.mass, inertia_matrix, v.jacobian(ss),
+                                 w.jacobian(ss)))
+        body_frames.append(frame)
+        motion += [*msubs(v, aux_zero), *msubs(w, aux_zero)]
+    times["bodies"] = time.perf_counter() - start
+
+    start = time.perf_counter()
+    all_loads = [*system.loads, *(ld for act in system.actuators for ld in act.to_loads())]
+    loads: list[_LoadTerms] = []
+    reaction_loads: list[_LoadTerms] = []
+    jacobians: dict[tuple[Any, Any], sm.Matrix] = {}
+    for load in all_loads:
+        if isinstance(load, Force):
+            index = at_masscenter.get(load.point)
+            kind, where = "force", load.point
+        elif isinstance(load, Torque):
+            index = of_frame.get(load.frame)
+            kind, where = "torque", load.frame
+        else:  # pragma: no cover - sympy has only these two
+            raise TypeError(f"Unknown load {load!r}.")
+        if index is not None:
+            vector = to_u(load.vector.to_matrix(body_frames[index]))
+            if vector != sm.zeros(3, 1):
+                loads.append(_LoadTerms(kind, vector, body=index))
+            continue
+        frame = _single_frame(load.vector, N)
+        vector = to_u(load.vector.to_matrix(frame))
+        if vector == sm.zeros(3, 1):
+            continue
+        key = (where, frame)
+        if key not in jacobians:
+            vel = (load.point.vel(N) if kind == "force" else load.frame.ang_vel_in(N))
+            jacobians[key] = to_u(vel.to_matrix(frame)).jacobian(ss)
+        jac = jacobians[key]
+        terms = _LoadTerms(kind, vector, jacobian=jac)
+        moves_with_aux_only = bool(ua) and jac[:, :len(u)] == sm.zeros(3, len(u))
+        (reaction_loads if moves_with_aux_only else loads).append(terms)
+    if reactions is None:
+        found: set[sm.Basic] = set()
+        for terms in reaction_loads:
+            found |= _dyn(terms.vector)
+        reactions = sorted(found, key=str)
+    reactions = list(reactions)
+    gains = sm.zeros(len(speeds), len(reactions))
+    for terms in reaction_loads:
+        generalized = terms.jacobian.T * terms.vector
+        if reactions:
+            gains += generalized.jacobian(reactions)
+        leftover = msubs(generalized, dict.fromkeys(reactions, 0))
+        if leftover != sm.zeros(*leftover.shape):
+            loads.append(terms)
+    if reactions and gains[:len(u), :] != sm.zeros(len(u), len(reactions)):
+        raise ValueError("A noncontributing force does work in the motion: its point "
+                         "moves with the generalized speeds, not only the auxiliary ones.")
+    times["loads"] = time.perf_counter() - start
+
+    start = time.perf_counter()
+    holonomic = sm.Matrix(system.holonomic_constraints).xreplace(plain)
+    hol_jac = holonomic.jacobian(qs) if len(holonomic) else sm.zeros(0, len(q))
+    velocity = to_u(sm.Matrix(system.velocity_constraints))
+    if len(velocity):
+        vel_jac = velocity.jacobian(ss)
+        vel_bias = msubs(velocity, dict.fromkeys(ss, 0))
+        motion += list(msubs(velocity, aux_zero))
+    else:
+        vel_jac = sm.zeros(0, len(speeds))
+        vel_bias = sm.zeros(0, 1)
+    times["constraints"] = time.perf_counter() - start
+
+    start = time.perf_counter()
+    bias = directional_derivative(motion, qs, list(qdot))
+    times["bias"] = time.perf_counter() - start
+
+    pieces = [qdot, *(m for b in bodies for m in (b.inertia, b.jv, b.jw)),
+              *(ld.vector for ld in loads), *(ld.jacobian for ld in loads
+                                               if ld.jacobian is not None),
+              gains, holonomic, hol_jac, vel_jac, vel_bias,
+              sm.Matrix([b.mass for b in bodies]), sm.Matrix(motion)]
+    dynamic: set[sm.Basic] = set()
+    free: set[sm.Basic] = set()
+    for piece in pieces:
+        for expr in piece:
+            dynamic |= _dyn(expr)
+            free |= _free(expr)
+    derivatives = {d for piece in pieces for e in piece for d in sm.sympify(e).atoms(
+        sm.Derivative)}
+    if derivatives:
+        raise ValueError("The equations contain time derivatives that are not coordinates' "
+                         f"rates: {', '.join(sorted(map(str, derivatives))[:5])}.")
+    inputs = sorted(dynamic - set(reactions), key=str)
+    if any(sm.sympify(e).has(*inputs) for e in motion) if inputs else False:
+        raise NotImplementedError("Velocities or constraints that depend on inputs "
+                                  "(prescribed motion) are not supported yet.")
+    return EquationsOfMotion(
+        system=system, q=q, u=u, u_aux=ua, plain=plain, q_dep=list(system.q_dep),
+        u_dep=list(system.u_dep), qdot=qdot, bodies=bodies, loads=loads,
+        reactions=reactions, reaction_gains=gains, holonomic=holonomic,
+        holonomic_jacobian=hol_jac, velocity_jacobian=vel_jac, velocity_bias=vel_bias,
+        bias=bias, inputs=inputs, parameters=sorted(free - set(plain.values()), key=str),
+        timings=times)
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross products of (k, 3) arrays."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape), dtype=np.result_type(a, b))
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
+
+
+class NumericEquationsOfMotion:
+    """Numeric state derivatives, constraints and contact forces of a model.
+
+    The state is ``x = [q, u]`` in the order of the System (independent
+    first). ``r`` are the inputs and ``p`` the parameters, in the orders of
+    `inputs` and `parameters`.
+
+    Parameters
+    ----------
+    eoms : EquationsOfMotion
+        The symbolic pieces.
+    parameters : list of symbols, optional
+        Order of the parameter values; default ``eoms.parameters``. Must
+        contain every symbol the equations need.
+    inputs : list of dynamic symbols, optional
+        Order of the input values; default ``eoms.inputs``.
+    """
+
+    def __init__(self, eoms: EquationsOfMotion, parameters: list[sm.Basic] | None = None,
+                 inputs: list[sm.Basic] | None = None) -> None:
+        start = time.perf_counter()
+        self.eoms = eoms
+        self.parameters = list(parameters) if parameters is not None else list(eoms.parameters)
+        self.inputs = list(inputs) if inputs is not None else list(eoms.inputs)
+        missing = set(eoms.parameters) - set(self.parameters)
+        if missing:
+            raise ValueError("Values are needed for: "
+                             f"{', '.join(sorted(map(str, missing)))}.")
+        missing_inputs = set(eoms.inputs) - set(self.inputs)
+        if missing_inputs:
+            raise ValueError("The equations have inputs without a value: "
+                             f"{', '.join(sorted(map(str, missing_inputs)))}.")
+        self.q, self.u, self.u_aux = eoms.q, eoms.u, eoms.u_aux
+        self.n_q, self.n_u, self.n_aux = len(eoms.q), len(eoms.u), len(eoms.u_aux)
+        self._n_all = self.n_u + self.n_aux
+        self.n_bodies = len(eoms.bodies)
+        self.n_constraints = eoms.velocity_jacobian.shape[0]
+        self.n_holonomic = eoms.holonomic.shape[0]
+        self.reactions = eoms.reactions
+        loads = eoms.loads
+        self._force_bodies = [ld.body for ld in loads if ld.kind == "force" and ld.body is not None]
+        self._torque_bodies = [ld.body for ld in loads
+                               if ld.kind == "torque" and ld.body is not None]
+        self._force_rows = [i for i, ld in enumerate(loads)
+                            if ld.kind == "force" and ld.body is not None]
+        self._torque_rows = [i for i, ld in enumerate(loads)
+                             if ld.kind == "torque" and ld.body is not None]
+        self._other_rows = [i for i, ld in enumerate(loads) if ld.jacobian is not None]
+        self.n_loads = len(loads)
+        groups = eoms.expressions()
+        plain = eoms.plain
+        t_arg = ("t", [_t])
+        qa, ua_ = ("q", [plain[x] for x in eoms.q]), ("u", [plain[x] for x in eoms.u])
+        ra, pa = ("r", self.inputs), ("p", self.parameters)
+        aux = ("ua", [plain[x] for x in eoms.u_aux])
+        aux_zero = {plain[x]: 0 for x in eoms.u_aux}
+        dyn_exprs = (groups["kinematics"] + groups["bodies"] + groups["load_vectors"]
+                     + groups["load_jacobians"] + groups["reactions"]
+                     + list(eoms.velocity_jacobian))
+        dyn_exprs = [sm.sympify(e).xreplace(aux_zero) for e in dyn_exprs]
+        dyn_exprs += eoms.bias.outputs
+        self._dynamics = NumericFunction("dynamics", [t_arg, qa, ua_, ra, pa], dyn_exprs,
+                                         preamble=eoms.bias.assignments)
+        self._holonomic = NumericFunction("holonomic", [t_arg, qa, pa], groups["holonomic"])
+        self._velocity = NumericFunction(
+            "velocity_constraints", [t_arg, qa, ua_, aux, pa],
+            groups["velocity_constraints"])
+        self.compile_time = time.perf_counter() - start
+
+    @property
+    def operations(self) -> int:
+        """Operations of the generated numeric code (after common subexpressions)."""
+        return self._dynamics.operations + self._holonomic.operations + \
+            self._velocity.operations
+
+    @property
+    def state(self) -> list[sm.Basic]:
+        """The state symbols, ``[q, u]``."""
+        return [*self.q, *self.u]
+
+    def _unpack(self, values: np.ndarray) -> dict[str, np.ndarray]:
+        na, nb, nl, nc = self._n_all, self.n_bodies, self.n_loads, self.n_constraints
+        out: dict[str, np.ndarray] = {}
+        pos = 0
+
+        def take(key: str, size: int, shape: tuple[int, ...]) -> None:
+            nonlocal pos
+            out[key] = values[pos:pos + size].reshape(shape)
+            pos += size
+
+        take("qdot", self.n_q, (self.n_q,))
+        per_body = 10 + 6 * na
+        take("bodies", per_body * nb, (nb, per_body))
+        body = out.pop("bodies")
+        out["mass"] = body[:, 0]
+        out["inertia"] = body[:, 1:10].reshape(nb, 3, 3)
+        out["jv"] = body[:, 10:10 + 3 * na].reshape(nb, 3, na)
+        out["jw"] = body[:, 10 + 3 * na:].reshape(nb, 3, na)
+        take("load_f", 3 * nl, (nl, 3))
+        take("load_j", 3 * na * len(self._other_rows), (len(self._other_rows), 3, na))
+        take("gains", na * len(self.reactions), (na, len(self.reactions)))
+        take("A", nc * na, (nc, na))
+        take("bias", 6 * nb, (nb, 6))
+        take("c", nc, (nc,))
+        return out
+
+    def _evaluate(self, t: float, x: Any, r: Any, p: Any, complex_step: bool
+                  ) -> dict[str, np.ndarray]:
+        x = np.asarray(x)
+        n, na, nb = self.n_u, self._n_all, self.n_bodies
+        q, u = x[:self.n_q], x[self.n_q:self.n_q + n]
+        parts = self._unpack(self._dynamics([t], q, u, r, p, complex_step=complex_step))
+        m, inertia_, jv, jw = parts["mass"], parts["inertia"], parts["jv"], parts["jw"]
+        # Small dense products: matmul on stacked rows beats einsum here.
+        jv_rows = jv.reshape(3 * nb, na)
+        jw_rows = jw.reshape(3 * nb, na)
+        i_jw = np.matmul(inertia_, jw)
+        mass_matrix = (jv_rows.T * np.repeat(m, 3)) @ jv_rows + \
+            jw_rows.T @ i_jw.reshape(3 * nb, na)
+        v0 = jv[:, :, :n] @ u
+        w0 = jw[:, :, :n] @ u
+        spin = np.matmul(inertia_, w0[:, :, None])[:, :, 0]
+        bias = parts["bias"]
+        a0 = bias[:, :3] + _cross(w0, v0)
+        euler = np.matmul(inertia_, bias[:, 3:, None])[:, :, 0] + _cross(w0, spin)
+        inertial = jv_rows.T @ (a0 * m[:, None]).reshape(-1) + jw_rows.T @ euler.reshape(-1)
+        f = parts["load_f"]
+        active = jv[self._force_bodies].reshape(-1, na).T @ f[self._force_rows].reshape(-1)
+        if self._torque_rows:
+            active = active + jw[self._torque_bodies].reshape(-1, na).T @ \
+                f[self._torque_rows].reshape(-1)
+        if self._other_rows:
+            active = active + parts["load_j"].reshape(-1, na).T @ \
+                f[self._other_rows].reshape(-1)
+        parts["M"] = mass_matrix
+        parts["F"] = active - inertial
+        return parts
+
+    def _solve(self, parts: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+        n, nc = self.n_u, self.n_constraints
+        mass_matrix, forcing = parts["M"][:n, :n], parts["F"][:n]
+        if nc == 0:
+            return np.linalg.solve(mass_matrix, forcing), np.zeros(0, dtype=forcing.dtype)
+        a = parts["A"][:, :n]
+        kkt = np.zeros((n + nc, n + nc), dtype=forcing.dtype)
+        kkt[:n, :n] = mass_matrix
+        kkt[:n, n:] = a.T
+        kkt[n:, :n] = a
+        rhs = np.empty(n + nc, dtype=forcing.dtype)
+        rhs[:n] = forcing
+        rhs[n:] = -parts["c"]
+        solution = np.linalg.solve(kkt, rhs)
+        return solution[:n], -solution[n:]
+
+    def rhs(self, t: float, x: Any, r: Any, p: Any, *, complex_step: bool = False
+            ) -> np.ndarray:
+        """State derivative ``[q', u']`` at time ``t`` and state ``x``.
+
+        ``x`` must satisfy the constraints for ``u'`` to be physical; the
+        accelerations always satisfy the differentiated velocity constraints.
+        """
+        parts = self._evaluate(t, x, r, p, complex_step)
+        udot, _ = self._solve(parts)
+        return np.concatenate([parts["qdot"], udot])
+
+    def reaction_forces(self, t: float, x: Any, r: Any, p: Any) -> dict[sm.Basic, float]:
+        """Noncontributing forces (e.g. contact normal forces) at a consistent state."""
+        if not self.reactions:
+            return {}
+        parts = self._evaluate(t, x, r, p, False)
+        udot, lam = self._solve(parts)
+        n = self.n_u
+        e_aux = parts["F"][n:] - parts["M"][n:, :n] @ udot
+        if self.n_constraints:
+            e_aux = e_aux + parts["A"][:, n:].T @ lam
+        gains = parts["gains"][n:, :]
+        values = np.linalg.lstsq(gains, -e_aux, rcond=None)[0]
+        return dict(zip(self.reactions, values.tolist()))
+
+    def holonomic(self, t: float, q: Any, p: Any, complex_step: bool = False
+                  ) -> tuple[np.ndarray, np.ndarray]:
+        """Holonomic constraint residuals and their Jacobian with respect to ``q``."""
+        values = self._holonomic([t], q, p, complex_step=complex_step)
+        nh = self.n_holonomic
+        return values[:nh], values[nh:].reshape(nh, self.n_q)
+
+    def velocity_constraints(self, t: float, q: Any, u: Any, p: Any,
+                             complex_step: bool = False) -> tuple[np.ndarray, np.ndarray]:
+        """Velocity constraint residuals ``A u + b`` and ``A`` (speeds only)."""
+        nc, na = self.n_constraints, self._n_all
+        values = self._velocity([t], q, u, np.zeros(self.n_aux), p, complex_step=complex_step)
+        a = values[:nc * na].reshape(nc, na)[:, :self.n_u]
+        b = values[nc * na:]
+        return a @ np.asarray(u) + b, a

@@ -1,0 +1,227 @@
+"""Linearization about a steady motion, reduced to the independent states.
+
+Derivatives are taken by complex steps (``f(x + i h e_j)``, ``h = 1e-30``),
+which are exact to rounding error because nothing is subtracted. The
+dependent coordinates and speeds are eliminated with the implicit-function
+theorem on the constraints ``h(q) = 0``, ``A(q) u + b(q) = 0``::
+
+    dx_dep/dx_ind = -(dC/dx_dep)^-1 dC/dx_ind
+    A_red = df_ind/dx_ind + df_ind/dx_dep dx_dep/dx_ind
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import sympy as sm
+from scipy.optimize import brentq
+
+from brim_cli.dynamics.eoms import NumericEquationsOfMotion
+
+__all__ = ["LinearizedModel", "SteadyStateError", "critical_speed", "linearize",
+           "parameter_vector", "steady_state"]
+
+_STEP = 1e-30
+
+
+class SteadyStateError(RuntimeError):
+    """The constraints cannot be satisfied from the given guess."""
+
+
+def parameter_vector(numeric: NumericEquationsOfMotion,
+                     constants: Mapping[sm.Basic, float]) -> np.ndarray:
+    """Parameter values in the order of ``numeric.parameters``; names what is missing."""
+    missing = [s for s in numeric.parameters if s not in constants]
+    if missing:
+        raise ValueError("No value for: " + ", ".join(sorted(map(str, missing))) + ".")
+    return np.array([float(constants[s]) for s in numeric.parameters])
+
+
+def _input_vector(numeric: NumericEquationsOfMotion,
+                  inputs: Mapping[sm.Basic, float] | None) -> np.ndarray:
+    inputs = inputs or {}
+    return np.array([float(inputs.get(r, 0.0)) for r in numeric.inputs])
+
+
+def _indices(all_: Sequence[sm.Basic], some: Sequence[sm.Basic]) -> list[int]:
+    return [list(all_).index(s) for s in some]
+
+
+def steady_state(numeric: NumericEquationsOfMotion, guess: Mapping[sm.Basic, float],
+                 constants: Mapping[sm.Basic, float], *, t: float = 0.0,
+                 tolerance: float = 1e-13, max_iterations: int = 50) -> np.ndarray:
+    """A state that satisfies every constraint, from a guess.
+
+    The independent coordinates and speeds keep their guessed values (0 if not
+    given); the dependent coordinates are found by Newton's method on the
+    holonomic constraints, then the dependent speeds from the (linear)
+    velocity constraints.
+
+    Returns
+    -------
+    numpy.ndarray
+        The state ``[q, u]`` in the order of ``numeric.state``.
+    """
+    p = parameter_vector(numeric, constants)
+    eoms = numeric.eoms
+    x = np.array([float(guess.get(s, 0.0)) for s in numeric.state])
+    nq = numeric.n_q
+    dep_q = _indices(numeric.q, eoms.q_dep)
+    if numeric.n_holonomic != len(dep_q):
+        raise SteadyStateError(f"{numeric.n_holonomic} holonomic constraints but "
+                               f"{len(dep_q)} dependent coordinates.")
+    for _ in range(max_iterations):
+        if not dep_q:
+            break
+        residual, jacobian = numeric.holonomic(t, x[:nq], p)
+        if np.max(np.abs(residual)) < tolerance:
+            break
+        try:
+            x[dep_q] -= np.linalg.solve(jacobian[:, dep_q], residual)
+        except np.linalg.LinAlgError as exc:
+            raise SteadyStateError("The holonomic constraints are singular in the dependent "
+                                   f"coordinates at the guess: {exc}") from None
+    if dep_q:
+        residual, _ = numeric.holonomic(t, x[:nq], p)
+        if np.max(np.abs(residual)) > 1e3 * tolerance:
+            raise SteadyStateError(
+                "The holonomic constraints could not be solved for "
+                f"{', '.join(map(str, eoms.q_dep))} (residual {np.max(np.abs(residual)):.2e}); "
+                "give a better guess.")
+    dep_u = _indices(numeric.u, eoms.u_dep)
+    if numeric.n_constraints:
+        if numeric.n_constraints != len(dep_u):
+            raise SteadyStateError(f"{numeric.n_constraints} velocity constraints but "
+                                   f"{len(dep_u)} dependent speeds.")
+        u = x[nq:].copy()
+        u[dep_u] = 0.0
+        residual, a = numeric.velocity_constraints(t, x[:nq], u, p)
+        u[dep_u] = np.linalg.solve(a[:, dep_u], -residual)
+        x[nq:] = u
+    return x
+
+
+@dataclass
+class LinearizedModel:
+    """State-space model ``x' = A x + B r`` in the independent states.
+
+    ``states`` are the independent coordinates then the independent speeds,
+    ``inputs`` the input symbols; ``operating_point`` is the full state.
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    states: list[sm.Basic]
+    inputs: list[sm.Basic]
+    operating_point: dict[sm.Basic, float]
+    ignorable: list[sm.Basic] = field(default_factory=list)
+
+    def reduced(self) -> tuple[np.ndarray, list[sm.Basic]]:
+        """``A`` without the ignorable states (see `find_ignorable`), and the rest."""
+        keep = [i for i, s in enumerate(self.states) if s not in self.ignorable]
+        return self.A[np.ix_(keep, keep)], [self.states[i] for i in keep]
+
+    def eigenvalues(self, drop_ignorable: bool = True) -> np.ndarray:
+        """Eigenvalues of ``A``; without the zeros of ignorable states by default."""
+        matrix = self.reduced()[0] if drop_ignorable else self.A
+        return np.linalg.eigvals(matrix)
+
+
+def find_ignorable(matrix: np.ndarray, tolerance: float = 1e-10) -> list[int]:
+    """Indices of states nothing else depends on, found repeatedly.
+
+    A zero column ``j`` makes ``det(A - s I) = -s det(A_jj - s I)``: state ``j``
+    adds an eigenvalue 0 and can be removed exactly. Removing it can make other
+    columns zero (the yaw angle once the contact positions are gone).
+    """
+    scale = max(1.0, float(np.max(np.abs(matrix)))) if matrix.size else 1.0
+    remaining = list(range(matrix.shape[0]))
+    removed: list[int] = []
+    changed = True
+    while changed:
+        changed = False
+        for j in list(remaining):
+            rows = [i for i in remaining if i != j]
+            if np.max(np.abs(matrix[rows, j]), initial=0.0) <= tolerance * scale:
+                remaining.remove(j)
+                removed.append(j)
+                changed = True
+    return removed
+
+
+def linearize(numeric: NumericEquationsOfMotion, state: Sequence[float],
+              constants: Mapping[sm.Basic, float],
+              inputs: Mapping[sm.Basic, float] | None = None, *, t: float = 0.0
+              ) -> LinearizedModel:
+    """Linearize about a constraint-consistent state (e.g. from `steady_state`).
+
+    Examples
+    --------
+    See ``tests/test_linearize.py``: the Whipple bicycle reproduces the
+    benchmark eigenvalues of Meijaard et al. (2007).
+    """
+    p = parameter_vector(numeric, constants)
+    r = _input_vector(numeric, inputs)
+    x = np.asarray(state, dtype=float)
+    eoms = numeric.eoms
+    nq, n = numeric.n_q, numeric.n_q + numeric.n_u
+    dep = _indices(numeric.q, eoms.q_dep) + [nq + i for i in _indices(numeric.u, eoms.u_dep)]
+    ind = [i for i in range(n) if i not in dep]
+
+    def jacobian(func: Callable[[np.ndarray], np.ndarray], point: np.ndarray) -> np.ndarray:
+        columns = []
+        for j in range(len(point)):
+            perturbed = point.astype(complex)
+            perturbed[j] += 1j * _STEP
+            columns.append(np.imag(func(perturbed)) / _STEP)
+        return np.array(columns).T
+
+    f_x = jacobian(lambda xc: numeric.rhs(t, xc, r, p, complex_step=True), x)
+    f_r = (jacobian(lambda rc: numeric.rhs(t, x.astype(complex), rc, p, complex_step=True), r)
+           if len(r) else np.zeros((n, 0)))
+
+    def constraints(xc: np.ndarray) -> np.ndarray:
+        parts = []
+        if numeric.n_holonomic:
+            parts.append(numeric.holonomic(t, xc[:nq], p, complex_step=True)[0])
+        if numeric.n_constraints:
+            parts.append(numeric.velocity_constraints(t, xc[:nq], xc[nq:], p,
+                                                      complex_step=True)[0])
+        return np.concatenate(parts) if parts else np.zeros(0, dtype=complex)
+
+    if dep:
+        c_x = jacobian(constraints, x)
+        if c_x.shape[0] != len(dep):
+            raise ValueError(f"{c_x.shape[0]} constraints for {len(dep)} dependent states.")
+        dep_of_ind = -np.linalg.solve(c_x[:, dep], c_x[:, ind])
+        a_red = f_x[np.ix_(ind, ind)] + f_x[np.ix_(ind, dep)] @ dep_of_ind
+    else:
+        a_red = f_x[np.ix_(ind, ind)]
+    b_red = f_r[ind, :]
+    states = [numeric.state[i] for i in ind]
+    ignorable = [states[i] for i in find_ignorable(a_red)]
+    return LinearizedModel(a_red, b_red, states, list(numeric.inputs),
+                           dict(zip(numeric.state, x.tolist())), ignorable)
+
+
+def critical_speed(eigenvalues_at: Callable[[float], np.ndarray], low: float, high: float,
+                   mode: str) -> float:
+    """Speed between ``low`` and ``high`` where a mode's real part crosses zero.
+
+    ``mode="weave"`` follows the largest real part of the oscillatory
+    eigenvalues, ``mode="capsize"`` the largest real eigenvalue.
+    """
+    if mode not in ("weave", "capsize"):
+        raise ValueError(f"mode must be 'weave' or 'capsize', not {mode!r}.")
+
+    def growth(speed: float) -> float:
+        values = eigenvalues_at(speed)
+        oscillatory = np.abs(values.imag) > 1e-9
+        chosen = values[oscillatory] if mode == "weave" else values[~oscillatory]
+        if not chosen.size:
+            raise ValueError(f"No {mode} eigenvalue at {speed} m/s.")
+        return float(np.max(chosen.real))
+
+    return float(brentq(growth, low, high, xtol=1e-14, rtol=4 * np.finfo(float).eps))

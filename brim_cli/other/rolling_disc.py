@@ -1,0 +1,84 @@
+"""A rolling disc: one wheel on the ground, the classic nonholonomic example."""
+
+from __future__ import annotations
+
+import sympy as sm
+from sympy.physics.mechanics import ReferenceFrame, System, dynamicsymbols
+
+from brim_cli.bicycle.grounds import GroundBase
+from brim_cli.bicycle.tires import TireBase
+from brim_cli.bicycle.wheels import WheelBase
+from brim_cli.core import ConnectionSlot, ModelBase, ModelSlot
+
+__all__ = ["RollingDisc"]
+
+_t = dynamicsymbols._t
+
+_Q = {
+    1: "Position of the contact point along the ground's first tangent (x).",
+    2: "Position of the contact point along the ground's second tangent (y).",
+    3: "Yaw angle of the disc (about the ground normal).",
+    4: "Roll angle of the disc (about the yawed x axis).",
+    5: "Pitch (spin) angle of the disc about its rotation axis.",
+}
+
+
+class RollingDisc(ModelBase):
+    """A disc (wheel) rolling on the ground.
+
+    Coordinates ``<name>_q1 ... q5``: contact point x and y, yaw, roll and the
+    wheel's spin; speeds ``u_i = q_i'``. With a no-slip tyre the contact
+    speeds ``u1, u2`` are the dependent ones.
+    """
+
+    ground = ModelSlot(GroundBase, "Ground the disc rolls on.")
+    wheel = ModelSlot(WheelBase, "The disc.")
+    tire = ConnectionSlot(TireBase, "Tyre between the disc and the ground.")
+
+    def _define_connections(self) -> None:
+        super()._define_connections()
+        self.tire.ground = self.ground
+        self.tire.wheel = self.wheel
+
+    def _define_objects(self) -> None:
+        super()._define_objects()
+        for i in range(1, 6):
+            self._add_coordinate(f"q{i}", _Q[i])
+        for i in range(1, 6):
+            self._add_speed(f"u{i}", f"Generalized speed: the time derivative of "
+                            f"{self.name}_q{i}.")
+        self._yaw_frame = ReferenceFrame(f"{self.name}_yaw_frame")
+        self._roll_frame = ReferenceFrame(f"{self.name}_roll_frame")
+        self._system = System(self.ground.frame, self.ground.origin)
+
+    def _define_kinematics(self) -> None:
+        super()._define_kinematics()
+        q, u = self.q, self.u
+        normal = self.ground.get_normal()
+        up = 1 if normal == -self.ground.frame.z else -1
+        self._yaw_frame.orient_axis(self.ground.frame, self.ground.frame.z, q[2])
+        self._roll_frame.orient_axis(self._yaw_frame, self._yaw_frame.x, q[3])
+        self.wheel.frame.orient_axis(self._roll_frame, self._roll_frame.y, q[4])
+        self.ground.set_pos_point(self.tire.contact_point, (q[0], q[1]))
+        self.tire.on_ground = True
+        if normal in (self.ground.frame.z, -self.ground.frame.z):
+            self.tire._axes.update({"upward_radial": -up * self._roll_frame.z,
+                                    "longitudinal": up * self._yaw_frame.x,
+                                    "lateral": self._yaw_frame.y})
+        self.system.add_coordinates(*q)
+        self.system.add_speeds(*u)
+        self.system.add_kdes(*[ui - qi.diff(_t) for qi, ui in zip(q, u)])
+        self.system.add_bodies(self.wheel.body)
+
+    def _dependent_preference(self) -> tuple[list, list]:
+        return [], [self.u[0], self.u[1]]
+
+    def _upright_guess(self, speed: float, values: dict) -> dict:
+        """Rolling upright along the ground x axis at ``speed`` (m/s)."""
+        radius = float(sm.sympify(self.wheel.symbols["r"]).xreplace(values))
+        if "tr" in self.wheel.symbols:
+            radius += float(sm.sympify(self.wheel.symbols["tr"]).xreplace(values))
+        guess = dict.fromkeys([*self.q, *self.u], 0.0)
+        guess[self.u[4]] = -speed / radius
+        guess[self.u[0]] = speed
+        return guess
