@@ -57,7 +57,7 @@ class KnifeEdgeWheel(WheelBase):
     Examples
     --------
     >>> wheel = KnifeEdgeWheel("rear_wheel")
-    >>> wheel.define_objects()
+    >>> wheel.define_all()
     >>> wheel.radius
     rear_wheel_r
     """

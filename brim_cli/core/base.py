@@ -212,7 +212,7 @@ class BrimBase:
         --------
         >>> import brim_cli as bc
         >>> wheel = bc.KnifeEdgeWheel("rear_wheel")
-        >>> wheel.define_objects()
+        >>> wheel.define_all()
         >>> wheel.get_description(wheel.radius)
         'Radius of the wheel.'
         """

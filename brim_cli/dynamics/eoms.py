@@ -232,6 +232,8 @@ def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> Equ
         frame = body.frame if is_rigid else N
         v = to_u(body.masscenter.vel(N).to_matrix(frame))
         w = to_u(body.frame.ang_vel_in(N).to_matrix(frame)) if is_rigid else sm.zeros(3, 1)
+        if v == sm.zeros(3, 1) and w == sm.zeros(3, 1):
+            continue  # fixed in the inertial frame (e.g. a Newtonian body): no terms
         at_masscenter[body.masscenter] = len(bodies)
         if is_rigid:
             of_frame[body.frame] = len(bodies)

@@ -130,7 +130,7 @@ class LinearizedModel:
 
 
 def find_ignorable(matrix: np.ndarray, tolerance: float = 1e-10) -> list[int]:
-    """Indices of states nothing else depends on, found repeatedly.
+    """Indices of states nothing depends on, found repeatedly.
 
     A zero column ``j`` makes ``det(A - s I) = -s det(A_jj - s I)``: state ``j``
     adds an eigenvalue 0 and can be removed exactly. Removing it can make other
@@ -143,8 +143,7 @@ def find_ignorable(matrix: np.ndarray, tolerance: float = 1e-10) -> list[int]:
     while changed:
         changed = False
         for j in list(remaining):
-            rows = [i for i in remaining if i != j]
-            if np.max(np.abs(matrix[rows, j]), initial=0.0) <= tolerance * scale:
+            if np.max(np.abs(matrix[remaining, j]), initial=0.0) <= tolerance * scale:
                 remaining.remove(j)
                 removed.append(j)
                 changed = True
