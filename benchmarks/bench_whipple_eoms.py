@@ -29,14 +29,7 @@ def build():
 
     import brim_cli as bc
 
-    bike = bc.WhippleBicycle("bike")
-    bike.ground = bc.FlatGround("ground")
-    bike.rear_frame = bc.RigidRearFrame("rear_frame")
-    bike.front_frame = bc.RigidFrontFrame("front_frame")
-    bike.rear_wheel = bc.KnifeEdgeWheel("rear_wheel")
-    bike.front_wheel = bc.KnifeEdgeWheel("front_wheel")
-    bike.rear_tire = bc.NonHolonomicTire("rear_tire")
-    bike.front_tire = bc.NonHolonomicTire("front_tire")
+    bike = bc.default_whipple_bicycle("bike")
     bike.define_all()
     system = bike.to_system()
     g = sm.Symbol("g")

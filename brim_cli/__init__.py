@@ -26,7 +26,7 @@ from brim_cli.bicycle import (
     KnifeEdgeWheel, MasslessCranks, NonHolonomicTire, RearFrameBase, RigidFrontFrame,
     RigidFrontFrameMoore, RigidRearFrame, RigidRearFrameMoore, StationaryBicycle,
     SuspensionRigidFrontFrame, SuspensionRigidFrontFrameMoore, TireBase, ToroidalWheel,
-    WheelBase, WhippleBicycle, WhippleBicycleMoore)
+    WheelBase, WhippleBicycle, WhippleBicycleMoore, default_whipple_bicycle)
 from brim_cli.core import (
     REGISTRY, Attachment, BrimBase, ConnectionBase, DefinitionError, Hub, LoadGroupBase,
     ModelBase, check_zero, set_default_convention)
@@ -44,6 +44,6 @@ __all__ = [
     "RigidFrontFrameMoore", "RigidRearFrame", "RigidRearFrameMoore", "RollingDisc",
     "StationaryBicycle", "SuspensionRigidFrontFrame", "SuspensionRigidFrontFrameMoore",
     "TireBase", "ToroidalWheel", "WheelBase", "WhippleBicycle", "WhippleBicycleMoore",
-    "__version__", "available_bicycles", "available_riders", "check_zero", "load_bicycle",
-    "set_default_convention",
+    "__version__", "available_bicycles", "available_riders", "check_zero",
+    "default_whipple_bicycle", "load_bicycle", "set_default_convention",
 ]

@@ -34,6 +34,26 @@ def whipple(name: str = "bike", *, front_frame: type = bc.RigidFrontFrame,
     return bike
 
 
+def stationary(name: str = "trainer") -> bc.StationaryBicycle:
+    """A stationary bicycle with every optional part."""
+    bike = bc.StationaryBicycle(name)
+    bike.rear_frame = bc.RigidRearFrame("rear_frame")
+    bike.front_frame = bc.RigidFrontFrame("front_frame")
+    bike.rear_wheel = bc.KnifeEdgeWheel("rear_wheel")
+    bike.front_wheel = bc.KnifeEdgeWheel("front_wheel")
+    bike.cranks = bc.MasslessCranks("cranks")
+    return bike
+
+
+def rolling_disc(tire: Any = bc.NonHolonomicTire) -> bc.RollingDisc:
+    """A knife-edge disc on flat ground."""
+    disc = bc.RollingDisc("disc")
+    disc.ground = bc.FlatGround("ground")
+    disc.wheel = bc.KnifeEdgeWheel("wheel")
+    disc.tire = tire("tire")
+    return disc
+
+
 def with_gravity(model: bc.ModelBase, ground: bc.FlatGround) -> Any:
     """Define the model, export it and apply gravity along the ground's downward normal."""
     model.define_all()

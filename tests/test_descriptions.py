@@ -8,7 +8,7 @@ import sympy as sm
 import brim_cli as bc
 from brim_cli.core import REGISTRY
 
-from conftest import whipple
+from conftest import rolling_disc, stationary, whipple
 
 
 def _slipping_tire(name):
@@ -19,32 +19,14 @@ def _lateral_tire(name):
     return bc.InContactTire(name, no_lateral_slip=True, compute_normal_force=False)
 
 
-def _stationary():
-    bike = bc.StationaryBicycle("trainer")
-    bike.rear_frame = bc.RigidRearFrame("rear_frame")
-    bike.front_frame = bc.RigidFrontFrame("front_frame")
-    bike.rear_wheel = bc.KnifeEdgeWheel("rear_wheel")
-    bike.front_wheel = bc.KnifeEdgeWheel("front_wheel")
-    bike.cranks = bc.MasslessCranks("cranks")
-    return bike
-
-
-def _disc():
-    disc = bc.RollingDisc("disc")
-    disc.ground = bc.FlatGround("ground")
-    disc.wheel = bc.KnifeEdgeWheel("wheel")
-    disc.tire = bc.NonHolonomicTire("tire")
-    return disc
-
-
 MODELS = {
     "whipple": lambda: whipple(cranks=True),
     "suspension_toroidal_slipping": lambda: whipple(
         front_frame=bc.SuspensionRigidFrontFrame, rear_wheel=bc.ToroidalWheel,
         front_wheel=bc.ToroidalWheel, tire=_slipping_tire),
     "lateral_only": lambda: whipple(tire=_lateral_tire),
-    "stationary": _stationary,
-    "rolling_disc": _disc,
+    "stationary": stationary,
+    "rolling_disc": rolling_disc,
 }
 
 

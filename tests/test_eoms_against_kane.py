@@ -18,7 +18,7 @@ from sympy.physics.mechanics import dynamicsymbols
 import brim_cli as bc
 from brim_cli.dynamics import form_eoms, parameter_vector, steady_state
 
-from conftest import G, whipple, with_gravity
+from conftest import G, rolling_disc, stationary, whipple, with_gravity
 
 _t = dynamicsymbols._t
 
@@ -110,12 +110,7 @@ def test_toroidal_slipping_tyres_with_force_inputs(benchmark_parameters):
 
 
 def test_stationary_bicycle_with_cranks(benchmark_parameters):
-    bike = bc.StationaryBicycle("trainer")
-    bike.rear_frame = bc.RigidRearFrame("rear_frame")
-    bike.front_frame = bc.RigidFrontFrame("front_frame")
-    bike.rear_wheel = bc.KnifeEdgeWheel("rear_wheel")
-    bike.front_wheel = bc.KnifeEdgeWheel("front_wheel")
-    bike.cranks = bc.MasslessCranks("cranks")
+    bike = stationary()
     bike.define_all()
     system = bike.to_system()
     from sympy.physics.mechanics import Force
@@ -131,19 +126,14 @@ def test_stationary_bicycle_with_cranks(benchmark_parameters):
 
 
 def test_rolling_disc():
-    disc = bc.RollingDisc("disc")
-    disc.ground = bc.FlatGround("ground")
-    disc.wheel = bc.KnifeEdgeWheel("wheel")
-    disc.tire = bc.NonHolonomicTire("tire")
+    disc = rolling_disc()
     _compare(disc, disc.ground, None, 4)
 
 
 def test_rolling_disc_normal_force_formula():
     """oracles.md 5: Fz = m (g - r (u4^2 cos q4 + sin q4 u4'))."""
-    disc = bc.RollingDisc("disc")
-    disc.ground = bc.FlatGround("ground")
-    disc.wheel = bc.KnifeEdgeWheel("wheel")
-    disc.tire = bc.InContactTire("tire", no_lateral_slip=True, no_longitudinal_slip=True)
+    disc = rolling_disc(lambda name: bc.InContactTire(name, no_lateral_slip=True,
+                                                      no_longitudinal_slip=True))
     system = with_gravity(disc, disc.ground)
     numeric = form_eoms(system).compile()
     m, r = 1.23, 0.45

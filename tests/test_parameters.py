@@ -10,7 +10,7 @@ import brim_cli as bc
 from brim_cli.dynamics import form_eoms, linearize, steady_state
 from brim_cli.parameters.values import BicycleParameterError, hand_grip_offsets
 
-from conftest import G, whipple, with_gravity
+from conftest import G, rolling_disc, whipple, with_gravity
 
 # oracles.md section 2: the benchmark bicycle in Moore's parametrization.
 MOORE_BENCHMARK = {
@@ -157,3 +157,11 @@ def test_bundled_data_ships_with_licence():
     # bicycleparameters breaks on any extra file in a Parameters folder.
     for folder in (root / "bicycles").glob("*/Parameters"):
         assert all(p.suffix == ".txt" for p in folder.iterdir()), folder
+
+
+def test_rolling_disc_is_parametrized_as_the_rear_wheel(benchmark_parameters):
+    disc = rolling_disc()
+    disc.define_all()
+    values = _by_name(disc.get_param_values(benchmark_parameters))
+    assert values == {"wheel_mass": 2.0, "wheel_ixx": 0.0603, "wheel_iyy": 0.12,
+                      "wheel_r": 0.3}

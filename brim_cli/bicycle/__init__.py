@@ -1,7 +1,7 @@
 """Bicycle components: grounds, wheels, tyres, frames, cranks and assembled bicycles."""
 
 from brim_cli.bicycle.bicycles import (
-    BicycleBase, StationaryBicycle, WhippleBicycle, WhippleBicycleMoore)
+    BicycleBase, StationaryBicycle, WhippleBicycle, WhippleBicycleMoore, default_whipple_bicycle)
 from brim_cli.bicycle.cranks import CranksBase, MasslessCranks
 from brim_cli.bicycle.front_frames import (
     FrontFrameBase, RigidFrontFrame, RigidFrontFrameMoore, SuspensionRigidFrontFrame,
@@ -17,4 +17,5 @@ __all__ = [
     "RigidFrontFrame", "RigidFrontFrameMoore", "RigidRearFrame", "RigidRearFrameMoore",
     "StationaryBicycle", "SuspensionRigidFrontFrame", "SuspensionRigidFrontFrameMoore",
     "TireBase", "ToroidalWheel", "WheelBase", "WhippleBicycle", "WhippleBicycleMoore",
+    "default_whipple_bicycle",
 ]

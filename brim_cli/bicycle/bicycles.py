@@ -8,15 +8,16 @@ import sympy as sm
 from sympy.physics.mechanics import System, dynamicsymbols
 
 from brim_cli.bicycle.cranks import CranksBase
-from brim_cli.bicycle.front_frames import FrontFrameBase
+from brim_cli.bicycle.front_frames import FrontFrameBase, RigidFrontFrame
 from brim_cli.bicycle.grounds import FlatGround, GroundBase
-from brim_cli.bicycle.rear_frames import RearFrameBase
-from brim_cli.bicycle.tires import TireBase
+from brim_cli.bicycle.rear_frames import RearFrameBase, RigidRearFrame
+from brim_cli.bicycle.tires import NonHolonomicTire, TireBase
 from brim_cli.bicycle.wheels import KnifeEdgeWheel, ToroidalWheel, WheelBase
 from brim_cli.core import ConnectionSlot, ModelBase, ModelSlot, set_default_convention
 from brim_cli.core.joints import pin_joint
 
-__all__ = ["BicycleBase", "StationaryBicycle", "WhippleBicycle", "WhippleBicycleMoore"]
+__all__ = ["BicycleBase", "StationaryBicycle", "WhippleBicycle", "WhippleBicycleMoore",
+           "default_whipple_bicycle"]
 
 _t = dynamicsymbols._t
 
@@ -247,3 +248,28 @@ class StationaryBicycle(BicycleBase):
         self.u = sm.Matrix([ui for ui in u if ui in set(self.system.u)])
         if self.cranks is not None:
             self._couple_cranks(q[0])
+
+
+def default_whipple_bicycle(name: str = "bicycle") -> WhippleBicycle:
+    """The default Carvallo-Whipple bicycle of the SymBRiM tutorial, not yet defined.
+
+    Flat ground, rigid rear and front frames and knife-edge wheels in Moore's
+    convention, and no-slip tyres, named ``ground``, ``rear_frame``,
+    ``front_frame``, ``rear_wheel``, ``front_wheel``, ``rear_tire`` and
+    ``front_tire``.
+
+    Examples
+    --------
+    >>> bike = default_whipple_bicycle()
+    >>> len(bike.submodels), len(bike.connections)
+    (5, 2)
+    """
+    bike = WhippleBicycle(name)
+    bike.ground = FlatGround("ground")
+    bike.rear_frame = RigidRearFrame("rear_frame")
+    bike.front_frame = RigidFrontFrame("front_frame")
+    bike.rear_wheel = KnifeEdgeWheel("rear_wheel")
+    bike.front_wheel = KnifeEdgeWheel("front_wheel")
+    bike.rear_tire = NonHolonomicTire("rear_tire")
+    bike.front_tire = NonHolonomicTire("front_tire")
+    return bike

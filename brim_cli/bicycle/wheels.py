@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from abc import abstractmethod
 from typing import Any
 
 from sympy import Symbol, symbols
@@ -18,6 +17,9 @@ __all__ = ["KnifeEdgeWheel", "ToroidalWheel", "WheelBase"]
 class WheelBase(NewtonianBodyMixin, ModelBase, abstract=True):
     """Base class of wheels: an axisymmetric body about its rotation axis.
 
+    A subclass describes the wheel's shape (how the tyres find the contact
+    point); the centre is the mass centre and the axis the body's y axis.
+
     The central inertia is ``inertia(frame, ixx, iyy, ixx)``: the moments about
     the two in-plane axes x and z are the same symbol.
     """
@@ -28,14 +30,14 @@ class WheelBase(NewtonianBodyMixin, ModelBase, abstract=True):
         self._body.central_inertia = inertia(self.frame, ixx, iyy, ixx)
 
     @property
-    @abstractmethod
     def center(self) -> Point:
-        """Centre of the wheel."""
+        """Centre of the wheel (its mass centre unless a subclass says otherwise)."""
+        return self.body.masscenter
 
     @property
-    @abstractmethod
     def rotation_axis(self) -> Vector:
-        """Axis the wheel spins about."""
+        """Axis the wheel spins about (its body y axis unless a subclass says otherwise)."""
+        return self.frame.y
 
     def get_param_values(self, bicycle_parameters: Any, **options: Any) -> dict:
         position = options.get("position")
@@ -71,14 +73,6 @@ class KnifeEdgeWheel(WheelBase):
         """Radius of the wheel, ``symbols["r"]``."""
         return self.symbols["r"]
 
-    @property
-    def center(self) -> Point:
-        return self.body.masscenter
-
-    @property
-    def rotation_axis(self) -> Vector:
-        return self.frame.y
-
     def get_param_values(self, bicycle_parameters: Any, **options: Any) -> dict:
         values = super().get_param_values(bicycle_parameters, **options)
         par = benchmark_parameters(bicycle_parameters, include_rider=True)
@@ -112,12 +106,4 @@ class ToroidalWheel(WheelBase):
     def transverse_radius(self) -> Any:
         """Minor radius of the torus, ``symbols["tr"]``."""
         return self.symbols["tr"]
-
-    @property
-    def center(self) -> Point:
-        return self.body.masscenter
-
-    @property
-    def rotation_axis(self) -> Vector:
-        return self.frame.y
 

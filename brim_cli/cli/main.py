@@ -101,14 +101,7 @@ def _whipple_eigenvalues(bicycle: str, rider: str | None, data: str | None):
         parameters = bc.load_bicycle(bicycle, rider=rider, path=data)
     except bc.BicycleParameterError as exc:
         raise UsageError(str(exc)) from None
-    bike = bc.WhippleBicycle("bicycle")
-    bike.ground = bc.FlatGround("ground")
-    bike.rear_frame = bc.RigidRearFrame("rear_frame")
-    bike.front_frame = bc.RigidFrontFrame("front_frame")
-    bike.rear_wheel = bc.KnifeEdgeWheel("rear_wheel")
-    bike.front_wheel = bc.KnifeEdgeWheel("front_wheel")
-    bike.rear_tire = bc.NonHolonomicTire("rear_tire")
-    bike.front_tire = bc.NonHolonomicTire("front_tire")
+    bike = bc.default_whipple_bicycle("bicycle")
     bike.define_all()
     system = bike.to_system()
     g = sm.Symbol("g")

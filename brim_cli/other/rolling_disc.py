@@ -28,7 +28,8 @@ class RollingDisc(ModelBase):
 
     Coordinates ``<name>_q1 ... q5``: contact point x and y, yaw, roll and the
     wheel's spin; speeds ``u_i = q_i'``. With a no-slip tyre the contact
-    speeds ``u1, u2`` are the dependent ones.
+    speeds ``u1, u2`` are the dependent ones. Parametrized from a
+    ``bicycleparameters.Bicycle``, the disc is that bicycle's rear wheel.
     """
 
     ground = ModelSlot(GroundBase, "Ground the disc rolls on.")
@@ -69,6 +70,10 @@ class RollingDisc(ModelBase):
         self.system.add_speeds(*u)
         self.system.add_kdes(*[ui - qi.diff(_t) for qi, ui in zip(q, u)])
         self.system.add_bodies(self.wheel.body)
+
+    def _child_param_options(self, child: object) -> dict:
+        """Parametrized from a bicycle, the disc is its rear wheel."""
+        return {"position": "rear"} if child is self.wheel else {}
 
     def _dependent_preference(self) -> tuple[list, list]:
         return [], [self.u[0], self.u[1]]
