@@ -11,7 +11,8 @@ prints the times, the ratio, the operation counts, and the largest difference
 of the state derivatives at the Basu-Mandal state and at random constraint-
 consistent states (must be below 1e-10).
 
-Run: ``python benchmarks/bench_whipple_eoms.py``
+Run: ``python benchmarks/bench_whipple_eoms.py [REPEAT]`` (default 3 runs per route; the
+fastest is reported).
 """
 
 from __future__ import annotations
@@ -143,14 +144,22 @@ def run(target):
     return result
 
 
+def best_of(target, repeat: int) -> dict:
+    """The run with the smallest form + numeric time (timings are noisy on a shared machine)."""
+    runs = [run(target) for _ in range(repeat)]
+    return min(runs, key=lambda r: r["form"] + r["numeric"])
+
+
 def main() -> int:
-    ours = run(brim_route)
-    ref = run(reference_route)
+    repeat = int(sys.argv[1]) if len(sys.argv) > 1 else 3
+    ours = best_of(brim_route, repeat)
+    ref = best_of(reference_route, repeat)
     diff = max(float(np.max(np.abs(np.array(a) - np.array(b))))
                for a, b in zip(ours["rhs"], ref["rhs"]))
     ours_total = ours["form"] + ours["numeric"]
     ref_total = ref["form"] + ref["numeric"]
-    print("Whipple bicycle (Benchmark parameters): model to numeric right-hand side")
+    print("Whipple bicycle (Benchmark parameters): model to numeric right-hand side, "
+          f"best of {repeat} fresh interpreters per route")
     print(f"{'':28s}{'brim_cli':>12s}{'reference':>12s}")
     print(f"{'define + to_system [s]':28s}{ours['build']:12.2f}{ref['build']:12.2f}")
     print(f"{'form equations [s]':28s}{ours['form']:12.2f}{ref['form']:12.2f}")
