@@ -1,8 +1,9 @@
 """brim_cli: symbolic bicycle-rider models, from Python or from model files.
 
 The names of the reference library (SymBRiM) are importable from here and
-from the subpackage that holds them (``brim_cli.bicycle``, ``brim_cli.core``,
-``brim_cli.other``, ``brim_cli.parameters``, ``brim_cli.dynamics``).
+from the subpackage that holds them (``brim_cli.bicycle``, ``brim_cli.rider``,
+``brim_cli.brim``, ``brim_cli.core``, ``brim_cli.other``,
+``brim_cli.parameters``, ``brim_cli.dynamics``).
 
 Examples
 --------
@@ -21,29 +22,29 @@ Examples
 (7, 3)
 """
 
-from brim_cli.bicycle import (
-    BicycleBase, CranksBase, FlatGround, FrontFrameBase, GroundBase, InContactTire,
-    KnifeEdgeWheel, MasslessCranks, NonHolonomicTire, RearFrameBase, RigidFrontFrame,
-    RigidFrontFrameMoore, RigidRearFrame, RigidRearFrameMoore, StationaryBicycle,
-    SuspensionRigidFrontFrame, SuspensionRigidFrontFrameMoore, TireBase, ToroidalWheel,
-    WheelBase, WhippleBicycle, WhippleBicycleMoore, default_whipple_bicycle)
+from brim_cli import bicycle as _bicycle
+from brim_cli import brim as _brim
+from brim_cli import core as _core
+from brim_cli import other as _other
+from brim_cli import parameters as _parameters
+from brim_cli import rider as _rider
+from brim_cli.bicycle import *  # noqa: F403
+from brim_cli.brim import *  # noqa: F403
 from brim_cli.core import (
     REGISTRY, Attachment, BrimBase, ConnectionBase, DefinitionError, Hub, LoadGroupBase,
     ModelBase, check_zero, set_default_convention)
-from brim_cli.other import RollingDisc
+from brim_cli.other import *  # noqa: F403
 from brim_cli.parameters import (
     BicycleParameterError, available_bicycles, available_riders, load_bicycle)
+from brim_cli.rider import *  # noqa: F403
 
 __version__ = "0.1.0"
 
-__all__ = [
-    "REGISTRY", "Attachment", "BicycleBase", "BicycleParameterError", "BrimBase",
-    "ConnectionBase", "CranksBase", "DefinitionError", "FlatGround", "FrontFrameBase",
-    "GroundBase", "Hub", "InContactTire", "KnifeEdgeWheel", "LoadGroupBase",
-    "MasslessCranks", "ModelBase", "NonHolonomicTire", "RearFrameBase", "RigidFrontFrame",
-    "RigidFrontFrameMoore", "RigidRearFrame", "RigidRearFrameMoore", "RollingDisc",
-    "StationaryBicycle", "SuspensionRigidFrontFrame", "SuspensionRigidFrontFrameMoore",
-    "TireBase", "ToroidalWheel", "WheelBase", "WhippleBicycle", "WhippleBicycleMoore",
-    "__version__", "available_bicycles", "available_riders", "check_zero",
-    "default_whipple_bicycle", "load_bicycle", "set_default_convention",
-]
+__all__ = sorted({
+    *_bicycle.__all__, *_brim.__all__, *_other.__all__, *_rider.__all__,
+    "REGISTRY", "Attachment", "BrimBase", "ConnectionBase", "DefinitionError", "Hub",
+    "LoadGroupBase", "ModelBase", "check_zero", "set_default_convention",
+    "BicycleParameterError", "available_bicycles", "available_riders", "load_bicycle",
+    "__version__",
+})
+del _bicycle, _brim, _core, _other, _parameters, _rider

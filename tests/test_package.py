@@ -6,7 +6,8 @@ import importlib
 
 import brim_cli
 
-SUBPACKAGES = ["brim_cli.core", "brim_cli.bicycle", "brim_cli.other", "brim_cli.parameters",
+SUBPACKAGES = ["brim_cli.core", "brim_cli.bicycle", "brim_cli.rider", "brim_cli.brim",
+               "brim_cli.other", "brim_cli.parameters",
                "brim_cli.dynamics"]
 
 

@@ -7,15 +7,16 @@ from brim_cli.bicycle.front_frames import (
     FrontFrameBase, RigidFrontFrame, RigidFrontFrameMoore, SuspensionRigidFrontFrame,
     SuspensionRigidFrontFrameMoore)
 from brim_cli.bicycle.grounds import FlatGround, GroundBase
+from brim_cli.bicycle.load_groups import LateralSaddleForce, RearWheelDriveTorque, SteerTorque
 from brim_cli.bicycle.rear_frames import RearFrameBase, RigidRearFrame, RigidRearFrameMoore
 from brim_cli.bicycle.tires import InContactTire, NonHolonomicTire, TireBase
 from brim_cli.bicycle.wheels import KnifeEdgeWheel, ToroidalWheel, WheelBase
 
 __all__ = [
     "BicycleBase", "CranksBase", "FlatGround", "FrontFrameBase", "GroundBase",
-    "InContactTire", "KnifeEdgeWheel", "MasslessCranks", "NonHolonomicTire", "RearFrameBase",
-    "RigidFrontFrame", "RigidFrontFrameMoore", "RigidRearFrame", "RigidRearFrameMoore",
-    "StationaryBicycle", "SuspensionRigidFrontFrame", "SuspensionRigidFrontFrameMoore",
+    "InContactTire", "KnifeEdgeWheel", "LateralSaddleForce", "MasslessCranks", "NonHolonomicTire", "RearFrameBase",
+    "RearWheelDriveTorque", "RigidFrontFrame", "RigidFrontFrameMoore", "RigidRearFrame", "RigidRearFrameMoore",
+    "StationaryBicycle", "SteerTorque", "SuspensionRigidFrontFrame", "SuspensionRigidFrontFrameMoore",
     "TireBase", "ToroidalWheel", "WheelBase", "WhippleBicycle", "WhippleBicycleMoore",
     "default_whipple_bicycle",
 ]

@@ -171,7 +171,7 @@ class WhippleBicycleMoore(WhippleBicycle):
 
     def _dependent_preference(self) -> tuple[list, list]:
         q, u = self.q, self.u
-        return [q[4]], [u[0], u[1], u[2], u[4], u[7]]
+        return [(0, q[4])], [(0, u[i]) for i in (0, 1, 2, 4, 7)]
 
     def _upright_guess(self, speed: float, values: dict) -> dict:
         """Guess of the upright, straight-ahead motion at ``speed`` (m/s)."""

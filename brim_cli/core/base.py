@@ -205,6 +205,16 @@ class BrimBase:
     def _children(self) -> list[BrimBase]:
         return list(self._load_groups)
 
+    def _dependent_preference(self) -> tuple[list[tuple[int, sm.Basic]],
+                                             list[tuple[int, sm.Basic]]]:
+        """Own coordinates and speeds that should be dependent, with a rank each.
+
+        Lower ranks are made dependent first, across the whole model: the
+        bicycle's pitch (0), then shoulders (1), hip adduction and rotation
+        (2), ankles (3), elbows (4), knees (5), hip flexion (6), seat lean (7).
+        """
+        return [], []
+
     def get_description(self, obj: Any) -> str | None:
         """Description of a symbol, coordinate or speed of this component or below.
 
@@ -484,10 +494,6 @@ class ModelBase(BrimBase, abstract=True):
                 guess.update(hook(speed, values))
         return guess
 
-    # Dependent coordinates and speeds --------------------------------------------
-    def _dependent_preference(self) -> tuple[list[sm.Basic], list[sm.Basic]]:
-        """Own coordinates and speeds to make dependent first, in order of preference."""
-        return [], []
 
     # Phases ---------------------------------------------------------------------
     def _tree_problems(self, connection_slots: bool = True) -> list[str]:
@@ -644,14 +650,14 @@ class ModelBase(BrimBase, abstract=True):
         return merged
 
     def _dependent_preferences(self) -> tuple[list[sm.Basic], list[sm.Basic]]:
-        q_pref: list[sm.Basic] = []
-        u_pref: list[sm.Basic] = []
+        q_pref: list[tuple[int, sm.Basic]] = []
+        u_pref: list[tuple[int, sm.Basic]] = []
         for comp in self._walk():
-            if isinstance(comp, ModelBase):
-                q, u = comp._dependent_preference()
-                q_pref.extend(q)
-                u_pref.extend(u)
-        return q_pref, u_pref
+            q, u = comp._dependent_preference()
+            q_pref.extend(q)
+            u_pref.extend(u)
+        order = lambda pairs: [s for _, s in sorted(pairs, key=lambda p: p[0])]  # noqa: E731
+        return order(q_pref), order(u_pref)
 
 
 def _unique_add(existing: Iterable[Any], new: Iterable[Any]) -> list[Any]:
@@ -683,32 +689,30 @@ def _random_values(exprs: Iterable[sm.Basic], seed: int = 1) -> dict[sm.Basic, f
     return {s: rng.uniform(0.2, 0.8) for s in sorted(symbols, key=str)}
 
 
-def _numeric(matrix: sm.Matrix, values: dict[sm.Basic, float]) -> Any:
-    import numpy as np
-
-    return np.array(matrix.xreplace(values).evalf(), dtype=float).reshape(matrix.shape)
-
-
 def _numeric_jacobian(exprs: sm.Matrix, variables: list[sm.Basic],
                       values: dict[sm.Basic, float], linear: bool) -> Any:
-    """Jacobian at ``values``: exact columns for linear expressions, else central
-    differences (good enough for a rank decision)."""
+    """Jacobian at ``values``: from unit vectors for expressions linear in the
+    variables, else by complex steps; through generated code (fast even for
+    the long expressions of a rider's hand-grip constraints)."""
     import numpy as np
 
-    base = {k: v for k, v in values.items() if k not in variables}
-    point = {v: values.get(v, 0.0) for v in variables}
-    if linear:
-        zero = _numeric(exprs, {**base, **dict.fromkeys(variables, 0.0)})[:, 0]
+    from brim_cli.dynamics.codegen import NumericFunction
+
+    others = sorted(set(values) - set(variables), key=str)
+    function = NumericFunction("constraints", [("x", variables), ("p", others)], list(exprs))
+    p = [values[s] for s in others]
+    point = np.array([values.get(v, 0.0) for v in variables])
     columns = []
-    for var in variables:
-        if linear:
-            unit = {**base, **dict.fromkeys(variables, 0.0), var: 1.0}
-            columns.append(_numeric(exprs, unit)[:, 0] - zero)
-        else:
-            step = 1e-6
-            plus = _numeric(exprs, {**base, **point, var: point[var] + step})[:, 0]
-            minus = _numeric(exprs, {**base, **point, var: point[var] - step})[:, 0]
-            columns.append((plus - minus) / (2 * step))
+    if linear:
+        zero = function(np.zeros(len(variables)), p)
+        for j in range(len(variables)):
+            columns.append(function(np.eye(len(variables))[j], p) - zero)
+    else:
+        step = 1e-30
+        for j in range(len(variables)):
+            perturbed = point.astype(complex)
+            perturbed[j] += 1j * step
+            columns.append(function(perturbed, p, complex_step=True).imag / step)
     return np.array(columns).T.reshape(len(exprs), len(variables))
 
 
@@ -719,11 +723,16 @@ def _choose(numeric: Any, candidates: list[sm.Basic], columns: list[sm.Basic],
 
     if count == 0:
         return []
+    if np.linalg.matrix_rank(numeric, tol=1e-9) < count:
+        raise DefinitionError(
+            f"The {count} constraints are not independent (the Jacobian has rank "
+            f"{np.linalg.matrix_rank(numeric, tol=1e-9)}): some constraint repeats what "
+            "others or the joints already impose; remove it or give the joints more freedom.")
     chosen: list[int] = []
     for var in candidates:
         j = columns.index(var)
         trial = [*chosen, j]
-        if np.linalg.matrix_rank(numeric[:, trial], tol=1e-6) == len(trial):
+        if np.linalg.matrix_rank(numeric[:, trial], tol=1e-9) == len(trial):
             chosen = trial
         if len(chosen) == count:
             return [columns[j] for j in chosen]
@@ -747,13 +756,14 @@ def _apply_dependent_split(system: System, root: ModelBase) -> None:
     qdot_map = {q.diff(_t): u for q, u in _kinematic_map(system).items()}
     vel = msubs(system.velocity_constraints, qdot_map, {u: 0 for u in system.u_aux})
     hol = sm.Matrix(system.holonomic_constraints)
-    values = _random_values([*hol, *vel, *q_all, *u_all])
+    values = _random_values([*hol, *vel, *q_all, *u_all, *system.u_aux])
     q_dep = _choose(_numeric_jacobian(hol, q_all, values, linear=False), q_order, q_all,
                     n_hol) if n_hol else []
     u_dep = _choose(_numeric_jacobian(vel, u_all, values, linear=True), u_order, u_all,
                     n_vel) if n_vel else []
-    if q_dep is None or u_dep is None:
-        return
+    if q_dep is None or u_dep is None:  # pragma: no cover - full rank always has a choice
+        raise DefinitionError("No choice of dependent coordinates and speeds makes the "
+                              "constraint Jacobian invertible.")
     system.q_ind = [q for q in q_all if q not in q_dep]
     system.q_dep = q_dep
     system.u_ind = [u for u in u_all if u not in u_dep]

@@ -76,7 +76,7 @@ class RollingDisc(ModelBase):
         return {"position": "rear"} if child is self.wheel else {}
 
     def _dependent_preference(self) -> tuple[list, list]:
-        return [], [self.u[0], self.u[1]]
+        return [], [(0, self.u[0]), (0, self.u[1])]
 
     def _upright_guess(self, speed: float, values: dict) -> dict:
         """Rolling upright along the ground x axis at ``speed`` (m/s)."""
