@@ -101,3 +101,74 @@ def benchmark_whipple_normal_forces(benchmark_parameters: Any) -> Derived:
     values = bike.get_param_values(benchmark_parameters)
     values[G] = 9.81
     return Derived(bike, system, form_eoms(system).compile(), values)
+
+
+def tutorial_bicycle_rider() -> dict:
+    """The tutorial's bicycle-rider (cells 8-12): suspension bicycle, upper-body rider."""
+    bicycle = bc.WhippleBicycle("bicycle")
+    bicycle.ground = bc.FlatGround("ground")
+    bicycle.rear_wheel = bc.KnifeEdgeWheel("rear_wheel")
+    bicycle.rear_frame = bc.RigidRearFrame("rear_frame")
+    bicycle.front_frame = bc.SuspensionRigidFrontFrame("front_frame")
+    bicycle.front_wheel = bc.KnifeEdgeWheel("front_wheel")
+    bicycle.rear_tire = bc.NonHolonomicTire("rear_tire")
+    bicycle.front_tire = bc.NonHolonomicTire("front_tire")
+    rider = bc.Rider("rider")
+    rider.pelvis = bc.PlanarPelvis("pelvis")
+    rider.torso = bc.PlanarTorso("torso")
+    rider.left_arm = bc.PinElbowStickLeftArm("left_arm")
+    rider.right_arm = bc.PinElbowStickRightArm("right_arm")
+    rider.sacrum = bc.FixedSacrum("sacrum")
+    rider.left_shoulder = bc.FlexRotLeftShoulder("left_shoulder")
+    rider.right_shoulder = bc.FlexRotRightShoulder("right_shoulder")
+    bicycle_rider = bc.BicycleRider("bicycle_rider")
+    bicycle_rider.bicycle = bicycle
+    bicycle_rider.rider = rider
+    bicycle_rider.seat = bc.FixedSeat("seat")
+    bicycle_rider.hand_grips = bc.HolonomicHandGrips("hand_grips")
+    left = bc.PinElbowTorque("left_elbow")
+    right = bc.PinElbowTorque("right_elbow")
+    rider.left_arm.add_load_groups(left)
+    rider.right_arm.add_load_groups(right)
+    return {"model": bicycle_rider, "bicycle": bicycle, "rider": rider,
+            "left_elbow": left, "right_elbow": right}
+
+
+def full_bicycle_rider(*, spring_dampers: bool = False,
+                       front_frame: type = bc.RigidFrontFrame) -> bc.BicycleRider:
+    """A rider with legs, spherical hips and shoulders, on a leaning seat, with pedals."""
+    bike = whipple("bicycle", cranks=True, front_frame=front_frame)
+    rider = bc.Rider("rider")
+    rider.pelvis = bc.PlanarPelvis("pelvis")
+    rider.torso = bc.PlanarTorso("torso")
+    rider.left_arm = bc.PinElbowStickLeftArm("left_arm")
+    rider.right_arm = bc.PinElbowStickRightArm("right_arm")
+    rider.left_leg = bc.TwoPinStickLeftLeg("left_leg")
+    rider.right_leg = bc.TwoPinStickRightLeg("right_leg")
+    rider.sacrum = bc.FixedSacrum("sacrum")
+    rider.left_shoulder = bc.SphericalLeftShoulder("left_shoulder")
+    rider.right_shoulder = bc.SphericalRightShoulder("right_shoulder")
+    rider.left_hip = bc.SphericalLeftHip("left_hip")
+    rider.right_hip = bc.SphericalRightHip("right_hip")
+    model = bc.BicycleRider("bicycle_rider")
+    model.bicycle = bike
+    model.rider = rider
+    model.seat = bc.SideLeanSeat("seat")
+    if spring_dampers:
+        model.hand_grips = bc.SpringDamperHandGrips("hand_grips")
+        model.pedals = bc.SpringDamperPedals("pedals")
+    else:
+        model.hand_grips = bc.HolonomicHandGrips("hand_grips")
+        model.pedals = bc.HolonomicPedals("pedals")
+    return model
+
+
+def simulate(numeric, x0, p, duration, r=None, rtol=1e-10, atol=1e-10, samples=41):
+    """Integrate the state derivatives (no projection) with a tight tolerance."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    r = np.zeros(len(numeric.inputs)) if r is None else r
+    return solve_ivp(lambda t, x: numeric.rhs(t, x, r, p), (0.0, duration), x0,
+                     method="DOP853", rtol=rtol, atol=atol,
+                     t_eval=np.linspace(0.0, duration, samples))

@@ -8,7 +8,8 @@ import sympy as sm
 import brim_cli as bc
 from brim_cli.core import REGISTRY
 
-from conftest import rolling_disc, stationary, whipple
+from conftest import (
+    full_bicycle_rider, rolling_disc, stationary, tutorial_bicycle_rider, whipple)
 
 
 def _slipping_tire(name):
@@ -19,7 +20,50 @@ def _lateral_tire(name):
     return bc.InContactTire(name, no_lateral_slip=True, compute_normal_force=False)
 
 
+def _tutorial_rider():
+    return tutorial_bicycle_rider()["model"]
+
+
+def _full_rider_with_torques():
+    model = full_bicycle_rider()
+    rider = model.rider
+    rider.left_leg.add_load_groups(bc.TwoPinLegTorque("left_leg_torque"))
+    rider.left_hip.add_load_groups(bc.SphericalHipTorque("left_hip_torque"))
+    rider.left_shoulder.add_load_groups(bc.SphericalShoulderTorque("left_shoulder_torque"))
+    model.seat.add_load_groups(bc.SideLeanSeatTorque("lean_torque"))
+    bike = model.bicycle
+    bike.add_load_groups(bc.SteerTorque("steer"), bc.RearWheelDriveTorque("drive"),
+                         bc.LateralSaddleForce("disturbance"))
+    return model
+
+
+def _full_rider_with_spring_dampers():
+    model = full_bicycle_rider(spring_dampers=True)
+    rider = model.rider
+    rider.right_leg.add_load_groups(bc.TwoPinLegSpringDamper("right_leg_sd"))
+    rider.right_hip.add_load_groups(bc.SphericalHipSpringDamper("right_hip_sd"))
+    rider.right_shoulder.add_load_groups(bc.SphericalShoulderSpringDamper("right_shoulder_sd"))
+    rider.right_arm.add_load_groups(bc.PinElbowSpringDamper("right_elbow_sd"))
+    model.seat.add_load_groups(bc.SideLeanSeatSpringDamper("lean_sd"))
+    return model
+
+
+def _pin_hips_flex_add_shoulders():
+    model = full_bicycle_rider(spring_dampers=True)
+    rider = model.rider
+    rider.left_hip = bc.PinLeftHip("left_hip")
+    rider.right_hip = bc.PinRightHip("right_hip")
+    rider.left_shoulder = bc.FlexAddLeftShoulder("left_shoulder")
+    rider.right_shoulder = bc.FlexAddRightShoulder("right_shoulder")
+    model.seat = bc.FixedSeat("seat")
+    return model
+
+
 MODELS = {
+    "tutorial_rider": _tutorial_rider,
+    "full_rider_torques": _full_rider_with_torques,
+    "full_rider_spring_dampers": _full_rider_with_spring_dampers,
+    "pin_hips_flex_add_shoulders": _pin_hips_flex_add_shoulders,
     "whipple": lambda: whipple(cranks=True),
     "suspension_toroidal_slipping": lambda: whipple(
         front_frame=bc.SuspensionRigidFrontFrame, rear_wheel=bc.ToroidalWheel,

@@ -860,6 +860,18 @@ class LoadGroupBase(BrimBase, abstract=True):
     def _run_phase(self, phase: str) -> None:
         if phase in self._phases_done:
             return
-        if phase != "define_connections":
+        if phase == "define_loads":
+            before = (list(self.system.loads), list(self.system.actuators))
+            self._hook(phase)
+            self._own_loads = tuple(ld for ld in self.system.loads if ld not in before[0])
+            self._own_actuators = tuple(a for a in self.system.actuators if a not in before[1])
+        elif phase != "define_connections":
             self._hook(phase)
         self._phases_done.add(phase)
+
+    @property
+    def loads(self) -> tuple[Any, ...]:
+        """The forces and torques this load group added (actuators as their loads)."""
+        if "define_loads" not in self._phases_done:
+            raise RuntimeError(f"{self!r} has no loads before define_loads().")
+        return (*self._own_loads, *(ld for act in self._own_actuators for ld in act.to_loads()))

@@ -112,6 +112,7 @@ class EquationsOfMotion:
     bias: Program
     inputs: list[sm.Basic]
     parameters: list[sm.Basic]
+    potential_energy: sm.Expr = sm.S.Zero  # of uniform force fields (gravity)
     timings: dict[str, float] = field(default_factory=dict)
 
     def to_dynamic(self, expr: Any) -> Any:
@@ -169,6 +170,21 @@ def _kinematic_map(system: System) -> dict[sm.Basic, sm.Expr]:
 def _single_frame(vector: Vector, default: Any) -> Any:
     frames = [frame for _, frame in vector.args]
     return frames[0] if frames else default
+
+
+def _uniform_field_potential(load: Force, system: System, to_u: Any,
+                             plain: dict) -> sm.Expr:
+    """Potential energy ``-f . r`` of a force that is constant in the inertial frame.
+
+    Gravity (``apply_uniform_gravity``) is such a force; forces that depend on
+    the state or on inputs are not potential forces and give 0.
+    """
+    frame = system.frame
+    vector = load.vector.to_matrix(frame)
+    if _dyn(vector) or any(s in plain.values() for e in vector for s in _free(to_u(e))):
+        return sm.S.Zero
+    position = load.point.pos_from(system.fixed_point).to_matrix(frame)
+    return -to_u(vector.dot(position))
 
 
 def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> EquationsOfMotion:
@@ -248,8 +264,10 @@ def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> Equ
     loads: list[_LoadTerms] = []
     reaction_loads: list[_LoadTerms] = []
     jacobians: dict[tuple[Any, Any], sm.Matrix] = {}
+    potential = sm.S.Zero
     for load in all_loads:
         if isinstance(load, Force):
+            potential += _uniform_field_potential(load, system, to_u, plain)
             index = at_masscenter.get(load.point)
             kind, where = "force", load.point
         elif isinstance(load, Torque):
@@ -310,7 +328,7 @@ def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> Equ
     bias = directional_derivative(motion, qs, list(qdot))
     times["bias"] = time.perf_counter() - start
 
-    pieces = [qdot, *(m for b in bodies for m in (b.inertia, b.jv, b.jw)),
+    pieces = [qdot, sm.Matrix([potential]), *(m for b in bodies for m in (b.inertia, b.jv, b.jw)),
               *(ld.vector for ld in loads), *(ld.jacobian for ld in loads
                                                if ld.jacobian is not None),
               gains, holonomic, hol_jac, vel_jac, vel_bias,
@@ -336,7 +354,7 @@ def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> Equ
         reactions=reactions, reaction_gains=gains, holonomic=holonomic,
         holonomic_jacobian=hol_jac, velocity_jacobian=vel_jac, velocity_bias=vel_bias,
         bias=bias, inputs=inputs, parameters=sorted(free - set(plain.values()), key=str),
-        timings=times)
+        potential_energy=potential, timings=times)
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -415,6 +433,8 @@ class NumericEquationsOfMotion:
         self._velocity = NumericFunction(
             "velocity_constraints", [t_arg, qa, ua_, aux, pa],
             groups["velocity_constraints"])
+        self._potential = NumericFunction("potential_energy", [t_arg, qa, pa],
+                                          [eoms.potential_energy])
         self.compile_time = time.perf_counter() - start
 
     @property
@@ -526,6 +546,16 @@ class NumericEquationsOfMotion:
         gains = parts["gains"][n:, :]
         values = np.linalg.lstsq(gains, -e_aux, rcond=None)[0]
         return dict(zip(self.reactions, values.tolist()))
+
+    def kinetic_energy(self, t: float, x: Any, r: Any, p: Any) -> float:
+        """Kinetic energy ``u^T M u / 2`` at state ``x``."""
+        parts = self._evaluate(t, x, r, p, False)
+        u = np.asarray(x)[self.n_q:self.n_q + self.n_u]
+        return float(u @ parts["M"][:self.n_u, :self.n_u] @ u / 2)
+
+    def potential_energy(self, t: float, x: Any, p: Any) -> float:
+        """Potential energy of the uniform force fields (gravity), zero at the origin."""
+        return float(self._potential([t], np.asarray(x)[:self.n_q], p)[0])
 
     def holonomic(self, t: float, q: Any, p: Any, complex_step: bool = False
                   ) -> tuple[np.ndarray, np.ndarray]:

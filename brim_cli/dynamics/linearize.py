@@ -76,13 +76,22 @@ def steady_state(numeric: NumericEquationsOfMotion, guess: Mapping[sm.Basic, flo
         if not dep_q:
             break
         residual, jacobian = numeric.holonomic(t, x[:nq], p)
+        norm = np.linalg.norm(residual)
         if np.max(np.abs(residual)) < tolerance:
             break
         try:
-            x[dep_q] -= np.linalg.solve(jacobian[:, dep_q], residual)
-        except np.linalg.LinAlgError as exc:
+            step = np.linalg.lstsq(jacobian[:, dep_q], residual, rcond=None)[0]
+        except np.linalg.LinAlgError as exc:  # pragma: no cover - lstsq rarely fails
             raise SteadyStateError("The holonomic constraints are singular in the dependent "
                                    f"coordinates at the guess: {exc}") from None
+        # Damped Newton: halve the step until the residual decreases.
+        for _ in range(30):
+            trial = x.copy()
+            trial[dep_q] -= step
+            if np.linalg.norm(numeric.holonomic(t, trial[:nq], p)[0]) < norm:
+                break
+            step = step / 2
+        x = trial
     if dep_q:
         residual, _ = numeric.holonomic(t, x[:nq], p)
         if np.max(np.abs(residual)) > 1e3 * tolerance:
