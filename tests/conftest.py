@@ -14,6 +14,21 @@ from brim_cli.dynamics import NumericEquationsOfMotion, form_eoms
 
 warnings.filterwarnings("ignore", message="Using UFloat objects with std_dev==0")
 
+
+@pytest.fixture(scope="session", autouse=True)
+def _private_cache(tmp_path_factory):
+    """Derivations are cached in a folder of this test session (also for subprocesses)."""
+    import os
+
+    folder = tmp_path_factory.mktemp("brim_cache")
+    previous = os.environ.get("BRIM_CACHE_DIR")
+    os.environ["BRIM_CACHE_DIR"] = str(folder)
+    yield folder
+    if previous is None:
+        os.environ.pop("BRIM_CACHE_DIR", None)
+    else:
+        os.environ["BRIM_CACHE_DIR"] = previous
+
 G = sm.Symbol("g")
 
 

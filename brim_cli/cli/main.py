@@ -41,6 +41,9 @@ def _handle_errors(command: Any) -> Any:
                 raise
             print(f"brim {command.__name__.replace('_', '-')}: error: {exc}", file=sys.stderr)
             raise typer.Exit(2) from None
+        except Findings as exc:
+            print(f"brim {command.__name__.replace('_', '-')}: {exc}", file=sys.stderr)
+            raise typer.Exit(1) from None
         except (typer.Exit, typer.Abort):
             raise
         except KeyboardInterrupt:
@@ -189,6 +192,306 @@ def eig(
         print(f"self-stable from {critical['weave']:.3f} to {critical['capsize']:.3f} m/s")
 
 
+class Findings(Exception):
+    """The input is invalid (exit code 1); the diagnostics were printed."""
+
+
+def _load_and_build(path: str, with_parameters: bool = True):
+    from brim_cli.model_files import FileError, build_model, load_model_file
+
+    try:
+        loaded = load_model_file(path)
+        return build_model(loaded, with_parameters=with_parameters)
+    except FileNotFoundError:
+        raise UsageError(f"{path}: no such file") from None
+    except IsADirectoryError:
+        raise UsageError(f"{path}: is a folder, not a model file") from None
+    except OSError as exc:
+        raise UsageError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    except FileError as exc:
+        for diagnostic in exc.diagnostics:
+            print(diagnostic)
+        raise Findings(f"{path}: {len(exc.diagnostics)} problem(s)") from None
+
+
+@app.command("validate")
+@_handle_errors
+def validate(
+    files: Annotated[list[str], typer.Argument(help="Model files (.yaml, .yml, .toml).")],
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
+) -> None:
+    """Check model files: schema, names, paths, symbols, parameter sets.
+
+    Prints every problem as file:line:column: error: key: message. Exit code 0
+    when all files are valid, 1 when some are not, 2 for unreadable files.
+    """
+    from brim_cli.model_files import FileError, build_model, load_model_file
+
+    report, invalid, unreadable = [], 0, 0
+    for path in files:
+        try:
+            build_model(load_model_file(path))
+            report.append({"file": path, "valid": True, "diagnostics": []})
+        except OSError as exc:
+            unreadable += 1
+            message = f"{path}: cannot read: {exc.strerror or exc}"
+            report.append({"file": path, "valid": False, "error": message, "diagnostics": []})
+            if not as_json:
+                print(f"brim validate: error: {message}", file=sys.stderr)
+        except FileError as exc:
+            invalid += 1
+            report.append({"file": path, "valid": False,
+                           "diagnostics": [d.to_json() for d in exc.diagnostics]})
+            if not as_json:
+                for diagnostic in exc.diagnostics:
+                    print(diagnostic)
+    if as_json:
+        print(json.dumps(report, indent=2))
+    else:
+        valid = len(files) - invalid - unreadable
+        print(f"{valid} of {len(files)} model file(s) valid", file=sys.stderr)
+    if unreadable:
+        raise typer.Exit(2)
+    if invalid:
+        raise typer.Exit(1)
+
+
+def _summary(derived) -> dict[str, Any]:
+    built, numeric = derived.built, derived.numeric
+    system = built.system
+    names = lambda items: [str(s) for s in items]  # noqa: E731
+    return {
+        "file": str(built.file.path), "model": built.root.name,
+        "type": type(built.root).__name__,
+        "coordinates": {"independent": names(system.q_ind), "dependent": names(system.q_dep)},
+        "speeds": {"independent": names(system.u_ind), "dependent": names(system.u_dep)},
+        "auxiliary_speeds": names(system.u_aux),
+        "constraints": {"holonomic": len(system.holonomic_constraints),
+                        "nonholonomic": len(system.nonholonomic_constraints),
+                        "velocity": len(system.velocity_constraints)},
+        "bodies": [b.name for b in system.bodies if b.mass != 0],
+        "loads": len(system.loads), "actuators": len(system.actuators),
+        "inputs": names(numeric.inputs), "reactions": names(numeric.reactions),
+        "parameters": len(numeric.parameters),
+        "missing_values": names(built.missing_values()),
+        "operations": numeric.operations, "cache_key": derived.key,
+        "from_cache": derived.from_cache,
+        "timings_s": {k: round(v, 3) for k, v in derived.timings.items()},
+    }
+
+
+def _write_outputs(folder: str, files: dict[str, str]) -> list[str]:
+    import os
+    import tempfile
+    from pathlib import Path
+
+    target = Path(folder)
+    try:
+        target.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"cannot create the output folder {folder}: {exc.strerror or exc}") \
+            from None
+    written = []
+    umask = os.umask(0)
+    os.umask(umask)
+    for name, text in files.items():
+        handle, temporary = tempfile.mkstemp(dir=target, prefix=f".{name}.")
+        try:
+            with os.fdopen(handle, "w", encoding="utf-8") as stream:
+                stream.write(text)
+            os.chmod(temporary, 0o666 & ~umask)
+            os.replace(temporary, target / name)
+        finally:
+            if os.path.exists(temporary):
+                os.unlink(temporary)
+        written.append(str(target / name))
+    return written
+
+
+@app.command("derive")
+@_handle_errors
+def derive(
+    file: Annotated[str, typer.Argument(help="Model file.")],
+    output: Annotated[str | None, typer.Option(
+        "--output", "-o", help="Folder for the Python module, symbolic.json, equations.tex "
+        "and summary.json.")] = None,
+    no_cache: Annotated[bool, typer.Option("--no-cache", help="Derive again; do not read or "
+                                           "write the cache.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
+) -> None:
+    """Form the equations of motion of a model file and summarize them."""
+    from brim_cli.model_files.derive import derive as derive_model
+    from brim_cli.model_files.export import python_module
+
+    start = time.perf_counter()
+    _progress(f"building {file}")
+    built = _load_and_build(file)
+    _progress(f"defined {type(built.root).__name__} {built.root.name!r} "
+              f"({time.perf_counter() - start:.1f} s)")
+    derived = derive_model(built, use_cache=not no_cache, progress=_progress)
+    summary = _summary(derived)
+    if output is not None:
+        files = {f"{built.root.name}_eoms.py": python_module(derived), **derived.exports,
+                 "summary.json": json.dumps(summary, indent=2) + "\n"}
+        summary["written"] = _write_outputs(output, files)
+        for path in summary["written"]:
+            _progress(f"wrote {path}")
+    if as_json:
+        print(json.dumps(summary, indent=2))
+        return
+    print(f"{summary['type']} {summary['model']!r} from {summary['file']}")
+    for what in ("coordinates", "speeds"):
+        part = summary[what]
+        print(f"  {what}: {len(part['independent'])} independent "
+              f"({', '.join(part['independent'])}); {len(part['dependent'])} dependent "
+              f"({', '.join(part['dependent']) or '-'})")
+    if summary["auxiliary_speeds"]:
+        print(f"  auxiliary speeds: {', '.join(summary['auxiliary_speeds'])}")
+    c = summary["constraints"]
+    print(f"  constraints: {c['holonomic']} holonomic, {c['nonholonomic']} nonholonomic "
+          f"({c['velocity']} velocity constraints)")
+    print(f"  bodies: {len(summary['bodies'])} ({', '.join(summary['bodies'])})")
+    print(f"  loads: {summary['loads']}, actuators: {summary['actuators']}, inputs: "
+          f"{', '.join(summary['inputs']) or '-'}")
+    if summary["reactions"]:
+        print(f"  computed contact forces: {', '.join(summary['reactions'])}")
+    print(f"  parameters: {summary['parameters']}"
+          + (f"; without a value: {', '.join(summary['missing_values'])}"
+             if summary["missing_values"] else ""))
+    source = "the cache" if derived.from_cache else "derived now"
+    print(f"  generated code: {summary['operations']} operations ({source})")
+
+
+def _owners(built) -> dict[Any, tuple[str, str]]:
+    """Symbol -> (kind, owning component)."""
+    owners: dict[Any, tuple[str, str]] = {}
+    for comp in built.root._walk():
+        for symbol, info in comp.symbol_info.items():
+            kind = {"parameter": "constant", "input": "input", "reaction": "reaction"}[info.kind]
+            owners.setdefault(symbol, (kind, comp.name))
+        for body in comp.bodies:
+            for symbol in body.mass.free_symbols:
+                owners.setdefault(symbol, ("constant", comp.name))
+            from brim_cli.core.base import inertia_entries
+
+            if hasattr(body, "central_inertia"):
+                for value in inertia_entries(body).values():
+                    for symbol in getattr(value, "free_symbols", ()):
+                        owners.setdefault(symbol, ("constant", comp.name))
+        for kind, items in (("coordinate", comp.q), ("speed", comp.u),
+                            ("auxiliary speed", comp.u_aux)):
+            for symbol in items:
+                owners.setdefault(symbol, (kind, comp.name))
+    return owners
+
+
+def _symbol_rows(built) -> list[dict[str, Any]]:
+    owners = _owners(built)
+    rows = []
+    symbols = set(built.symbols) | set(built.system.q) | set(built.system.u) | \
+        set(built.system.u_aux)
+    for comp in built.root._walk():
+        symbols |= {s for s, info in comp.symbol_info.items() if info.kind == "reaction"}
+    for symbol in sorted(symbols, key=lambda s: (str(s).lower())):
+        kind, owner = owners.get(symbol, ("input" if symbol in built.extra_inputs else
+                                          "constant", "(model file)"))
+        value = built.values.get(symbol)
+        rows.append({"symbol": str(symbol), "kind": kind, "component": owner,
+                     "description": built.describe(symbol),
+                     "value": value, "missing": kind == "constant" and value is None})
+    return rows
+
+
+@app.command("describe-symbols")
+@_handle_errors
+def describe_symbols(
+    file: Annotated[str, typer.Argument(help="Model file.")],
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
+    as_csv: Annotated[bool, typer.Option("--csv", help="Print CSV only.")] = False,
+) -> None:
+    """Every symbol of a model: kind, component, description and value."""
+    built = _load_and_build(file)
+    rows = _symbol_rows(built)
+    missing = [r["symbol"] for r in rows if r["missing"]]
+    if missing:
+        print(f"{len(missing)} constant(s) without a value: {', '.join(missing)}",
+              file=sys.stderr)
+    if as_json:
+        print(json.dumps(rows, indent=2))
+        return
+    if as_csv:
+        import csv
+
+        writer = csv.DictWriter(sys.stdout, fieldnames=list(rows[0]) if rows else ["symbol"])
+        writer.writeheader()
+        writer.writerows(rows)
+        return
+    width = max((len(r["symbol"]) for r in rows), default=6)
+    print(f"{'symbol':{width}s}  {'kind':15s}  {'component':18s}  {'value':>14s}  description")
+    for r in rows:
+        value = "MISSING" if r["missing"] else ("" if r["value"] is None
+                                                else f"{r['value']:.8g}")
+        print(f"{r['symbol']:{width}s}  {r['kind']:15s}  {r['component']:18s}  {value:>14s}  "
+              f"{r['description']}")
+
+
+@app.command("schema")
+@_handle_errors
+def schema(
+    output: Annotated[str | None, typer.Option("--output", "-o", help="Write to this file.")]
+    = None,
+    check: Annotated[str | None, typer.Option(
+        "--check", help="Exit 1 if this file differs from the generated schema.")] = None,
+) -> None:
+    """The JSON Schema of model files."""
+    from pathlib import Path
+
+    from brim_cli.model_files import json_schema_text
+
+    text = json_schema_text()
+    if check is not None:
+        try:
+            current = Path(check).read_text(encoding="utf-8")
+        except OSError as exc:
+            raise UsageError(f"cannot read {check}: {exc.strerror or exc}") from None
+        if current != text:
+            print(f"{check} is stale; regenerate it with: brim schema --output {check}",
+                  file=sys.stderr)
+            raise typer.Exit(1)
+        return
+    if output is not None:
+        _write_outputs(str(Path(output).parent or "."), {Path(output).name: text})
+        return
+    sys.stdout.write(text)
+
+
+cache_app = typer.Typer(help="The cache of derived equations of motion.", no_args_is_help=True)
+app.add_typer(cache_app, name="cache")
+
+
+@cache_app.command("clear")
+@_handle_errors
+def cache_clear() -> None:
+    """Remove every cached derivation."""
+    from brim_cli.model_files.derive import cache_dir, clear_cache
+
+    count = clear_cache()
+    print(f"removed {count} cached derivation(s) from {cache_dir()}")
+
+
+@cache_app.command("info")
+@_handle_errors
+def cache_info() -> None:
+    """Where the cache is and how much it holds."""
+    from brim_cli.model_files.derive import cache_dir
+
+    folder = cache_dir()
+    entries = [p for p in folder.iterdir() if p.is_dir() and not p.name.startswith(".")] \
+        if folder.is_dir() else []
+    size = sum(f.stat().st_size for e in entries for f in e.iterdir())
+    print(f"{folder}: {len(entries)} derivation(s), {size / 1e6:.1f} MB")
+
+
 @app.command("list-components")
 @_handle_errors
 def list_components(
@@ -197,6 +500,7 @@ def list_components(
     """The components a model can be built from, with their slots."""
     import brim_cli  # noqa: F401  (registers the components)
     from brim_cli.core import REGISTRY
+    from brim_cli.core.catalog import describe_component
 
     entries: list[dict[str, Any]] = []
     for cls in REGISTRY:
@@ -211,6 +515,7 @@ def list_components(
             types = cls.required_parent_type
             types = types if isinstance(types, tuple) else (types,)
             entry["parents"] = [t.__name__ for t in types]
+        entry["symbols"] = describe_component(cls)
         entries.append(entry)
     if as_json:
         print(json.dumps(entries, indent=2))
@@ -225,6 +530,9 @@ def list_components(
                       f"{slot['description']}")
             if "parents" in entry:
                 print(f"      attaches to: {' | '.join(entry['parents'])}")
+            for symbol in entry["symbols"]:
+                print(f"      <name>_{symbol['key']} ({symbol['kind']}): "
+                      f"{symbol['description']}")
 
 
 def main(argv: list[str] | None = None) -> int:

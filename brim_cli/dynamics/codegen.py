@@ -8,8 +8,6 @@ so that the same source runs on floats (``math``) or on complex numbers
 
 from __future__ import annotations
 
-import cmath
-import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -17,31 +15,12 @@ import numpy as np
 import sympy as sm
 from sympy.printing.pycode import PythonCodePrinter
 
+from brim_cli.dynamics.runtime import FUNCTIONS, compile_function
+
 __all__ = ["NumericFunction", "Program", "count_operations", "directional_derivative"]
 
 
-def _complex_atan2(y: complex, x: complex) -> complex:
-    """atan2 continued analytically around the real point (for complex steps)."""
-    y, x = complex(y), complex(x)
-    base = math.atan2(y.real, x.real)
-    denominator = x.real ** 2 + y.real ** 2
-    if denominator == 0:
-        return complex(base)
-    derivative = (x.real * y.imag - y.real * x.imag) / denominator
-    return complex(base, derivative)
-
-
-def _complex_sign(x: complex) -> float:
-    return math.copysign(1.0, complex(x).real) if complex(x).real else 0.0
-
-
-_FUNCTIONS = ("sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh",
-              "exp", "log", "sqrt")
-REAL_NAMESPACE: dict[str, Any] = {name: getattr(math, name) for name in _FUNCTIONS}
-REAL_NAMESPACE.update(atan2=math.atan2, pi=math.pi, E=math.e, Abs=abs,
-                      sign=lambda x: math.copysign(1.0, x) if x else 0.0)
-COMPLEX_NAMESPACE: dict[str, Any] = {name: getattr(cmath, name) for name in _FUNCTIONS}
-COMPLEX_NAMESPACE.update(atan2=_complex_atan2, pi=math.pi, E=math.e, sign=_complex_sign)
+_FUNCTIONS = FUNCTIONS
 
 
 class _Printer(PythonCodePrinter):
@@ -191,7 +170,7 @@ class NumericFunction:
         self.source = "\n".join(lines) + "\n"
         self._program = Program([*preamble, *subexpressions], list(reduced))
         self._operations: int | None = None
-        self._real = self._compile(REAL_NAMESPACE)
+        self._real = compile_function(self.source, self.name)
         self._complex: Any = None
 
     @property
@@ -221,16 +200,11 @@ class NumericFunction:
             raise ValueError(f"The expressions depend on symbols that are not arguments: "
                              f"{names}.")
 
-    def _compile(self, namespace: dict[str, Any]) -> Any:
-        scope = dict(namespace)
-        exec(compile(self.source, f"<brim_cli {self.name}>", "exec"), scope)  # noqa: S102
-        return scope[self.name]
-
     def __call__(self, *args: Any, complex_step: bool = False) -> np.ndarray:
         """Evaluate; with ``complex_step=True`` the arguments may be complex."""
         if complex_step:
             if self._complex is None:
-                self._complex = self._compile(COMPLEX_NAMESPACE)
+                self._complex = compile_function(self.source, self.name, True)
             values = self._complex(*[np.asarray(a, dtype=complex).tolist() for a in args])
             return np.array(values, dtype=complex).reshape(self.n_outputs)
         values = self._real(*[np.asarray(a, dtype=float).tolist() for a in args])

@@ -39,6 +39,7 @@ from sympy.physics.mechanics import (
     find_dynamicsymbols, msubs)
 
 from brim_cli.core.base import inertia_matrix as central_inertia
+from brim_cli.dynamics.runtime import Engine
 from brim_cli.dynamics.codegen import (
     NumericFunction, Program, count_operations, directional_derivative)
 
@@ -357,21 +358,23 @@ def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> Equ
         potential_energy=potential, timings=times)
 
 
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise cross products of (k, 3) arrays."""
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape), dtype=np.result_type(a, b))
-    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
-    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
-    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    return out
+def _symbol_record(symbol: sm.Basic) -> list[str]:
+    dynamic = isinstance(symbol, sm.core.function.AppliedUndef)
+    return [symbol.func.__name__ if dynamic else str(symbol), "f" if dynamic else "s"]
+
+
+def _symbol_from(record: list[str]) -> sm.Basic:
+    name, kind = record
+    return dynamicsymbols(name) if kind == "f" else sm.Symbol(name)
 
 
 class NumericEquationsOfMotion:
-    """Numeric state derivatives, constraints and contact forces of a model.
+    """Numeric state derivatives, constraints, energies and contact forces.
 
     The state is ``x = [q, u]`` in the order of the System (independent
     first). ``r`` are the inputs and ``p`` the parameters, in the orders of
-    `inputs` and `parameters`.
+    `inputs` and `parameters`. The numbers come from a `runtime.Engine`, which
+    can be saved (`to_dict`) and restored (`from_dict`) without sympy work.
 
     Parameters
     ----------
@@ -384,10 +387,14 @@ class NumericEquationsOfMotion:
         Order of the input values; default ``eoms.inputs``.
     """
 
-    def __init__(self, eoms: EquationsOfMotion, parameters: list[sm.Basic] | None = None,
-                 inputs: list[sm.Basic] | None = None) -> None:
+    def __init__(self, eoms: EquationsOfMotion | None, parameters: list[sm.Basic] | None = None,
+                 inputs: list[sm.Basic] | None = None, *, _restore: dict | None = None) -> None:
         start = time.perf_counter()
         self.eoms = eoms
+        if _restore is not None:
+            self._from_record(_restore)
+            self.compile_time = time.perf_counter() - start
+            return
         self.parameters = list(parameters) if parameters is not None else list(eoms.parameters)
         self.inputs = list(inputs) if inputs is not None else list(eoms.inputs)
         missing = set(eoms.parameters) - set(self.parameters)
@@ -398,23 +405,10 @@ class NumericEquationsOfMotion:
         if missing_inputs:
             raise ValueError("The equations have inputs without a value: "
                              f"{', '.join(sorted(map(str, missing_inputs)))}.")
-        self.q, self.u, self.u_aux = eoms.q, eoms.u, eoms.u_aux
-        self.n_q, self.n_u, self.n_aux = len(eoms.q), len(eoms.u), len(eoms.u_aux)
-        self._n_all = self.n_u + self.n_aux
-        self.n_bodies = len(eoms.bodies)
-        self.n_constraints = eoms.velocity_jacobian.shape[0]
-        self.n_holonomic = eoms.holonomic.shape[0]
-        self.reactions = eoms.reactions
+        self.q, self.u, self.u_aux = list(eoms.q), list(eoms.u), list(eoms.u_aux)
+        self.q_dep, self.u_dep = list(eoms.q_dep), list(eoms.u_dep)
+        self.reactions = list(eoms.reactions)
         loads = eoms.loads
-        self._force_bodies = [ld.body for ld in loads if ld.kind == "force" and ld.body is not None]
-        self._torque_bodies = [ld.body for ld in loads
-                               if ld.kind == "torque" and ld.body is not None]
-        self._force_rows = [i for i, ld in enumerate(loads)
-                            if ld.kind == "force" and ld.body is not None]
-        self._torque_rows = [i for i, ld in enumerate(loads)
-                             if ld.kind == "torque" and ld.body is not None]
-        self._other_rows = [i for i, ld in enumerate(loads) if ld.jacobian is not None]
-        self.n_loads = len(loads)
         groups = eoms.expressions()
         plain = eoms.plain
         t_arg = ("t", [_t])
@@ -427,101 +421,99 @@ class NumericEquationsOfMotion:
                      + list(eoms.velocity_jacobian))
         dyn_exprs = [sm.sympify(e).xreplace(aux_zero) for e in dyn_exprs]
         dyn_exprs += eoms.bias.outputs
-        self._dynamics = NumericFunction("dynamics", [t_arg, qa, ua_, ra, pa], dyn_exprs,
-                                         preamble=eoms.bias.assignments)
-        self._holonomic = NumericFunction("holonomic", [t_arg, qa, pa], groups["holonomic"])
-        self._velocity = NumericFunction(
-            "velocity_constraints", [t_arg, qa, ua_, aux, pa],
-            groups["velocity_constraints"])
-        self._potential = NumericFunction("potential_energy", [t_arg, qa, pa],
-                                          [eoms.potential_energy])
+        functions = {
+            "dynamics": NumericFunction("dynamics", [t_arg, qa, ua_, ra, pa], dyn_exprs,
+                                        preamble=eoms.bias.assignments),
+            "holonomic": NumericFunction("holonomic", [t_arg, qa, pa], groups["holonomic"]),
+            "velocity_constraints": NumericFunction(
+                "velocity_constraints", [t_arg, qa, ua_, aux, pa],
+                groups["velocity_constraints"]),
+            "potential_energy": NumericFunction("potential_energy", [t_arg, qa, pa],
+                                                [eoms.potential_energy]),
+        }
+        self._functions = functions
+        body_loads = [(i, ld) for i, ld in enumerate(loads) if ld.body is not None]
+        self.spec = {
+            "n_q": len(self.q), "n_u": len(self.u), "n_aux": len(self.u_aux),
+            "n_bodies": len(eoms.bodies), "n_loads": len(loads),
+            "n_constraints": eoms.velocity_jacobian.shape[0],
+            "n_holonomic": eoms.holonomic.shape[0], "n_reactions": len(self.reactions),
+            "force_bodies": [ld.body for _, ld in body_loads if ld.kind == "force"],
+            "force_rows": [i for i, ld in body_loads if ld.kind == "force"],
+            "torque_bodies": [ld.body for _, ld in body_loads if ld.kind == "torque"],
+            "torque_rows": [i for i, ld in body_loads if ld.kind == "torque"],
+            "other_rows": [i for i, ld in enumerate(loads) if ld.jacobian is not None],
+            "sources": {name: f.source for name, f in functions.items()},
+            "outputs": {name: f.n_outputs for name, f in functions.items()},
+        }
+        self._operations: int | None = None
+        self.engine = Engine(self.spec)
         self.compile_time = time.perf_counter() - start
+
+    # Saving and restoring ----------------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        """Everything needed to restore the numeric equations, as JSON-able data."""
+        names = {key: [_symbol_record(s) for s in getattr(self, key)] for key in (
+            "q", "u", "u_aux", "q_dep", "u_dep", "parameters", "inputs", "reactions")}
+        return {"spec": self.spec, "symbols": names, "operations": self.operations}
+
+    @classmethod
+    def from_dict(cls, record: dict[str, Any]) -> NumericEquationsOfMotion:
+        """Restore from `to_dict` (no symbolic work; ``eoms`` is then None)."""
+        return cls(None, _restore=record)
+
+    def _from_record(self, record: dict[str, Any]) -> None:
+        for key, values in record["symbols"].items():
+            setattr(self, key, [_symbol_from(v) for v in values])
+        self.spec = record["spec"]
+        self._operations = record.get("operations")
+        self._functions = {}
+        self.engine = Engine(self.spec)
+
+    # Sizes and names -------------------------------------------------------------------------
+    @property
+    def n_q(self) -> int:
+        """Number of coordinates."""
+        return self.spec["n_q"]
+
+    @property
+    def n_u(self) -> int:
+        """Number of speeds."""
+        return self.spec["n_u"]
+
+    @property
+    def n_aux(self) -> int:
+        """Number of auxiliary speeds."""
+        return self.spec["n_aux"]
+
+    @property
+    def n_constraints(self) -> int:
+        """Number of velocity constraints."""
+        return self.spec["n_constraints"]
+
+    @property
+    def n_holonomic(self) -> int:
+        """Number of holonomic constraints."""
+        return self.spec["n_holonomic"]
+
+    @property
+    def n_bodies(self) -> int:
+        """Number of bodies with mass."""
+        return self.spec["n_bodies"]
 
     @property
     def operations(self) -> int:
         """Operations of the generated numeric code (after common subexpressions)."""
-        return self._dynamics.operations + self._holonomic.operations + \
-            self._velocity.operations
+        if self._operations is None:
+            self._operations = sum(f.operations for f in self._functions.values())
+        return self._operations
 
     @property
     def state(self) -> list[sm.Basic]:
         """The state symbols, ``[q, u]``."""
         return [*self.q, *self.u]
 
-    def _unpack(self, values: np.ndarray) -> dict[str, np.ndarray]:
-        na, nb, nl, nc = self._n_all, self.n_bodies, self.n_loads, self.n_constraints
-        out: dict[str, np.ndarray] = {}
-        pos = 0
-
-        def take(key: str, size: int, shape: tuple[int, ...]) -> None:
-            nonlocal pos
-            out[key] = values[pos:pos + size].reshape(shape)
-            pos += size
-
-        take("qdot", self.n_q, (self.n_q,))
-        per_body = 10 + 6 * na
-        take("bodies", per_body * nb, (nb, per_body))
-        body = out.pop("bodies")
-        out["mass"] = body[:, 0]
-        out["inertia"] = body[:, 1:10].reshape(nb, 3, 3)
-        out["jv"] = body[:, 10:10 + 3 * na].reshape(nb, 3, na)
-        out["jw"] = body[:, 10 + 3 * na:].reshape(nb, 3, na)
-        take("load_f", 3 * nl, (nl, 3))
-        take("load_j", 3 * na * len(self._other_rows), (len(self._other_rows), 3, na))
-        take("gains", na * len(self.reactions), (na, len(self.reactions)))
-        take("A", nc * na, (nc, na))
-        take("bias", 6 * nb, (nb, 6))
-        take("c", nc, (nc,))
-        return out
-
-    def _evaluate(self, t: float, x: Any, r: Any, p: Any, complex_step: bool
-                  ) -> dict[str, np.ndarray]:
-        x = np.asarray(x)
-        n, na, nb = self.n_u, self._n_all, self.n_bodies
-        q, u = x[:self.n_q], x[self.n_q:self.n_q + n]
-        parts = self._unpack(self._dynamics([t], q, u, r, p, complex_step=complex_step))
-        m, inertia_, jv, jw = parts["mass"], parts["inertia"], parts["jv"], parts["jw"]
-        # Small dense products: matmul on stacked rows beats einsum here.
-        jv_rows = jv.reshape(3 * nb, na)
-        jw_rows = jw.reshape(3 * nb, na)
-        i_jw = np.matmul(inertia_, jw)
-        mass_matrix = (jv_rows.T * np.repeat(m, 3)) @ jv_rows + \
-            jw_rows.T @ i_jw.reshape(3 * nb, na)
-        v0 = jv[:, :, :n] @ u
-        w0 = jw[:, :, :n] @ u
-        spin = np.matmul(inertia_, w0[:, :, None])[:, :, 0]
-        bias = parts["bias"]
-        a0 = bias[:, :3] + _cross(w0, v0)
-        euler = np.matmul(inertia_, bias[:, 3:, None])[:, :, 0] + _cross(w0, spin)
-        inertial = jv_rows.T @ (a0 * m[:, None]).reshape(-1) + jw_rows.T @ euler.reshape(-1)
-        f = parts["load_f"]
-        active = jv[self._force_bodies].reshape(-1, na).T @ f[self._force_rows].reshape(-1)
-        if self._torque_rows:
-            active = active + jw[self._torque_bodies].reshape(-1, na).T @ \
-                f[self._torque_rows].reshape(-1)
-        if self._other_rows:
-            active = active + parts["load_j"].reshape(-1, na).T @ \
-                f[self._other_rows].reshape(-1)
-        parts["M"] = mass_matrix
-        parts["F"] = active - inertial
-        return parts
-
-    def _solve(self, parts: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-        n, nc = self.n_u, self.n_constraints
-        mass_matrix, forcing = parts["M"][:n, :n], parts["F"][:n]
-        if nc == 0:
-            return np.linalg.solve(mass_matrix, forcing), np.zeros(0, dtype=forcing.dtype)
-        a = parts["A"][:, :n]
-        kkt = np.zeros((n + nc, n + nc), dtype=forcing.dtype)
-        kkt[:n, :n] = mass_matrix
-        kkt[:n, n:] = a.T
-        kkt[n:, :n] = a
-        rhs = np.empty(n + nc, dtype=forcing.dtype)
-        rhs[:n] = forcing
-        rhs[n:] = -parts["c"]
-        solution = np.linalg.solve(kkt, rhs)
-        return solution[:n], -solution[n:]
-
+    # Evaluations -----------------------------------------------------------------------------
     def rhs(self, t: float, x: Any, r: Any, p: Any, *, complex_step: bool = False
             ) -> np.ndarray:
         """State derivative ``[q', u']`` at time ``t`` and state ``x``.
@@ -529,46 +521,30 @@ class NumericEquationsOfMotion:
         ``x`` must satisfy the constraints for ``u'`` to be physical; the
         accelerations always satisfy the differentiated velocity constraints.
         """
-        parts = self._evaluate(t, x, r, p, complex_step)
-        udot, _ = self._solve(parts)
-        return np.concatenate([parts["qdot"], udot])
+        return self.engine.rhs(t, x, r, p, complex_step)
+
+    def mass_matrix_and_forcing(self, t: float, x: Any, r: Any, p: Any) -> tuple:
+        """Unconstrained mass matrix and forcing of the speeds, and ``A u' = -c``."""
+        return self.engine.mass_matrix_and_forcing(t, x, r, p)
 
     def reaction_forces(self, t: float, x: Any, r: Any, p: Any) -> dict[sm.Basic, float]:
         """Noncontributing forces (e.g. contact normal forces) at a consistent state."""
-        if not self.reactions:
-            return {}
-        parts = self._evaluate(t, x, r, p, False)
-        udot, lam = self._solve(parts)
-        n = self.n_u
-        e_aux = parts["F"][n:] - parts["M"][n:, :n] @ udot
-        if self.n_constraints:
-            e_aux = e_aux + parts["A"][:, n:].T @ lam
-        gains = parts["gains"][n:, :]
-        values = np.linalg.lstsq(gains, -e_aux, rcond=None)[0]
-        return dict(zip(self.reactions, values.tolist()))
-
-    def kinetic_energy(self, t: float, x: Any, r: Any, p: Any) -> float:
-        """Kinetic energy ``u^T M u / 2`` at state ``x``."""
-        parts = self._evaluate(t, x, r, p, False)
-        u = np.asarray(x)[self.n_q:self.n_q + self.n_u]
-        return float(u @ parts["M"][:self.n_u, :self.n_u] @ u / 2)
-
-    def potential_energy(self, t: float, x: Any, p: Any) -> float:
-        """Potential energy of the uniform force fields (gravity), zero at the origin."""
-        return float(self._potential([t], np.asarray(x)[:self.n_q], p)[0])
+        return dict(zip(self.reactions, self.engine.reaction_forces(t, x, r, p).tolist()))
 
     def holonomic(self, t: float, q: Any, p: Any, complex_step: bool = False
                   ) -> tuple[np.ndarray, np.ndarray]:
         """Holonomic constraint residuals and their Jacobian with respect to ``q``."""
-        values = self._holonomic([t], q, p, complex_step=complex_step)
-        nh = self.n_holonomic
-        return values[:nh], values[nh:].reshape(nh, self.n_q)
+        return self.engine.holonomic(t, q, p, complex_step)
 
     def velocity_constraints(self, t: float, q: Any, u: Any, p: Any,
                              complex_step: bool = False) -> tuple[np.ndarray, np.ndarray]:
         """Velocity constraint residuals ``A u + b`` and ``A`` (speeds only)."""
-        nc, na = self.n_constraints, self._n_all
-        values = self._velocity([t], q, u, np.zeros(self.n_aux), p, complex_step=complex_step)
-        a = values[:nc * na].reshape(nc, na)[:, :self.n_u]
-        b = values[nc * na:]
-        return a @ np.asarray(u) + b, a
+        return self.engine.velocity_constraints(t, q, u, p, complex_step)
+
+    def kinetic_energy(self, t: float, x: Any, r: Any, p: Any) -> float:
+        """Kinetic energy ``u^T M u / 2`` at state ``x``."""
+        return self.engine.kinetic_energy(t, x, r, p)
+
+    def potential_energy(self, t: float, x: Any, p: Any) -> float:
+        """Potential energy of the uniform force fields (gravity), zero at the origin."""
+        return self.engine.potential_energy(t, x, p)

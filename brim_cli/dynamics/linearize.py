@@ -65,10 +65,9 @@ def steady_state(numeric: NumericEquationsOfMotion, guess: Mapping[sm.Basic, flo
         The state ``[q, u]`` in the order of ``numeric.state``.
     """
     p = parameter_vector(numeric, constants)
-    eoms = numeric.eoms
     x = np.array([float(guess.get(s, 0.0)) for s in numeric.state])
     nq = numeric.n_q
-    dep_q = _indices(numeric.q, eoms.q_dep)
+    dep_q = _indices(numeric.q, numeric.q_dep)
     if numeric.n_holonomic != len(dep_q):
         raise SteadyStateError(f"{numeric.n_holonomic} holonomic constraints but "
                                f"{len(dep_q)} dependent coordinates.")
@@ -97,9 +96,9 @@ def steady_state(numeric: NumericEquationsOfMotion, guess: Mapping[sm.Basic, flo
         if np.max(np.abs(residual)) > 1e3 * tolerance:
             raise SteadyStateError(
                 "The holonomic constraints could not be solved for "
-                f"{', '.join(map(str, eoms.q_dep))} (residual {np.max(np.abs(residual)):.2e}); "
+                f"{', '.join(map(str, numeric.q_dep))} (residual {np.max(np.abs(residual)):.2e}); "
                 "give a better guess.")
-    dep_u = _indices(numeric.u, eoms.u_dep)
+    dep_u = _indices(numeric.u, numeric.u_dep)
     if numeric.n_constraints:
         if numeric.n_constraints != len(dep_u):
             raise SteadyStateError(f"{numeric.n_constraints} velocity constraints but "
@@ -173,9 +172,8 @@ def linearize(numeric: NumericEquationsOfMotion, state: Sequence[float],
     p = parameter_vector(numeric, constants)
     r = _input_vector(numeric, inputs)
     x = np.asarray(state, dtype=float)
-    eoms = numeric.eoms
     nq, n = numeric.n_q, numeric.n_q + numeric.n_u
-    dep = _indices(numeric.q, eoms.q_dep) + [nq + i for i in _indices(numeric.u, eoms.u_dep)]
+    dep = _indices(numeric.q, numeric.q_dep) + [nq + i for i in _indices(numeric.u, numeric.u_dep)]
     ind = [i for i in range(n) if i not in dep]
 
     def jacobian(func: Callable[[np.ndarray], np.ndarray], point: np.ndarray) -> np.ndarray:

@@ -142,6 +142,10 @@ class ShoulderBase(_Dofs, ConnectionBase, abstract=True):
 
     dependent_ranks = {"flexion": 1, "adduction": 1, "rotation": 1}
 
+    def _upright_guess(self, speed: float, values: dict) -> dict:
+        """The arm raised forward towards the handlebar (a start for the solver)."""
+        return {self.q[0]: 0.5}
+
     torso = ModelSlot(TorsoBase, "Torso of the rider.")
     side = ""
 
@@ -239,6 +243,10 @@ class HipBase(_Dofs, ConnectionBase, abstract=True):
     """Base class of hips: the joint between the pelvis and a leg."""
 
     dependent_ranks = {"flexion": 6, "adduction": 2, "rotation": 2}
+
+    def _upright_guess(self, speed: float, values: dict) -> dict:
+        """The thigh forward, as when seated on a bicycle (a start for the solver)."""
+        return {self.q[0]: 0.9}
 
     pelvis = ModelSlot(PelvisBase, "Pelvis of the rider.")
     side = ""

@@ -216,6 +216,10 @@ class _PinElbowStickArm:
     def _dependent_preference(self) -> tuple[list, list]:
         return [(4, self.q[0])], [(4, self.u[0])]
 
+    def _upright_guess(self, speed: float, values: dict) -> dict:
+        """A bent elbow, as when holding a handlebar (a start for the constraint solver)."""
+        return {self.q[0]: 0.7}
+
     @property
     def upper_arm(self) -> RigidBody:
         """The upper arm."""
@@ -347,6 +351,10 @@ class _TwoPinStickLeg:
 
     def _dependent_preference(self) -> tuple[list, list]:
         return ([(5, self.q[0]), (3, self.q[1])], [(5, self.u[0]), (3, self.u[1])])
+
+    def _upright_guess(self, speed: float, values: dict) -> dict:
+        """A bent knee, as when pedalling (a start for the constraint solver)."""
+        return {self.q[0]: 1.5}
 
     @property
     def thigh(self) -> RigidBody:

@@ -1,0 +1,405 @@
+"""From a validated model file to a defined model, its System and parameter values.
+
+`build_model` runs the same steps as the tutorial does in Python: instantiate
+the components, run the definition phases (applying symbol overrides after
+define_objects), export the System, apply gravity, add the extra loads and
+actuators, set the split and collect parameter values. Every problem becomes a
+located `Diagnostic`; all problems of a stage are reported together.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import warnings
+from dataclasses import dataclass, field
+
+from typing import Any
+
+import sympy as sm
+from sympy.physics.mechanics import Force, System, Torque, TorqueActuator, dynamicsymbols
+
+from brim_cli.bicycle.grounds import GroundBase
+from brim_cli.core import REGISTRY, BrimBase, ModelBase
+from brim_cli.model_files.expressions import ExpressionError, parse_expression
+from brim_cli.model_files.loader import LIST_HINT, LoadedFile, suggest
+from brim_cli.model_files.paths import PathError, resolve_path
+from brim_cli.model_files.schema import option_fields
+from brim_cli.model_files.sources import Diagnostic, FileError, KeyPath
+from brim_cli.parameters import BicycleParameterError, load_bicycle
+
+__all__ = ["BuiltModel", "build_model"]
+
+_t = dynamicsymbols._t
+
+
+@dataclass
+class BuiltModel:
+    """A model built from a file, defined and exported."""
+
+    file: LoadedFile
+    root: ModelBase
+    system: System
+    components: dict[str, BrimBase]
+    paths: dict[str, KeyPath]
+    values: dict[sm.Basic, float]
+    gravity: sm.Symbol | None
+    extra_inputs: list[sm.Basic] = field(default_factory=list)
+
+    @property
+    def symbols(self) -> set[sm.Basic]:
+        """Every symbol that needs a value or an input, gravity included."""
+        found = set(self.root.get_all_symbols()) | set(self.extra_inputs)
+        if self.gravity is not None:
+            found.add(self.gravity)
+        return found
+
+    def missing_values(self) -> list[sm.Basic]:
+        """Constants without a value (inputs are given at simulation time)."""
+        return sorted((s for s in self.symbols if not _is_input(s) and s not in self.values),
+                      key=str)
+
+    def describe(self, symbol: sm.Basic) -> str:
+        """Description of a symbol of the model."""
+        if symbol == self.gravity:
+            return "Gravitational acceleration."
+        if symbol in self.extra_inputs:
+            return "Input of a load given in the model file."
+        return self.root.get_description(symbol) or ""
+
+
+def _is_input(symbol: sm.Basic) -> bool:
+    return isinstance(symbol, sm.core.function.AppliedUndef)
+
+
+class _Collector:
+    def __init__(self, loaded: LoadedFile) -> None:
+        self.loaded = loaded
+        self.problems: list[Diagnostic] = []
+
+    def add(self, path: KeyPath, message: str) -> None:
+        self.problems.append(self.loaded.diagnostic(path, message))
+
+    def check(self) -> None:
+        if self.problems:
+            raise FileError(self.problems)
+
+
+def _instantiate(data: dict, path: KeyPath, out: _Collector, made: list) -> Any:
+    cls = REGISTRY.get(data["type"])
+    options = {k: data[k] for k in option_fields(cls) if k in data and data[k] is not None}
+    try:
+        if data.get("convention"):
+            obj = cls.from_convention(data["convention"], data["name"], **options)
+        else:
+            obj = cls(data["name"], **options)
+    except (ValueError, TypeError) as exc:
+        key = next((k for k in options if k in str(exc)), None)
+        out.add((*path, key) if key else path, str(exc))
+        return None
+    made.append((obj, path, data))
+    if isinstance(obj, ModelBase):
+        for key, slot in type(obj).slots().items():
+            if key in data and data[key] is not None:
+                child = _instantiate(data[key], (*path, key), out, made)
+                if child is not None:
+                    try:
+                        setattr(obj, key, child)
+                    except TypeError as exc:
+                        out.add((*path, key), str(exc))
+            elif slot.required and slot.kind == "model" or (
+                    slot.required and slot.kind == "connection"):
+                fits = ", ".join(c.__name__ for c in REGISTRY.candidates(slot))
+                out.add(path, f"missing required slot {key!r} of {type(obj).__name__} "
+                        f"({slot.description} Types that fit: {fits}) {LIST_HINT}")
+    for i, group in enumerate(data.get("load_groups") or []):
+        child = _instantiate(group, (*path, "load_groups", i), out, made)
+        if child is not None:
+            try:
+                obj.add_load_groups(child)
+            except (TypeError, ValueError) as exc:
+                out.add((*path, "load_groups", i), str(exc))
+    return obj
+
+
+def _check_names(made: list, out: _Collector) -> None:
+    seen: dict[str, KeyPath] = {}
+    for obj, path, _ in made:
+        if obj.name in seen:
+            first = seen[obj.name]
+            where = out.loaded.locate((*first, "name"))
+            out.add((*path, "name"),
+                    f"name {obj.name!r} is already used at {where} "
+                    f"({'.'.join(map(str, first))}); names prefix the symbols, so every "
+                    "component needs its own")
+        else:
+            seen[obj.name] = path
+
+
+def _symbol_resolver(known: dict[str, sm.Basic], allow_new: str) -> Any:
+    """Names in expressions: known symbols by name, time ``t``, or new ones."""
+    def resolve(name: str) -> sm.Basic:
+        if name == "t":
+            return _t
+        if name in known:
+            return known[name]
+        if allow_new == "symbol":
+            return sm.Symbol(name)
+        if allow_new == "input":
+            return dynamicsymbols(name)
+        raise KeyError(f"unknown symbol {name!r}{suggest(name, known)}")
+
+    return resolve
+
+
+def _known_symbols(root: ModelBase, extra: list[sm.Basic] = ()) -> dict[str, sm.Basic]:
+    known: dict[str, sm.Basic] = {}
+    for comp in root._walk():
+        for sym in [*comp.q, *comp.u, *comp.symbol_info]:
+            known[_name(sym)] = sym
+    for sym in [*root.get_all_symbols(), *extra]:
+        known[_name(sym)] = sym
+    return known
+
+
+def _name(symbol: sm.Basic) -> str:
+    return symbol.func.__name__ if _is_input(symbol) else str(symbol)
+
+
+class _ParameterSet:
+    """A bicycleparameters YAML parameter set posing as a Bicycle (no measurements)."""
+
+    def __init__(self, name: str, values: dict[str, float]) -> None:
+        self.bicycleName = name
+        self.parameters = {"Benchmark": values}
+        self.human = None
+        self.hasRider = False
+
+
+def _parameter_values(built: BuiltModel, out: _Collector) -> None:
+    loaded, root = built.file, built.root
+    base = loaded.path.parent
+    values = built.values
+    known = _known_symbols(root, [built.gravity] if built.gravity is not None else [])
+    for i, entry in enumerate(loaded.data.get("parameters") or []):
+        path = ("parameters", i)
+        if "bicycle" in entry:
+            data = entry.get("data")
+            try:
+                bicycle = load_bicycle(entry["bicycle"], rider=entry.get("rider"),
+                                       path=(base / data) if data else None)
+                values.update(root.get_param_values(
+                    bicycle, include_rider=bool(entry.get("include_rider", False))))
+            except BicycleParameterError as exc:
+                out.add((*path, "rider") if "rider" in str(exc) and "rider" in entry
+                        else (*path, "bicycle"), str(exc))
+            except OSError as exc:
+                out.add((*path, "data"), f"cannot read the data folder: {exc}")
+        elif "parameter_set" in entry:
+            target = base / entry["parameter_set"]
+            try:
+                import yaml
+
+                content = yaml.safe_load(target.read_text(encoding="utf-8"))
+                raw = content.get("values", content) if isinstance(content, dict) else None
+                if not isinstance(raw, dict):
+                    raise ValueError("it has no 'values' mapping")
+                numbers = {str(k): float(v) for k, v in raw.items()}
+                values.update(root.get_param_values(_ParameterSet(target.stem, numbers)))
+            except (OSError, ValueError, TypeError, KeyError, yaml.YAMLError,
+                    BicycleParameterError) as exc:
+                out.add((*path, "parameter_set"),
+                        f"cannot use parameter set {entry['parameter_set']}: {exc}")
+        else:
+            resolve = _symbol_resolver(known, "none")
+            for name, text in entry["values"].items():
+                key_path = (*path, "values", name)
+                if name not in known:
+                    out.add(key_path, f"unknown symbol {name!r}{suggest(name, known)} "
+                            "('brim describe-symbols FILE' lists the symbols)")
+                    continue
+                symbol = known[name]
+                if _is_input(symbol):
+                    out.add(key_path, f"{name} is an input (a function of time); inputs get "
+                            "their values from a controller when simulating, not here")
+                    continue
+                try:
+                    expr = parse_expression(text, resolve)
+                    missing = [s for s in expr.free_symbols if s not in values]
+                    if missing:
+                        raise ExpressionError(
+                            f"{', '.join(sorted(map(str, missing)))} has no value yet "
+                            "(give it in an earlier entry)")
+                    values[symbol] = float(expr.xreplace(values))
+                except (ExpressionError, TypeError) as exc:
+                    out.add(key_path, str(exc))
+
+
+def build_model(loaded: LoadedFile, *, with_parameters: bool = True) -> BuiltModel:
+    """Build, define and export the model of a validated file.
+
+    Raises
+    ------
+    FileError
+        With every problem of the first stage that has any.
+    """
+    out = _Collector(loaded)
+    data = loaded.data
+    made: list = []
+    root = _instantiate(data["model"], ("model",), out, made)
+    _check_names(made, out)
+    out.check()
+    components = {obj.name: obj for obj, _, _ in made}
+    paths = {obj.name: path for obj, path, _ in made}
+    try:
+        root.define_connections()
+        root.define_objects()
+    except Exception as exc:  # noqa: BLE001 - reported with its location
+        out.add(("model",), f"{type(exc).__name__}: {exc}")
+        out.check()
+    known = _known_symbols(root)
+    for obj, path, entry in made:
+        for key, text in (entry.get("symbols") or {}).items():
+            if key not in obj.symbols:
+                names = sorted(obj.symbols)
+                out.add((*path, "symbols", key),
+                        f"{type(obj).__name__} {obj.name!r} has no symbol {key!r}"
+                        f"{suggest(key, names)} (its symbols: {', '.join(names) or 'none'})")
+                continue
+            try:
+                obj.symbols[key] = parse_expression(text, _symbol_resolver(known, "symbol"))
+            except ExpressionError as exc:
+                out.add((*path, "symbols", key), str(exc))
+    out.check()
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            root.define_kinematics()
+            root.define_loads()
+            root.define_constraints()
+            system = root.to_system()
+    except Exception as exc:  # noqa: BLE001 - modelling errors, reported at the model
+        out.add(("model",), f"{type(exc).__name__}: {exc}")
+        out.check()
+    gravity_symbol = _apply_gravity(loaded, root, system, components, out)
+    extra = _apply_loads(loaded, root, system, components, out)
+    _apply_split(loaded, system, out)
+    out.check()
+    built = BuiltModel(loaded, root, system, components, paths, {}, gravity_symbol, extra)
+    if gravity_symbol is not None and loaded.data.get("gravity", {}) is not None:
+        value = (loaded.data.get("gravity") or {}).get("value", 9.81)
+        if value is not None:
+            built.values[gravity_symbol] = float(value)
+    if with_parameters:
+        with contextlib.redirect_stdout(io.StringIO()):
+            _parameter_values(built, out)
+        out.check()
+    return built
+
+
+def _apply_gravity(loaded: LoadedFile, root: ModelBase, system: System,
+                   components: dict[str, BrimBase], out: _Collector) -> sm.Symbol | None:
+    if "gravity" in loaded.data and loaded.data["gravity"] is None:
+        return None
+    entry = loaded.data.get("gravity") or {}
+    symbol = sm.Symbol(entry.get("symbol", "g"))
+    if entry.get("direction"):
+        try:
+            down = resolve_path(entry["direction"], components, "vector")
+        except PathError as exc:
+            out.add(("gravity", "direction"), str(exc))
+            return symbol
+    else:
+        grounds = [c for c in root._walk() if isinstance(c, GroundBase)]
+        if len(grounds) != 1:
+            out.add(("gravity",), "the model has no ground (or several): give "
+                    "gravity.direction, a dotted path to the downward unit vector, or "
+                    "'gravity: null' for no gravity")
+            return symbol
+        down = -grounds[0].get_normal()
+    system.apply_uniform_gravity(symbol * down)
+    return symbol
+
+
+def _apply_loads(loaded: LoadedFile, root: ModelBase, system: System,
+                 components: dict[str, BrimBase], out: _Collector) -> list[sm.Basic]:
+    known = _known_symbols(root)
+    before = set(known)
+    resolve = _symbol_resolver(known, "input")
+    extra: list[sm.Basic] = []
+
+    def magnitude(path: KeyPath, text: Any) -> Any:
+        try:
+            expr = parse_expression(text, resolve)
+        except ExpressionError as exc:
+            out.add(path, str(exc))
+            return None
+        for sym in expr.atoms(sm.core.function.AppliedUndef):
+            if _name(sym) not in before and sym not in extra:
+                extra.append(sym)
+        return expr
+
+    def where(path: KeyPath, text: str, want: str) -> Any:
+        try:
+            return resolve_path(text, components, want)
+        except PathError as exc:
+            out.add(path, str(exc))
+            return None
+
+    for i, entry in enumerate(loaded.data.get("loads") or []):
+        path = ("loads", i)
+        size = magnitude((*path, "magnitude"), entry["magnitude"])
+        if entry["type"] == "force":
+            point = where((*path, "point"), entry["point"], "point")
+            direction = where((*path, "direction"), entry["direction"], "vector")
+            if None not in (size, point, direction):
+                system.add_loads(Force(point, size * direction))
+        else:
+            frame = where((*path, "frame"), entry["frame"], "frame")
+            axis = where((*path, "axis"), entry["axis"], "vector")
+            if None not in (size, frame, axis):
+                system.add_loads(Torque(frame, size * axis))
+    for i, entry in enumerate(loaded.data.get("actuators") or []):
+        path = ("actuators", i)
+        size = magnitude((*path, "magnitude"), entry["magnitude"])
+        axis = where((*path, "axis"), entry["axis"], "vector")
+        target = where((*path, "target"), entry["target"], "frame")
+        reaction = where((*path, "reaction"), entry["reaction"], "frame")
+        if None not in (size, axis, target, reaction):
+            system.add_actuators(TorqueActuator(size, axis, target, reaction))
+    return extra
+
+
+def _apply_split(loaded: LoadedFile, system: System, out: _Collector) -> None:
+    split = loaded.data.get("split")
+    if not split:
+        return
+    for kind, states, count, what in (
+            ("q_dependent", list(system.q), len(system.holonomic_constraints),
+             "holonomic constraints"),
+            ("u_dependent", list(system.u), len(system.velocity_constraints),
+             "velocity constraints")):
+        if kind not in split:
+            continue
+        names = {_name(s): s for s in states}
+        chosen = []
+        for i, name in enumerate(split[kind]):
+            if name not in names:
+                out.add(("split", kind, i), f"{name!r} is not a "
+                        f"{'coordinate' if kind[0] == 'q' else 'speed'} of the model"
+                        f"{suggest(name, names)}")
+            else:
+                chosen.append(names[name])
+        if len(chosen) != len(split[kind]):
+            continue
+        if len(chosen) != count:
+            out.add(("split", kind), f"{len(chosen)} dependent for {count} {what}")
+            continue
+        independent = [s for s in states if s not in chosen]
+        if kind == "q_dependent":
+            system.q_ind, system.q_dep = independent, chosen
+        else:
+            system.u_ind, system.u_dep = independent, chosen
+
+
+

@@ -1,0 +1,167 @@
+"""Writing derived equations in forms a researcher can use elsewhere.
+
+* ``<name>_eoms.py``: a self-contained Python module (numpy only) with the
+  numeric functions: state derivatives, mass matrix and forcing, constraints,
+  contact forces, energies, and the names and default values of everything.
+* ``symbolic.json``: the symbolic pieces as sympy ``srepr`` strings, which
+  ``sympy.sympify`` reads back.
+* ``equations.tex``: the kinematic equations and constraints in LaTeX.
+"""
+
+from __future__ import annotations
+
+import inspect
+import json
+import pprint
+from typing import Any
+
+import sympy as sm
+
+from brim_cli.dynamics import runtime
+from brim_cli.dynamics.eoms import EquationsOfMotion
+
+__all__ = ["python_module", "symbolic_exports"]
+
+_LATEX_LIMIT = 400  # operations; longer expressions are only in symbolic.json
+
+
+def _srepr_matrix(matrix: Any) -> list[str]:
+    return [sm.srepr(sm.sympify(e)) for e in matrix]
+
+
+def symbolic_exports(eoms: EquationsOfMotion) -> dict[str, str]:
+    """``symbolic.json`` and ``equations.tex`` of symbolic equations."""
+    plain = {str(v): str(k) for k, v in eoms.plain.items()}
+    data = {
+        "format": "brim_cli symbolic equations of motion; every expression is a sympy "
+                  "srepr string (load with sympy.sympify); coordinates and speeds appear as "
+                  "the plain symbols of 'plain_symbols'. See docs/architecture.md for how "
+                  "the pieces make the equations.",
+        "plain_symbols": plain,
+        "q": [str(q) for q in eoms.q], "u": [str(u) for u in eoms.u],
+        "u_aux": [str(u) for u in eoms.u_aux],
+        "q_dependent": [str(q) for q in eoms.q_dep],
+        "u_dependent": [str(u) for u in eoms.u_dep],
+        "parameters": [str(p) for p in eoms.parameters],
+        "inputs": [str(r) for r in eoms.inputs],
+        "reactions": [str(r) for r in eoms.reactions],
+        "qdot": _srepr_matrix(eoms.qdot),
+        "bodies": [{"name": b.name, "mass": sm.srepr(b.mass),
+                    "inertia": _srepr_matrix(b.inertia), "jv": _srepr_matrix(b.jv),
+                    "jw": _srepr_matrix(b.jw)} for b in eoms.bodies],
+        "loads": [{"kind": ld.kind, "body": ld.body, "vector": _srepr_matrix(ld.vector),
+                   "jacobian": _srepr_matrix(ld.jacobian) if ld.jacobian is not None
+                   else None} for ld in eoms.loads],
+        "reaction_gains": _srepr_matrix(eoms.reaction_gains),
+        "holonomic": _srepr_matrix(eoms.holonomic),
+        "holonomic_jacobian": _srepr_matrix(eoms.holonomic_jacobian),
+        "velocity_jacobian": _srepr_matrix(eoms.velocity_jacobian),
+        "velocity_bias": _srepr_matrix(eoms.velocity_bias),
+        "bias_program": {"assignments": [[str(s), sm.srepr(v)] for s, v in
+                                         eoms.bias.assignments],
+                         "outputs": [sm.srepr(sm.sympify(o)) for o in eoms.bias.outputs]},
+        "potential_energy": sm.srepr(eoms.potential_energy),
+    }
+    lines = [r"% Equations of motion derived by brim_cli.", r"\section*{Kinematics}"]
+
+    def latex(expr: Any) -> str:
+        expr = eoms.to_dynamic(expr)
+        if sm.count_ops(expr) > _LATEX_LIMIT:
+            return r"\text{(long: see symbolic.json)}"
+        return sm.latex(expr)
+
+    for q, rate in zip(eoms.q, eoms.qdot):
+        lines.append(rf"\[ \dot{{{sm.latex(q)}}} = {latex(rate)} \]")
+    if len(eoms.holonomic):
+        lines.append(r"\section*{Holonomic constraints}")
+        lines += [rf"\[ 0 = {latex(c)} \]" for c in eoms.holonomic]
+    if eoms.velocity_jacobian.shape[0]:
+        lines.append(r"\section*{Velocity constraints}")
+        speeds = [eoms.plain[s] for s in eoms.speeds_all]
+        for i in range(eoms.velocity_jacobian.shape[0]):
+            row = sum((eoms.velocity_jacobian[i, j] * speeds[j]
+                       for j in range(len(speeds))), eoms.velocity_bias[i])
+            lines.append(rf"\[ 0 = {latex(row)} \]")
+    lines.append(r"\section*{Potential energy}")
+    lines.append(rf"\[ V = {latex(eoms.potential_energy)} \]")
+    return {"symbolic.json": json.dumps(data, indent=1), "equations.tex": "\n".join(lines) + "\n"}
+
+
+def _runtime_source() -> str:
+    source = inspect.getsource(runtime)
+    body = source.split('"""', 2)[2]  # drop the module docstring
+    return body.replace("from __future__ import annotations\n", "")
+
+
+def python_module(derived: Any) -> str:
+    """A self-contained module with the numeric equations of a derived model."""
+    numeric, built = derived.numeric, derived.built
+    names = {"STATE_NAMES": [str(s) for s in numeric.state],
+             "INPUT_NAMES": [str(s) for s in numeric.inputs],
+             "PARAMETER_NAMES": [str(s) for s in numeric.parameters],
+             "REACTION_NAMES": [str(s) for s in numeric.reactions],
+             "DEPENDENT_COORDINATES": [str(s) for s in numeric.q_dep],
+             "DEPENDENT_SPEEDS": [str(s) for s in numeric.u_dep]}
+    defaults = [built.values.get(s) for s in numeric.parameters]
+    header = (f'"""Numeric equations of motion of {built.root.name} ({built.file.path.name}),\n'
+              f"generated by brim_cli {__import__('brim_cli').__version__}; needs numpy only.\n\n"
+              "State x = [q, u] in STATE_NAMES order; inputs r in INPUT_NAMES order;\n"
+              "parameters p in PARAMETER_NAMES order (PARAMETER_VALUES are the model file's;\n"
+              "None where the file gives none). rhs(t, x, r, p) is the state derivative at a\n"
+              "constraint-consistent state.\n\"\"\"\n")
+    parts = [header, _runtime_source(), "\n# Model data " + "-" * 64 + "\n"]
+    parts.append(f"SPEC = {pprint.pformat(numeric.spec, width=99)}\n")
+    for key, value in names.items():
+        parts.append(f"{key} = {value!r}\n")
+    parts.append(f"PARAMETER_VALUES = {defaults!r}\n")
+    parts.append('''
+ENGINE = Engine(SPEC)
+
+
+def _p(p):
+    p = PARAMETER_VALUES if p is None else p
+    if any(v is None for v in p):
+        missing = [n for n, v in zip(PARAMETER_NAMES, p) if v is None]
+        raise ValueError("no value for: " + ", ".join(missing))
+    return p
+
+
+def _r(r):
+    return [0.0] * len(INPUT_NAMES) if r is None else r
+
+
+def rhs(t, x, r=None, p=None):
+    """State derivative [q', u'] at a constraint-consistent state x."""
+    return ENGINE.rhs(t, x, _r(r), _p(p))
+
+
+def mass_matrix_and_forcing(t, x, r=None, p=None):
+    """Unconstrained mass matrix M and forcing F of the speeds, and A, b with A u' = b."""
+    return ENGINE.mass_matrix_and_forcing(t, x, _r(r), _p(p))
+
+
+def holonomic_constraints(t, q, p=None):
+    """Holonomic constraint residuals and their Jacobian with respect to q."""
+    return ENGINE.holonomic(t, q, _p(p))
+
+
+def velocity_constraints(t, q, u, p=None):
+    """Velocity constraint residuals A u + b and A."""
+    return ENGINE.velocity_constraints(t, q, u, _p(p))
+
+
+def reaction_forces(t, x, r=None, p=None):
+    """Contact normal forces (REACTION_NAMES order)."""
+    return ENGINE.reaction_forces(t, x, _r(r), _p(p))
+
+
+def kinetic_energy(t, x, r=None, p=None):
+    """Kinetic energy."""
+    return ENGINE.kinetic_energy(t, x, _r(r), _p(p))
+
+
+def potential_energy(t, x, p=None):
+    """Potential energy of gravity."""
+    return ENGINE.potential_energy(t, x, _p(p))
+''')
+    return "".join(parts)

@@ -1,0 +1,152 @@
+"""A whitelisting parser for the expressions in model files.
+
+``(30 + 30*t)*sin(2*pi*t)`` or ``front_frame_d3 / 2``: numbers, names, ``+ - * / **``,
+parentheses and a fixed set of elementary functions. The text is parsed with
+Python's ``ast`` module, which only builds a syntax tree (nothing is evaluated),
+and the tree is converted node by node; any other construct (attribute access,
+subscripts, strings, keywords, calls of other names, ...) is an error. Nothing
+in a model file is ever executed, and ``sympify`` never sees the raw text.
+"""
+
+from __future__ import annotations
+
+import ast
+from collections.abc import Callable
+from typing import Any
+
+import sympy as sm
+from sympy.physics.mechanics import dynamicsymbols
+
+__all__ = ["ExpressionError", "FUNCTIONS", "parse_expression", "names_in"]
+
+FUNCTIONS: dict[str, Any] = {
+    "sin": sm.sin, "cos": sm.cos, "tan": sm.tan, "asin": sm.asin, "acos": sm.acos,
+    "atan": sm.atan, "atan2": sm.atan2, "sinh": sm.sinh, "cosh": sm.cosh, "tanh": sm.tanh,
+    "exp": sm.exp, "log": sm.log, "sqrt": sm.sqrt, "abs": sm.Abs, "sign": sm.sign,
+    "min": sm.Min, "max": sm.Max,
+}
+CONSTANTS: dict[str, Any] = {"pi": sm.pi, "e": sm.E}
+MAX_LENGTH = 2000
+MAX_DEPTH = 60
+
+_OPERATORS = {ast.Add: lambda a, b: a + b, ast.Sub: lambda a, b: a - b,
+              ast.Mult: lambda a, b: a * b, ast.Div: lambda a, b: a / b,
+              ast.Pow: lambda a, b: a ** b}
+
+
+class ExpressionError(ValueError):
+    """The text is not an allowed expression."""
+
+
+def _describe(node: ast.AST) -> str:
+    names = {ast.Attribute: "attribute access", ast.Subscript: "indexing",
+             ast.Lambda: "a lambda", ast.Compare: "a comparison", ast.BoolOp: "and/or",
+             ast.IfExp: "an if-expression", ast.JoinedStr: "an f-string",
+             ast.List: "a list", ast.Tuple: "a tuple", ast.Dict: "a dict"}
+    for kind, text in names.items():
+        if isinstance(node, kind):
+            return text
+    return type(node).__name__
+
+
+def _parse_tree(text: str) -> ast.Expression:
+    if not isinstance(text, str):
+        raise ExpressionError(f"expected an expression, got {text!r}")
+    if len(text) > MAX_LENGTH:
+        raise ExpressionError(f"expression longer than {MAX_LENGTH} characters")
+    try:
+        tree = ast.parse(text.strip(), mode="eval")
+    except SyntaxError as exc:
+        raise ExpressionError(f"not a valid expression: {exc.msg}") from None
+    return tree
+
+
+def names_in(text: str) -> set[str]:
+    """Names (symbols) an expression refers to, without functions and constants."""
+    tree = _parse_tree(text)
+    found: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Name) and node.id not in FUNCTIONS and node.id not in CONSTANTS:
+            found.add(node.id)
+    return found
+
+
+def parse_expression(text: str | int | float, resolve: Callable[[str], Any] | None = None
+                     ) -> sm.Expr:
+    """A sympy expression from an allowed expression text.
+
+    Parameters
+    ----------
+    text : str or number
+        The expression.
+    resolve : callable, optional
+        Maps a name to its sympy object (raising ``KeyError`` for unknown names).
+        By default ``t`` is time and any other name a ``Symbol`` of that name.
+
+    Examples
+    --------
+    >>> parse_expression("(30 + 30*t)*sin(2*pi*t)")
+    (30*t + 30)*sin(2*pi*t)
+    >>> try:
+    ...     parse_expression("__import__('os').system('ls')")
+    ... except ExpressionError as error:
+    ...     print(error)  # doctest: +ELLIPSIS
+    only the functions abs, ... can be called, not attribute access
+    """
+    if isinstance(text, bool):
+        raise ExpressionError(f"expected a number or an expression, got {text!r}")
+    if isinstance(text, int | float):
+        return sm.Float(text) if isinstance(text, float) else sm.Integer(text)
+
+    def default(name: str) -> Any:
+        return dynamicsymbols._t if name == "t" else sm.Symbol(name)
+
+    lookup = resolve or default
+    tree = _parse_tree(text)
+
+    def convert(node: ast.AST, depth: int) -> Any:
+        if depth > MAX_DEPTH:
+            raise ExpressionError("expression nested too deeply")
+        if isinstance(node, ast.Expression):
+            return convert(node.body, depth + 1)
+        if isinstance(node, ast.Constant):
+            if isinstance(node.value, bool) or not isinstance(node.value, int | float):
+                raise ExpressionError(f"only numbers are allowed as constants, not "
+                                      f"{node.value!r}")
+            return sm.Integer(node.value) if isinstance(node.value, int) else \
+                sm.Float(node.value)
+        if isinstance(node, ast.Name):
+            if node.id.startswith("__"):
+                raise ExpressionError(f"name {node.id!r} is not allowed")
+            if node.id in CONSTANTS:
+                return CONSTANTS[node.id]
+            if node.id in FUNCTIONS:
+                raise ExpressionError(f"function {node.id!r} must be called")
+            try:
+                return lookup(node.id)
+            except KeyError as exc:
+                raise ExpressionError(str(exc.args[0]) if exc.args else
+                                      f"unknown name {node.id!r}") from None
+        if isinstance(node, ast.BinOp) and type(node.op) in _OPERATORS:
+            return _OPERATORS[type(node.op)](convert(node.left, depth + 1),
+                                             convert(node.right, depth + 1))
+        if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.UAdd | ast.USub):
+            value = convert(node.operand, depth + 1)
+            return -value if isinstance(node.op, ast.USub) else value
+        if isinstance(node, ast.Call):
+            allowed = ", ".join(sorted(FUNCTIONS))
+            if not isinstance(node.func, ast.Name):
+                raise ExpressionError(f"only the functions {allowed} can be called, not "
+                                      f"{_describe(node.func)}")
+            if node.func.id not in FUNCTIONS:
+                raise ExpressionError(f"function {node.func.id!r} is not allowed (allowed: "
+                                      f"{allowed})")
+            if node.keywords or any(isinstance(a, ast.Starred) for a in node.args):
+                raise ExpressionError("functions take positional arguments only")
+            return FUNCTIONS[node.func.id](*[convert(a, depth + 1) for a in node.args])
+        if isinstance(node, ast.BinOp):
+            raise ExpressionError(f"operator {type(node.op).__name__} is not allowed "
+                                  "(allowed: + - * / **)")
+        raise ExpressionError(f"{_describe(node)} is not allowed in expressions")
+
+    return convert(tree, 0)

@@ -1,0 +1,20 @@
+# yaml-language-server: $schema=../schemas/brim-model.schema.json
+# The benchmark Carvallo-Whipple bicycle of Meijaard, Papadopoulos, Ruina and Schwab
+# (2007), in Moore's convention; same model as benchmark_whipple.toml.
+schema_version: 1
+description: Benchmark Whipple bicycle (Meijaard et al. 2007).
+model:
+  type: WhippleBicycle
+  name: bicycle
+  ground: {type: FlatGround, name: ground}
+  rear_frame: {type: RigidRearFrame, name: rear_frame}
+  front_frame: {type: RigidFrontFrame, name: front_frame}
+  rear_wheel: {type: KnifeEdgeWheel, name: rear_wheel}
+  front_wheel: {type: KnifeEdgeWheel, name: front_wheel}
+  rear_tire: {type: NonHolonomicTire, name: rear_tire}
+  front_tire: {type: NonHolonomicTire, name: front_tire}
+  load_groups:
+    - {type: SteerTorque, name: steer}
+    - {type: LateralSaddleForce, name: disturbance}
+parameters:
+  - bicycle: Benchmark

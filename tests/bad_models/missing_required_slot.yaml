@@ -1,0 +1,11 @@
+# expect: 3:1 model missing required slot 'front_tire'
+schema_version: 1
+model:
+  type: WhippleBicycle
+  name: bike
+  ground: {type: FlatGround, name: ground}
+  rear_frame: {type: RigidRearFrame, name: rear_frame}
+  front_frame: {type: RigidFrontFrame, name: front_frame}
+  rear_wheel: {type: KnifeEdgeWheel, name: rear_wheel}
+  front_wheel: {type: KnifeEdgeWheel, name: front_wheel}
+  rear_tire: {type: NonHolonomicTire, name: rear_tire}

@@ -1,0 +1,17 @@
+# expect: 15:5 loads[0].point has no attribute 'sadle'; did you mean 'saddle'?
+schema_version: 1
+model:
+  type: WhippleBicycle
+  name: bike
+  ground: {type: FlatGround, name: ground}
+  rear_frame: {type: RigidRearFrame, name: rear_frame}
+  front_frame: {type: RigidFrontFrame, name: front_frame}
+  rear_wheel: {type: KnifeEdgeWheel, name: rear_wheel}
+  front_wheel: {type: KnifeEdgeWheel, name: front_wheel}
+  rear_tire: {type: NonHolonomicTire, name: rear_tire}
+  front_tire: {type: NonHolonomicTire, name: front_tire}
+loads:
+  - type: force
+    point: rear_frame.sadle
+    direction: rear_frame.wheel_hub.axis
+    magnitude: disturbance
