@@ -33,34 +33,13 @@ def _peak_mb() -> float:
 
 
 def _tutorial():
-    import sympy as sm
-    import sympy.physics.mechanics as me
-
     import brim_cli as bc
-    from conftest import tutorial_bicycle_rider
+    from conftest import defined_tutorial_bicycle_rider
 
-    parts = tutorial_bicycle_rider()
-    model, bicycle = parts["model"], parts["bicycle"]
-    model.define_connections()
-    model.define_objects()
-    model.seat.symbols["yaw"] = 0
-    model.seat.symbols["roll"] = 0
-    model.define_kinematics()
-    model.define_loads()
-    model.define_constraints()
-    system = model.to_system()
-    g = sm.Symbol("g")
-    disturbance = me.dynamicsymbols("disturbance")
-    system.apply_uniform_gravity(-g * bicycle.ground.get_normal())
-    system.add_loads(me.Force(bicycle.rear_frame.saddle.point,
-                              disturbance * bicycle.rear_frame.wheel_hub.axis))
-    values = model.get_param_values(bc.load_bicycle("Browser", rider="Jason"))
-    front = bicycle.front_frame
-    values.update({front.symbols["d9"]: values[front.symbols["d3"]],
-                   front.symbols["k"]: 19.4e3, front.symbols["c"]: 9e3,
-                   model.seat.symbols["pitch"]: -0.7, g: 9.81})
-    inputs = [disturbance, parts["left_elbow"].symbols["T"], parts["right_elbow"].symbols["T"]]
-    return parts, system, values, inputs
+    parts = defined_tutorial_bicycle_rider(bc.load_bicycle("Browser", rider="Jason"))
+    inputs = [parts["disturbance"], parts["left_elbow"].symbols["T"],
+              parts["right_elbow"].symbols["T"]]
+    return parts, parts["system"], parts["values"], inputs
 
 
 def _tutorial_state(parts, numeric, values):

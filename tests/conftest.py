@@ -149,6 +149,48 @@ def tutorial_bicycle_rider() -> dict:
             "left_elbow": left, "right_elbow": right}
 
 
+def tutorial_whipple(name: str = "my_bike") -> bc.WhippleBicycle:
+    """Tutorial cell 3: the default bicycle defined, wheel radii renamed to Rr and Rf."""
+    bike = bc.default_whipple_bicycle(name)
+    bike.define_connections()
+    bike.define_objects()
+    bike.rear_wheel.symbols["r"] = sm.Symbol("Rr")
+    bike.front_wheel.symbols["r"] = sm.Symbol("Rf")
+    bike.define_kinematics()
+    bike.define_loads()
+    bike.define_constraints()
+    return bike
+
+
+def defined_tutorial_bicycle_rider(bicycle_parameters: Any) -> dict:
+    """Tutorial cells 12, 13 and 19-21: defined with seat yaw and roll 0, exported with
+    gravity and the disturbance at the saddle, and the parameter values of cell 21."""
+    import sympy.physics.mechanics as me
+
+    parts = tutorial_bicycle_rider()
+    model, bicycle = parts["model"], parts["bicycle"]
+    model.define_connections()
+    model.define_objects()
+    model.seat.symbols["yaw"] = 0
+    model.seat.symbols["roll"] = 0
+    model.define_kinematics()
+    model.define_loads()
+    model.define_constraints()
+    system = model.to_system()
+    disturbance = me.dynamicsymbols("disturbance")
+    system.apply_uniform_gravity(-G * bicycle.ground.get_normal(bicycle.ground.origin))
+    system.add_loads(me.Force(bicycle.rear_frame.saddle.point,
+                              disturbance * bicycle.rear_frame.wheel_hub.axis))
+    constants = model.get_param_values(bicycle_parameters)
+    front = bicycle.front_frame
+    values = dict(constants)
+    values.update({front.symbols["d9"]: values[front.symbols["d3"]],
+                   front.symbols["k"]: 19.4e3, front.symbols["c"]: 9e3,
+                   model.seat.symbols["pitch"]: -0.7, G: 9.81})
+    parts.update(system=system, constants=constants, values=values, disturbance=disturbance)
+    return parts
+
+
 def full_bicycle_rider(*, spring_dampers: bool = False,
                        front_frame: type = bc.RigidFrontFrame) -> bc.BicycleRider:
     """A rider with legs, spherical hips and shoulders, on a leaning seat, with pedals."""

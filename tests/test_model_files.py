@@ -13,7 +13,7 @@ from brim_cli.dynamics import form_eoms, parameter_vector, steady_state
 from brim_cli.model_files import build_model, json_schema_text, load_model_file
 from brim_cli.model_files.derive import derive
 
-from conftest import tutorial_bicycle_rider
+from conftest import defined_tutorial_bicycle_rider, tutorial_whipple
 
 ROOT = Path(__file__).resolve().parents[1]
 MODELS = sorted((ROOT / "models").iterdir())
@@ -87,17 +87,8 @@ def _compare_rhs(file_built, python_system, python_numeric, python_values, guess
 def test_tutorial_whipple_file_equals_the_python_route(browser_jason):
     import sympy.physics.mechanics as me
 
-    import brim_cli as bc
-
     built = build_model(load_model_file(ROOT / "models" / "whipple_tutorial.yaml"))
-    bike = bc.default_whipple_bicycle("my_bike")
-    bike.define_connections()
-    bike.define_objects()
-    bike.rear_wheel.symbols["r"] = sm.Symbol("Rr")
-    bike.front_wheel.symbols["r"] = sm.Symbol("Rf")
-    bike.define_kinematics()
-    bike.define_loads()
-    bike.define_constraints()
+    bike = tutorial_whipple("my_bike")
     system = bike.to_system()
     g = sm.Symbol("g")
     disturbance, steer = me.dynamicsymbols("disturbance steer_torque")
@@ -119,29 +110,10 @@ def test_tutorial_whipple_file_equals_the_python_route(browser_jason):
 
 @pytest.mark.slow
 def test_tutorial_bicycle_rider_file_equals_the_python_route(browser_jason):
-    import sympy.physics.mechanics as me
-
     built = build_model(load_model_file(ROOT / "models" / "bicycle_rider_tutorial.yaml"))
-    parts = tutorial_bicycle_rider()
+    parts = defined_tutorial_bicycle_rider(browser_jason)
     model, bicycle, rider = parts["model"], parts["bicycle"], parts["rider"]
-    model.define_connections()
-    model.define_objects()
-    model.seat.symbols["yaw"] = 0
-    model.seat.symbols["roll"] = 0
-    model.define_kinematics()
-    model.define_loads()
-    model.define_constraints()
-    system = model.to_system()
-    g = sm.Symbol("g")
-    disturbance = me.dynamicsymbols("disturbance")
-    system.apply_uniform_gravity(-g * bicycle.ground.get_normal())
-    system.add_loads(me.Force(bicycle.rear_frame.saddle.point,
-                              disturbance * bicycle.rear_frame.wheel_hub.axis))
-    values = model.get_param_values(browser_jason)
-    front = bicycle.front_frame
-    values.update({front.symbols["d9"]: values[front.symbols["d3"]],
-                   front.symbols["k"]: 19.4e3, front.symbols["c"]: 9e3,
-                   model.seat.symbols["pitch"]: -0.7, g: 9.81})
+    system, values = parts["system"], parts["values"]
     assert _by_name(built.root.get_all_symbols()) == _by_name(model.get_all_symbols())
     assert {str(k): v for k, v in built.values.items()} == \
         {str(k): v for k, v in values.items()}

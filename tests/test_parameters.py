@@ -10,7 +10,7 @@ import brim_cli as bc
 from brim_cli.dynamics import form_eoms, linearize, steady_state
 from brim_cli.parameters.values import BicycleParameterError, hand_grip_offsets
 
-from conftest import G, rolling_disc, whipple, with_gravity
+from conftest import G, rolling_disc, tutorial_whipple, whipple, with_gravity
 
 # oracles.md section 2: the benchmark bicycle in Moore's parametrization.
 MOORE_BENCHMARK = {
@@ -68,14 +68,7 @@ def test_benchmark_gives_moore_parameters(benchmark_parameters):
 
 
 def test_browser_bicycle_only_matches_tutorial_cell_17(browser_jason):
-    bike = whipple()
-    bike.define_connections()
-    bike.define_objects()
-    bike.rear_wheel.symbols["r"] = sm.Symbol("Rr")
-    bike.front_wheel.symbols["r"] = sm.Symbol("Rf")
-    bike.define_kinematics()
-    bike.define_loads()
-    bike.define_constraints()
+    bike = tutorial_whipple("bike")
     values = _by_name(bike.get_param_values(browser_jason))
     assert set(values) == set(TUTORIAL_CELL_17)
     for name, expected in TUTORIAL_CELL_17.items():

@@ -16,7 +16,7 @@ from brim_cli.dynamics import form_eoms, parameter_vector, steady_state
 from brim_cli.parameters.values import benchmark_parameters, measured_parameters
 
 from conftest import (
-    G, full_bicycle_rider, simulate, tutorial_bicycle_rider, whipple, with_gravity)
+    G, defined_tutorial_bicycle_rider, full_bicycle_rider, simulate, whipple, with_gravity)
 
 # SymBRiM tutorial cell 29: sim_br.eval_rhs at the solved initial state, in the order
 # q_ind, q_dep, u_ind, u_dep of cell 14.
@@ -40,30 +40,14 @@ TUTORIAL_MISSING = {  # cell 20
 @pytest.fixture(scope="module")
 def tutorial(browser_jason):
     """Cells 10-15 and 19-21, with brim_cli's equations compiled once."""
-    parts = tutorial_bicycle_rider()
-    bicycle_rider, bicycle, rider = parts["model"], parts["bicycle"], parts["rider"]
+    parts = defined_tutorial_bicycle_rider(browser_jason)
+    bicycle_rider, rider = parts["model"], parts["rider"]
     assert len(bicycle_rider.submodels) == 2 and len(bicycle_rider.connections) == 2
     assert len(rider.left_arm.load_groups) == 1 and len(rider.right_arm.load_groups) == 1
-    # [12]
-    bicycle_rider.define_connections()
-    bicycle_rider.define_objects()
-    bicycle_rider.seat.symbols["yaw"] = 0
-    bicycle_rider.seat.symbols["roll"] = 0
-    bicycle_rider.define_kinematics()
-    bicycle_rider.define_loads()
-    bicycle_rider.define_constraints()
-    # [13]
-    system_br = bicycle_rider.to_system()
-    normal = bicycle.ground.get_normal(bicycle.ground.origin)
-    disturbance = me.dynamicsymbols("disturbance")
-    system_br.apply_uniform_gravity(-G * normal)
-    system_br.add_loads(me.Force(bicycle.rear_frame.saddle.point,
-                                 disturbance * bicycle.rear_frame.wheel_hub.axis))
     # [19]
-    constants_br = bicycle_rider.get_param_values(browser_jason)
-    missing_symbols = bicycle_rider.get_all_symbols().difference(constants_br.keys())
-    parts.update(system=system_br, constants=constants_br, missing=missing_symbols,
-                 disturbance=disturbance, numeric=form_eoms(system_br).compile())
+    constants_br = parts["constants"]
+    parts["missing"] = bicycle_rider.get_all_symbols().difference(constants_br.keys())
+    parts["numeric"] = form_eoms(parts["system"]).compile()
     return parts
 
 

@@ -15,7 +15,7 @@ import numpy as np
 import sympy as sm
 from sympy.printing.pycode import PythonCodePrinter
 
-from brim_cli.dynamics.runtime import FUNCTIONS, compile_function
+from brim_cli.dynamics.runtime import FUNCTIONS, CompiledFunction
 
 __all__ = ["NumericFunction", "Program", "count_operations", "directional_derivative"]
 
@@ -170,8 +170,7 @@ class NumericFunction:
         self.source = "\n".join(lines) + "\n"
         self._program = Program([*preamble, *subexpressions], list(reduced))
         self._operations: int | None = None
-        self._real = compile_function(self.source, self.name)
-        self._complex: Any = None
+        self._compiled = CompiledFunction(self.source, self.name, self.n_outputs)
 
     @property
     def operations(self) -> int:
@@ -202,10 +201,4 @@ class NumericFunction:
 
     def __call__(self, *args: Any, complex_step: bool = False) -> np.ndarray:
         """Evaluate; with ``complex_step=True`` the arguments may be complex."""
-        if complex_step:
-            if self._complex is None:
-                self._complex = compile_function(self.source, self.name, True)
-            values = self._complex(*[np.asarray(a, dtype=complex).tolist() for a in args])
-            return np.array(values, dtype=complex).reshape(self.n_outputs)
-        values = self._real(*[np.asarray(a, dtype=float).tolist() for a in args])
-        return np.array(values, dtype=float).reshape(self.n_outputs)
+        return self._compiled(*args, complex_step=complex_step)

@@ -22,7 +22,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["COMPLEX_NAMESPACE", "REAL_NAMESPACE", "Engine", "compile_function"]
+__all__ = ["COMPLEX_NAMESPACE", "REAL_NAMESPACE", "CompiledFunction", "Engine",
+           "compile_function"]
 
 
 def _complex_atan2(y: complex, x: complex) -> complex:
@@ -58,7 +59,9 @@ def compile_function(source: str, name: str, complex_values: bool = False) -> An
     return scope[name]
 
 
-class _Function:
+class CompiledFunction:
+    """A generated function, evaluated on floats or (for complex steps) complex numbers."""
+
     def __init__(self, source: str, name: str, n_outputs: int) -> None:
         self.source, self.name, self.n_outputs = source, name, n_outputs
         self._real = compile_function(source, name)
@@ -103,11 +106,11 @@ class Engine:
         self.torque_rows = np.array(spec["torque_rows"], dtype=int)
         self.other_rows = np.array(spec["other_rows"], dtype=int)
         sources, sizes = spec["sources"], spec["outputs"]
-        self._dynamics = _Function(sources["dynamics"], "dynamics", sizes["dynamics"])
-        self._holonomic = _Function(sources["holonomic"], "holonomic", sizes["holonomic"])
-        self._velocity = _Function(sources["velocity_constraints"], "velocity_constraints",
+        self._dynamics = CompiledFunction(sources["dynamics"], "dynamics", sizes["dynamics"])
+        self._holonomic = CompiledFunction(sources["holonomic"], "holonomic", sizes["holonomic"])
+        self._velocity = CompiledFunction(sources["velocity_constraints"], "velocity_constraints",
                                    sizes["velocity_constraints"])
-        self._potential = _Function(sources["potential_energy"], "potential_energy", 1)
+        self._potential = CompiledFunction(sources["potential_energy"], "potential_energy", 1)
 
     # Reading the flat outputs -------------------------------------------------------
     def _unpack(self, values: np.ndarray) -> dict[str, np.ndarray]:

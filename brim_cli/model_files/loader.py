@@ -17,7 +17,7 @@ from pydantic import BaseModel, ValidationError
 from brim_cli.core import REGISTRY
 from brim_cli.model_files.schema import SCHEMA_VERSION, entry_model, model_file_class
 from brim_cli.model_files.sources import (
-    Diagnostic, Document, FileError, KeyPath, Location, format_path, read_document)
+    Diagnostic, Document, FileError, KeyPath, Location, format_path, locate, read_document)
 
 __all__ = ["LoadedFile", "load_model_file", "suggest"]
 
@@ -42,12 +42,7 @@ class LoadedFile:
 
     def locate(self, path: KeyPath) -> Location:
         """Location of a key path (or its longest located prefix)."""
-        path = tuple(path)
-        while path:
-            if path in self.locations:
-                return self.locations[path]
-            path = path[:-1]
-        return self.locations.get((), Location(str(self.path)))
+        return locate(self.locations, path, str(self.path))
 
     def diagnostic(self, path: KeyPath, message: str) -> Diagnostic:
         """A diagnostic at a key path of the (merged) file."""
@@ -193,15 +188,7 @@ def load_model_file(path: str | Path) -> LoadedFile:
             seen.add((key_path, message))
             if error["type"] == "union_tag_invalid" and (*key_path, "type") in locations:
                 key_path = (*key_path, "type")
-            where = locations.get(key_path) or _nearest(locations, key_path, str(path))
+            where = locate(locations, key_path, str(path))
             diagnostics.append(Diagnostic(where, format_path(key_path), message))
         raise FileError(diagnostics) from None
     return LoadedFile(path, data, locations, model, included)
-
-
-def _nearest(locations: dict[KeyPath, Location], path: KeyPath, name: str) -> Location:
-    while path:
-        path = path[:-1]
-        if path in locations:
-            return locations[path]
-    return locations.get((), Location(name))

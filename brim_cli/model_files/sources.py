@@ -17,7 +17,8 @@ from typing import Any
 
 import yaml
 
-__all__ = ["Diagnostic", "Document", "FileError", "Location", "format_path", "read_document"]
+__all__ = ["Diagnostic", "Document", "FileError", "Location", "format_path", "locate",
+           "read_document"]
 
 KeyPath = tuple[str | int, ...]
 
@@ -69,6 +70,16 @@ class FileError(Exception):
         super().__init__("\n".join(map(str, diagnostics)))
 
 
+def locate(locations: dict[KeyPath, Location], path: KeyPath, name: str) -> Location:
+    """Location of ``path`` in ``locations``, or of its longest prefix that has one."""
+    path = tuple(path)
+    while path:
+        if path in locations:
+            return locations[path]
+        path = path[:-1]
+    return locations.get((), Location(name))
+
+
 @dataclass
 class Document:
     """The data of a model file and the location of each key path."""
@@ -84,12 +95,7 @@ class Document:
 
     def locate(self, path: KeyPath) -> Location:
         """Location of ``path``, or of its longest prefix that has one."""
-        path = tuple(path)
-        while path:
-            if path in self.locations:
-                return self.locations[path]
-            path = path[:-1]
-        return self.locations.get((), Location(self.name))
+        return locate(self.locations, path, self.name)
 
     def diagnostic(self, path: KeyPath, message: str) -> Diagnostic:
         """A diagnostic at ``path`` of this document."""
