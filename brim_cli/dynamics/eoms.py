@@ -443,6 +443,8 @@ class NumericEquationsOfMotion:
             "torque_bodies": [ld.body for _, ld in body_loads if ld.kind == "torque"],
             "torque_rows": [i for i, ld in body_loads if ld.kind == "torque"],
             "other_rows": [i for i, ld in enumerate(loads) if ld.jacobian is not None],
+            "dependent_coordinates": [self.q.index(s) for s in self.q_dep],
+            "dependent_speeds": [self.u.index(s) for s in self.u_dep],
             "sources": {name: f.source for name, f in functions.items()},
             "outputs": {name: f.n_outputs for name, f in functions.items()},
         }

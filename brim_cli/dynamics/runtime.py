@@ -185,7 +185,12 @@ class Engine:
         rhs = np.empty(n + nc, dtype=forcing.dtype)
         rhs[:n] = forcing
         rhs[n:] = -parts["c"]
-        solution = np.linalg.solve(kkt, rhs)
+        try:
+            solution = np.linalg.solve(kkt, rhs)
+        except np.linalg.LinAlgError:
+            raise ValueError("the constraint Jacobian is singular at this state: the state "
+                             "must satisfy the constraints (make it consistent with "
+                             "project()) and not be a singular configuration") from None
         return solution[:n], -solution[n:]
 
     # Public evaluations ----------------------------------------------------------
@@ -228,6 +233,28 @@ class Engine:
         values = self._velocity([t], q, u, np.zeros(self.n_aux), p, complex_step=complex_step)
         a = values[:nc * na].reshape(nc, na)[:, :self.n_u]
         return a @ np.asarray(u) + values[nc * na:], a
+
+    def project(self, t: float, x: Any, p: Any, tolerance: float = 1e-13,
+                iterations: int = 30) -> np.ndarray:
+        """The consistent state nearest ``x`` that keeps its independent coordinates and
+        speeds: Newton's method on the holonomic constraints for the dependent
+        coordinates, then the velocity constraints for the dependent speeds."""
+        x = np.array(x, dtype=float)
+        nq = self.n_q
+        dep_q = list(self.spec.get("dependent_coordinates", []))
+        for _ in range(iterations):
+            if not dep_q:
+                break
+            residual, jacobian = self.holonomic(t, x[:nq], p)
+            if np.max(np.abs(residual)) < tolerance:
+                break
+            step = np.linalg.lstsq(jacobian[:, dep_q], residual, rcond=None)[0]
+            x[dep_q] -= step
+        dep_u = list(self.spec.get("dependent_speeds", []))
+        if self.n_constraints and dep_u:
+            residual, a = self.velocity_constraints(t, x[:nq], x[nq:], p)
+            x[[nq + i for i in dep_u]] -= np.linalg.solve(a[:, dep_u], residual)
+        return x
 
     def kinetic_energy(self, t: float, x: Any, r: Any, p: Any) -> float:
         """Kinetic energy ``u^T M u / 2``."""

@@ -32,7 +32,7 @@ from brim_cli.model_files.build import BuiltModel
 
 __all__ = ["CACHE_FORMAT", "Derived", "cache_dir", "cache_key", "clear_cache", "derive"]
 
-CACHE_FORMAT = 1
+CACHE_FORMAT = 2
 
 
 def cache_dir() -> Path:

@@ -67,7 +67,7 @@ def symbolic_exports(eoms: EquationsOfMotion) -> dict[str, str]:
     def latex(expr: Any) -> str:
         expr = eoms.to_dynamic(expr)
         if sm.count_ops(expr) > _LATEX_LIMIT:
-            return r"\text{(long: see symbolic.json)}"
+            return r"\text{(long: see the _symbolic.json file)}"
         return sm.latex(expr)
 
     for q, rate in zip(eoms.q, eoms.qdot):
@@ -130,8 +130,16 @@ def _r(r):
     return [0.0] * len(INPUT_NAMES) if r is None else r
 
 
+def consistent_state(x, t=0.0, p=None):
+    """The state nearest x that satisfies the constraints (independent states kept).
+
+    Start from a guess of the dependent coordinates near the intended configuration;
+    e.g. the bicycle's pitch near the steer-axis tilt."""
+    return ENGINE.project(t, x, _p(p))
+
+
 def rhs(t, x, r=None, p=None):
-    """State derivative [q', u'] at a constraint-consistent state x."""
+    """State derivative [q', u'] at a constraint-consistent state x (see consistent_state)."""
     return ENGINE.rhs(t, x, _r(r), _p(p))
 
 
