@@ -89,15 +89,17 @@ def _resolve_includes(document: Document, data: Any, path: KeyPath, locations: d
     return data
 
 
-def _data_path(data: Any, loc: tuple[Any, ...]) -> KeyPath:
+def _data_path(data: Any, loc: tuple[Any, ...], missing: bool = False) -> KeyPath:
     """The key path of a pydantic error location, without union tags."""
     path: list[Any] = []
     current = data
-    for part in loc:
+    for i, part in enumerate(loc):
         if isinstance(current, dict):
             if part in current:
                 path.append(part)
                 current = current[part]
+            elif missing and i == len(loc) - 1:
+                path.append(part)  # the missing key itself
             # otherwise a union tag (the 'type' value or a model name): skip it
         elif isinstance(current, list) and isinstance(part, int) and part < len(current):
             path.append(part)
@@ -181,7 +183,7 @@ def load_model_file(path: str | Path) -> LoadedFile:
         diagnostics = []
         seen: set[tuple[KeyPath, str]] = set()
         for error in exc.errors():
-            key_path = _data_path(data, tuple(error["loc"]))
+            key_path = _data_path(data, tuple(error["loc"]), error["type"] == "missing")
             message = _message(error, data, key_path)
             if (key_path, message) in seen:
                 continue

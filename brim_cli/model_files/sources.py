@@ -228,8 +228,12 @@ def read_document(path: str | Path) -> Document:
         If the file cannot be read.
     """
     path = Path(path)
-    text = path.read_text(encoding="utf-8")
     name = str(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise FileError([Diagnostic(Location(name), "(file)", f"not a UTF-8 text file "
+                                    f"(byte {exc.start}: {exc.reason})")]) from None
     if path.suffix.lower() == ".toml":
         return _read_toml(name, text)
     if path.suffix.lower() in (".yaml", ".yml"):
