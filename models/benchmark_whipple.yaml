@@ -15,6 +15,12 @@ model:
   front_tire: {type: NonHolonomicTire, name: front_tire}
   load_groups:
     - {type: SteerTorque, name: steer}
-    - {type: LateralSaddleForce, name: disturbance}
 parameters:
   - bicycle: Benchmark
+simulation:                     # uncontrolled, inside the self-stable speed range
+  duration: 5.0
+  initial_conditions:
+    forward_speed: 5.0
+    bicycle_u4: 0.5
+  inputs:
+    steer_T: {type: constant, value: 0}

@@ -44,3 +44,21 @@ parameters:
       front_frame_k: 19.4e3
       front_frame_c: 9e3
       seat_pitch: -0.7
+simulation:                     # tutorial cells 27-31
+  duration: 2.5
+  initial_conditions:
+    forward_speed: 3.0
+    bicycle_u4: 0.3                         # roll rate
+    left_arm_q_elbow_flexion: 0.7           # guesses for the arms on the grips
+    right_arm_q_elbow_flexion: 0.7
+    left_shoulder_q_flexion: 0.5
+    right_shoulder_q_flexion: 0.5
+    left_shoulder_q_rotation: -0.6
+  inputs:
+    disturbance: {type: expression, expression: "(30 + 30*t)*sin(2*pi*t)"}
+    left_elbow_T: {type: proportional, signal: bicycle_u4, gain: -50, saturation: 10}
+    right_elbow_T: {type: proportional, signal: bicycle_u4, gain: 50, saturation: 10}
+  animation:
+    vectors:
+      - {point: rear_frame.saddle, direction: rear_frame.wheel_hub.axis,
+         magnitude: disturbance, scale: 0.01, name: disturbance}

@@ -19,3 +19,8 @@ parameters:
       wheel_r: 0.45
       wheel_ixx: wheel_mass * wheel_r**2 / 4
       wheel_iyy: wheel_mass * wheel_r**2 / 2
+simulation:
+  duration: 3.0
+  initial_conditions:
+    forward_speed: 2.0
+    disc_u4: 0.2

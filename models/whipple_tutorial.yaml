@@ -35,3 +35,14 @@ actuators:
 parameters:
   - bicycle: Browser
     rider: Jason
+simulation:                     # tutorial cells 22-26
+  duration: 2.5
+  initial_conditions:
+    forward_speed: 3.0          # sets the rear wheel rate -3 / Rr and guesses the pitch
+  inputs:
+    disturbance: {type: expression, expression: "(30 + 30*t)*sin(2*pi*t)"}
+    steer_torque: {type: proportional, signal: my_bike_u4, gain: -50, saturation: 10}
+  animation:
+    vectors:
+      - {point: rear_frame.saddle, direction: rear_frame.wheel_hub.axis,
+         magnitude: disturbance, scale: 0.01, name: disturbance}

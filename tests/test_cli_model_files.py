@@ -75,12 +75,13 @@ def test_derive_writes_the_forms(tmp_path, capsys):
     assert main(["derive", str(MODELS / "rolling_disc.yaml"), "--output", str(out)]) == 0
     stdout = capsys.readouterr().out
     assert "RollingDisc 'disc'" in stdout and "computed contact forces: tire_Fz(t)" in stdout
-    assert {p.name for p in out.iterdir()} == {"disc_eoms.py", "symbolic.json",
-                                                "equations.tex", "summary.json"}
+    assert {p.name for p in out.iterdir()} == {
+        "rolling_disc_eoms.py", "rolling_disc_symbolic.json", "rolling_disc_equations.tex",
+        "rolling_disc_summary.json"}
     # The module needs numpy only and reproduces the normal-force formula.
     code = (
         "import importlib.util, math, sys\n"
-        f"spec = importlib.util.spec_from_file_location('m', {str(out / 'disc_eoms.py')!r})\n"
+        f"spec = importlib.util.spec_from_file_location('m', {str(out / 'rolling_disc_eoms.py')!r})\n"
         "m = importlib.util.module_from_spec(spec); spec.loader.exec_module(m)\n"
         "assert 'sympy' not in sys.modules and 'brim_cli' not in sys.modules\n"
         "x = [0.0] * len(m.STATE_NAMES)\n"
@@ -93,10 +94,10 @@ def test_derive_writes_the_forms(tmp_path, capsys):
     # The symbolic forms load back with sympy.
     import sympy as sm
 
-    data = json.loads((out / "symbolic.json").read_text())
+    data = json.loads((out / "rolling_disc_symbolic.json").read_text())
     holonomic = [sm.sympify(e) for e in data["holonomic"]]
     assert holonomic == [] and len(data["qdot"]) == 5
-    assert r"\section*{Kinematics}" in (out / "equations.tex").read_text()
+    assert r"\section*{Kinematics}" in (out / "rolling_disc_equations.tex").read_text()
 
 
 def test_derive_json_and_cache(capsys):
@@ -105,7 +106,7 @@ def test_derive_json_and_cache(capsys):
     first = json.loads(capsys.readouterr().out)
     assert first["from_cache"] is False
     assert first["coordinates"]["dependent"] == ["bicycle_q5(t)"]
-    assert first["inputs"] == ["disturbance_F(t)", "steer_T(t)"]
+    assert first["inputs"] == ["steer_T(t)"]
     assert main(["derive", path, "--json"]) == 0
     assert main(["derive", path, "--json"]) == 0
     out = capsys.readouterr().out
@@ -148,3 +149,34 @@ def test_schema_command(tmp_path, capsys):
     assert main(["schema", "--check", str(stale)]) == 1
     assert "regenerate it with: brim schema --output" in capsys.readouterr().err
     assert main(["schema", "--check", str(ROOT / "schemas" / "brim-model.schema.json")]) == 0
+
+
+def test_derive_refuses_an_output_path_that_is_a_file_before_deriving(tmp_path, capsys):
+    target = tmp_path / "taken"
+    target.write_text("not a folder")
+    assert main(["derive", str(MODELS / "whipple_tutorial.yaml"), "-o", str(target)]) == 2
+    err = capsys.readouterr().err
+    assert "is a file" in err and "building" not in err  # refused before any work
+    assert target.read_text() == "not a folder"
+
+
+def test_describe_symbols_takes_one_output_format(capsys):
+    assert main(["describe-symbols", str(MODELS / "rolling_disc.yaml"), "--json",
+                 "--csv"]) == 2
+    assert "choose one of --json and --csv" in capsys.readouterr().err
+
+
+def test_schema_check_names_a_stale_file(tmp_path, capsys):
+    stale = tmp_path / "old.schema.json"
+    stale.write_text("{}\n")
+    assert main(["schema", "--check", str(stale)]) == 1
+    assert f"regenerate it with: brim schema --output {stale}" in capsys.readouterr().err
+
+
+def test_derive_names_the_values_the_equations_still_need(tmp_path, capsys):
+    text = (MODELS / "rolling_disc.yaml").read_text()
+    path = tmp_path / "disc.yaml"
+    path.write_text(text.replace("      wheel_iyy: wheel_mass * wheel_r**2 / 2\n", ""))
+    assert main(["derive", str(path), "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["missing_values"] == {"in_equations": ["wheel_iyy"], "elsewhere": []}

@@ -173,6 +173,11 @@ class WhippleBicycleMoore(WhippleBicycle):
         q, u = self.q, self.u
         return [(0, q[4])], [(0, u[i]) for i in (0, 1, 2, 4, 7)]
 
+    @property
+    def roll_coordinate(self) -> Any:
+        """The roll angle of the rear frame (``q4``), for fall detection."""
+        return self.q[3]
+
     def _upright_guess(self, speed: float, values: dict) -> dict:
         """Guess of the upright, straight-ahead motion at ``speed`` (m/s)."""
         def rolling_radius(wheel: WheelBase) -> float:

@@ -47,6 +47,12 @@ class CranksBase(ModelBase, abstract=True):
     def rotation_axis(self) -> Vector:
         """Axis the cranks turn about."""
 
+    def _plot_items(self) -> list:
+        from brim_cli.simulation.plotter import Line
+
+        return [Line([self.left_pedal_point, self.center_point, self.right_pedal_point],
+                     color="0.4")]
+
 
 class MasslessCranks(CranksBase):
     """Massless cranks with the pedals 180 degrees apart.

@@ -42,6 +42,12 @@ class FrontFrameBase(ModelBase, abstract=True):
         """Attachment of the right hand."""
         return self._right_hand_grip
 
+    def _plot_items(self) -> list:
+        from brim_cli.simulation.plotter import Line
+
+        return [Line([self.wheel_hub.point, self.steer_hub.point, self.left_hand_grip.point]),
+                Line([self.steer_hub.point, self.right_hand_grip.point])]
+
 
 class _RigidBodyFrontFrame:
     """The rigid body of a front frame: mass, inertia and the two grips."""

@@ -43,6 +43,12 @@ class RearFrameBase(ModelBase, abstract=True):
         """Centre of the cranks."""
         return self._bottom_bracket
 
+    def _plot_items(self) -> list:
+        from brim_cli.simulation.plotter import Line
+
+        return [Line([self.bottom_bracket, self.saddle.point, self.wheel_hub.point,
+                      self.steer_hub.point, self.bottom_bracket])]
+
 
 @set_default_convention("moore")
 class RigidRearFrame(RearFrameBase):

@@ -73,6 +73,11 @@ class KnifeEdgeWheel(WheelBase):
         """Radius of the wheel, ``symbols["r"]``."""
         return self.symbols["r"]
 
+    def _plot_items(self) -> list:
+        from brim_cli.simulation.plotter import Circle
+
+        return [Circle(self.center, self.rotation_axis, self.radius)]
+
     def get_param_values(self, bicycle_parameters: Any, **options: Any) -> dict:
         values = super().get_param_values(bicycle_parameters, **options)
         par = benchmark_parameters(bicycle_parameters, include_rider=True)
@@ -106,4 +111,9 @@ class ToroidalWheel(WheelBase):
     def transverse_radius(self) -> Any:
         """Minor radius of the torus, ``symbols["tr"]``."""
         return self.symbols["tr"]
+
+    def _plot_items(self) -> list:
+        from brim_cli.simulation.plotter import Circle
+
+        return [Circle(self.center, self.rotation_axis, self.radius + self.transverse_radius)]
 

@@ -44,6 +44,9 @@ def _handle_errors(command: Any) -> Any:
         except Findings as exc:
             print(f"brim {command.__name__.replace('_', '-')}: {exc}", file=sys.stderr)
             raise typer.Exit(1) from None
+        except SimulationStopped as exc:
+            print(f"brim {command.__name__.replace('_', '-')}: {exc}", file=sys.stderr)
+            raise typer.Exit(exc.code) from None
         except (typer.Exit, typer.Abort):
             raise
         except KeyboardInterrupt:
@@ -53,7 +56,8 @@ def _handle_errors(command: Any) -> Any:
             if _STATE["debug"]:
                 raise
             print(f"brim {command.__name__.replace('_', '-')}: internal error: "
-                  f"{type(exc).__name__}: {exc} (run with --debug for the traceback)",
+                  f"{type(exc).__name__}: {exc} (for the traceback run: brim --debug "
+                  f"{command.__name__.replace('_', '-')} ...)",
                   file=sys.stderr)
             raise typer.Exit(1) from None
 
@@ -260,6 +264,7 @@ def _summary(derived) -> dict[str, Any]:
     built, numeric = derived.built, derived.numeric
     system = built.system
     names = lambda items: [str(s) for s in items]  # noqa: E731
+    missing, used = built.missing_values(), set(numeric.parameters)
     return {
         "file": str(built.file.path), "model": built.root.name,
         "type": type(built.root).__name__,
@@ -273,11 +278,26 @@ def _summary(derived) -> dict[str, Any]:
         "loads": len(system.loads), "actuators": len(system.actuators),
         "inputs": names(numeric.inputs), "reactions": names(numeric.reactions),
         "parameters": len(numeric.parameters),
-        "missing_values": names(built.missing_values()),
+        "missing_values": {
+            "in_equations": names(s for s in missing if s in used),
+            "elsewhere": names(s for s in missing if s not in used)},
         "operations": numeric.operations, "cache_key": derived.key,
         "from_cache": derived.from_cache,
         "timings_s": {k: round(v, 3) for k, v in derived.timings.items()},
     }
+
+
+def _check_output_folder(folder: str) -> None:
+    """Fail before slow work if ``folder`` cannot hold the outputs."""
+    import os
+    from pathlib import Path
+
+    path = Path(folder)
+    if path.exists() and not path.is_dir():
+        raise UsageError(f"the output folder {folder} is a file; give a folder")
+    existing = next((p for p in [path, *path.parents] if p.exists()), Path("."))
+    if not existing.is_dir() or not os.access(existing, os.W_OK | os.X_OK):
+        raise UsageError(f"cannot write in {existing}; choose another output folder")
 
 
 def _write_outputs(folder: str, files: dict[str, str]) -> list[str]:
@@ -295,12 +315,17 @@ def _write_outputs(folder: str, files: dict[str, str]) -> list[str]:
     umask = os.umask(0)
     os.umask(umask)
     for name, text in files.items():
-        handle, temporary = tempfile.mkstemp(dir=target, prefix=f".{name}.")
+        try:
+            handle, temporary = tempfile.mkstemp(dir=target, prefix=f".{name}.")
+        except OSError as exc:
+            raise UsageError(f"cannot write in {target}: {exc.strerror or exc}") from None
         try:
             with os.fdopen(handle, "w", encoding="utf-8") as stream:
                 stream.write(text)
             os.chmod(temporary, 0o666 & ~umask)
             os.replace(temporary, target / name)
+        except OSError as exc:
+            raise UsageError(f"cannot write {target / name}: {exc.strerror or exc}") from None
         finally:
             if os.path.exists(temporary):
                 os.unlink(temporary)
@@ -313,8 +338,8 @@ def _write_outputs(folder: str, files: dict[str, str]) -> list[str]:
 def derive(
     file: Annotated[str, typer.Argument(help="Model file.")],
     output: Annotated[str | None, typer.Option(
-        "--output", "-o", help="Folder for the Python module, symbolic.json, equations.tex "
-        "and summary.json.")] = None,
+        "--output", "-o", help="Folder for <file>_eoms.py (a numpy-only module), "
+        "<file>_symbolic.json, <file>_equations.tex and <file>_summary.json.")] = None,
     no_cache: Annotated[bool, typer.Option("--no-cache", help="Derive again; do not read or "
                                            "write the cache.")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
@@ -323,6 +348,10 @@ def derive(
     from brim_cli.model_files.derive import derive as derive_model
     from brim_cli.model_files.export import python_module
 
+    from pathlib import Path
+
+    if output is not None:
+        _check_output_folder(output)
     start = time.perf_counter()
     _progress(f"building {file}")
     built = _load_and_build(file)
@@ -331,8 +360,10 @@ def derive(
     derived = derive_model(built, use_cache=not no_cache, progress=_progress)
     summary = _summary(derived)
     if output is not None:
-        files = {f"{built.root.name}_eoms.py": python_module(derived), **derived.exports,
-                 "summary.json": json.dumps(summary, indent=2) + "\n"}
+        stem = Path(file).stem
+        files = {f"{stem}_eoms.py": python_module(derived),
+                 **{f"{stem}_{name}": text for name, text in derived.exports.items()},
+                 f"{stem}_summary.json": json.dumps(summary, indent=2) + "\n"}
         summary["written"] = _write_outputs(output, files)
         for path in summary["written"]:
             _progress(f"wrote {path}")
@@ -355,11 +386,100 @@ def derive(
           f"{', '.join(summary['inputs']) or '-'}")
     if summary["reactions"]:
         print(f"  computed contact forces: {', '.join(summary['reactions'])}")
+    missing = summary["missing_values"]
     print(f"  parameters: {summary['parameters']}"
-          + (f"; without a value: {', '.join(summary['missing_values'])}"
-             if summary["missing_values"] else ""))
+          + (f"; needed by the equations but without a value: "
+             f"{', '.join(missing['in_equations'])}" if missing["in_equations"] else ""))
+    if missing["elsewhere"]:
+        print(f"  without a value but not in the equations: {', '.join(missing['elsewhere'])}")
     source = "the cache" if derived.from_cache else "derived now"
     print(f"  generated code: {summary['operations']} operations ({source})")
+
+
+class SimulationStopped(Exception):
+    """The simulation stopped early (exit code 1 for a fall, 2 for a solver failure)."""
+
+    def __init__(self, message: str, code: int) -> None:
+        super().__init__(message)
+        self.code = code
+
+
+@app.command("simulate")
+@_handle_errors
+def simulate(
+    file: Annotated[str, typer.Argument(help="Model file with a 'simulation' section.")],
+    output: Annotated[str, typer.Option("--output", "-o", help="Folder for the results.")],
+    duration: Annotated[float | None, typer.Option(help="Override the simulated time, s.")]
+    = None,
+    no_cache: Annotated[bool, typer.Option("--no-cache", help="Derive the equations again.")]
+    = False,
+    no_animation: Annotated[bool, typer.Option("--no-animation", help="Skip the 3D "
+                                               "animation.")] = False,
+    no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the PNG plots.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the metadata as JSON.")]
+    = False,
+) -> None:
+    """Simulate a model file: trajectory.csv, metadata.json, plots and an animation.
+
+    Exit codes: 0 complete; 1 stopped by an event (the bicycle fell) or an invalid
+    file; 2 the solver failed (the partial trajectory is written, marked
+    incomplete) or the run cannot start (nothing is written).
+    """
+    from brim_cli.model_files import FileError
+    from brim_cli.model_files.derive import derive as derive_model
+    from brim_cli.simulation import InitializationError
+    from brim_cli.simulation.run import prepare, write_results
+
+    if duration is not None and not duration > 0:
+        raise UsageError("--duration must be positive")
+    start = time.perf_counter()
+    built = _load_and_build(file)
+    derived = derive_model(built, use_cache=not no_cache, progress=_progress)
+    try:
+        run = prepare(derived)
+    except FileError as exc:
+        for diagnostic in exc.diagnostics:
+            print(diagnostic)
+        raise Findings(f"{file}: {len(exc.diagnostics)} problem(s)") from None
+    except InitializationError as exc:
+        raise SimulationStopped(f"the initial conditions cannot satisfy the constraints: "
+                                f"{exc} Nothing was written.", 2) from None
+    settings = run.settings
+    end = float(duration if duration is not None else settings["duration"])
+    step = float(settings.get("output_step", 0.01))
+    count = max(1, int(round(end / step)))
+    grid = [i * end / count for i in range(count + 1)]
+    solver = settings.get("solver", {})
+    _progress(f"simulating {end:g} s ({time.perf_counter() - start:.1f} s to set up)")
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    with Progress(TextColumn("simulated"), BarColumn(), TextColumn("{task.fields[t]:7.3f} s"),
+                  TimeElapsedColumn(), console=Console(stderr=True), transient=True) as bar:
+        task = bar.add_task("t", total=end, t=0.0)
+        result = run.simulator.solve(
+            grid, solver="projection" if solver.get("projection", True) else "solve_ivp",
+            method=solver.get("method", "DOP853"), rtol=solver.get("rtol", 1e-8),
+            atol=solver.get("atol", 1e-8), max_step=solver.get("max_step") or float("inf"),
+            progress=lambda t: bar.update(task, completed=t, t=t))
+    settings["duration"] = end
+    _progress(f"{result.status}: t = {result.t[-1]:.3f} s of {end:g} s, "
+              f"{result.evaluations} evaluations in {result.wall_time:.1f} s, largest "
+              f"constraint residual {result.max_residual:.1e}")
+    written = write_results(output, run, result, animation=not no_animation,
+                            plots=not no_plots)
+    for path in written:
+        _progress(f"wrote {path}")
+    if as_json:
+        from pathlib import Path
+
+        print((Path(output) / "metadata.json").read_text())
+    if result.status == "failed":
+        raise SimulationStopped(f"the solver failed: {result.message}; the partial trajectory "
+                                "is written, marked incomplete in metadata.json", 2)
+    if not result.complete:
+        raise SimulationStopped(f"stopped early: {result.message} (the bicycle fell); the "
+                                "trajectory up to then is written, marked in metadata.json", 1)
 
 
 def _owners(built) -> dict[Any, tuple[str, str]]:
@@ -410,6 +530,8 @@ def describe_symbols(
     as_csv: Annotated[bool, typer.Option("--csv", help="Print CSV only.")] = False,
 ) -> None:
     """Every symbol of a model: kind, component, description and value."""
+    if as_json and as_csv:
+        raise UsageError("choose one of --json and --csv")
     built = _load_and_build(file)
     rows = _symbol_rows(built)
     missing = [r["symbol"] for r in rows if r["missing"]]
@@ -455,8 +577,9 @@ def schema(
         except OSError as exc:
             raise UsageError(f"cannot read {check}: {exc.strerror or exc}") from None
         if current != text:
-            print(f"{check} is stale; regenerate it with: brim schema --output {check}",
-                  file=sys.stderr)
+            advice = (f"; regenerate it with: brim schema --output {check}"
+                      if check.endswith(".json") else "")
+            print(f"{check} differs from the generated schema{advice}", file=sys.stderr)
             raise typer.Exit(1)
         return
     if output is not None:

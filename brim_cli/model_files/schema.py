@@ -210,6 +210,68 @@ ParameterEntry = Annotated[
                                        "'parameter_set' or 'values'")]
 
 
+class SolverSettings(Strict):
+    """How to integrate."""
+
+    method: Literal["DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA"] = "DOP853"
+    rtol: float = Field(default=1e-8, gt=0)
+    atol: float = Field(default=1e-8, gt=0)
+    projection: bool = Field(default=True, description="Project onto the constraints at every "
+                             "output time (keeps the residuals at 1e-12).")
+    max_step: float | None = Field(default=None, gt=0)
+
+
+class FallSettings(Strict):
+    """Stop when the bicycle falls: its roll angle beyond a limit."""
+
+    roll_limit: float = Field(default=1.0, gt=0, description="Roll angle limit in rad.")
+
+
+class VectorEntry(Strict):
+    """A vector drawn in the animation: ``scale * magnitude * direction`` at ``point``."""
+
+    point: DottedPath
+    direction: DottedPath
+    magnitude: Expression = 1
+    scale: float = 1.0
+    name: str | None = None
+    color: str = "tab:red"
+
+
+class AnimationSettings(Strict):
+    """The 3D animation of the simulation."""
+
+    enabled: bool = True
+    fps: float = Field(default=25.0, gt=0, le=100)
+    vectors: list[VectorEntry] = Field(default_factory=list)
+
+
+def _controller_union() -> Any:
+    from brim_cli.simulation.controllers import CONTROLLERS
+
+    models = [cls.Parameters for cls in CONTROLLERS.values()]
+    return Annotated[Union[tuple(models)], Field(discriminator="type")]  # noqa: UP007
+
+
+@cache
+def simulation_class() -> type[BaseModel]:
+    """The ``simulation:`` section."""
+    return create_model(
+        "Simulation", __base__=Strict,
+        __doc__="How to simulate the model with 'brim simulate'.",
+        duration=(float, Field(gt=0, description="Simulated time in s.")),
+        output_step=(float, Field(default=0.01, gt=0, description="Time between outputs, s.")),
+        solver=(SolverSettings, Field(default_factory=SolverSettings)),
+        initial_conditions=(dict[str, float], Field(
+            default_factory=dict, description="Coordinates and speeds by name (guesses for the "
+            "dependent ones); 'forward_speed' (m/s) sets the upright motion at that speed.")),
+        inputs=(dict[str, _controller_union()], Field(
+            default_factory=dict, description="A controller for each input, by input name.")),
+        fall=(FallSettings | None, Field(default_factory=FallSettings)),
+        animation=(AnimationSettings, Field(default_factory=AnimationSettings)),
+    )
+
+
 @cache
 def model_file_class(for_schema: bool = False) -> type[BaseModel]:
     """The top-level model of a model file (see `entry_model` for ``for_schema``)."""
@@ -226,6 +288,7 @@ def model_file_class(for_schema: bool = False) -> type[BaseModel]:
         split=(Split | None, None),
         parameters=(list[ParameterEntry], Field(default_factory=list, description=(
             "Parameter sources; later entries override earlier ones."))),
+        simulation=(simulation_class() | None, None),
     )
 
 

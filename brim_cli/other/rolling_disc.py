@@ -78,6 +78,11 @@ class RollingDisc(ModelBase):
     def _dependent_preference(self) -> tuple[list, list]:
         return [], [(0, self.u[0]), (0, self.u[1])]
 
+    @property
+    def roll_coordinate(self):
+        """The roll angle of the disc (``q4``), for fall detection."""
+        return self.q[3]
+
     def _upright_guess(self, speed: float, values: dict) -> dict:
         """Rolling upright along the ground x axis at ``speed`` (m/s)."""
         radius = float(sm.sympify(self.wheel.symbols["r"]).xreplace(values))

@@ -60,6 +60,12 @@ class FixedSacrum(SacrumBase):
                           parent_point=self.torso_wrt_pelvis, child_point=self.torso.body.masscenter)
         self.system.add_joints(joint)
 
+    def _plot_items(self) -> list:
+        from brim_cli.simulation.plotter import Line
+
+        return [Line([self.pelvis.body.masscenter, self.torso.body.masscenter],
+                     color="tab:blue")]
+
     def get_param_values(self, bicycle_parameters: Any, **options: Any) -> dict:
         human = human_of(bicycle_parameters, f"Sacrum {self.name!r}")
         _, torso_com, _ = combined(human, ("T", "C"), human.T)

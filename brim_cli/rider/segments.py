@@ -49,6 +49,13 @@ class PelvisBase(NewtonianBodyMixin, ModelBase, abstract=True):
         """Centre of the right hip joint."""
         return self._right_hip_point
 
+    def _plot_items(self) -> list:
+        from brim_cli.simulation.plotter import Line
+
+        com = self.body.masscenter
+        return [Line([self.left_hip_point, com, self.right_hip_point, self.left_hip_point],
+                     color="tab:blue")]
+
     def get_param_values(self, bicycle_parameters: Any, **options: Any) -> dict:
         human = human_of(bicycle_parameters, f"Pelvis {self.name!r}")
         return _body_values(self.body, human.P.mass, segment_inertia(human.P))
@@ -105,6 +112,13 @@ class TorsoBase(NewtonianBodyMixin, ModelBase, abstract=True):
     def right_shoulder_frame(self) -> ReferenceFrame:
         """Frame of the right shoulder joint on the torso."""
         return self.frame
+
+    def _plot_items(self) -> list:
+        from brim_cli.simulation.plotter import Line
+
+        com = self.body.masscenter
+        return [Line([self.left_shoulder_point, com, self.right_shoulder_point,
+                      self.left_shoulder_point], color="tab:blue")]
 
     def get_param_values(self, bicycle_parameters: Any, **options: Any) -> dict:
         human = human_of(bicycle_parameters, f"Torso {self.name!r}")
@@ -242,6 +256,13 @@ class _PinElbowStickArm:
         self._hand_interpoint.set_pos(fore.masscenter,
                                       (s["l_forearm"] - s["l_forearm_com"]) * fore.z)
         self.system.add_joints(elbow)
+        self._elbow = elbow
+
+    def _plot_items(self) -> list:
+        from brim_cli.simulation.plotter import Line
+
+        return [Line([self.shoulder_interpoint, self._elbow.parent_point, self.hand_interpoint],
+                     color="tab:blue")]
 
     def get_param_values(self, bicycle_parameters: Any, **options: Any) -> dict:
         human = human_of(bicycle_parameters, f"Arm {self.name!r}")
@@ -382,6 +403,14 @@ class _TwoPinStickLeg:
         self._foot_interpoint.set_pos(foot.masscenter,
                                       (s["l_foot"] - s["l_foot_com"]) * foot.x)
         self.system.add_joints(knee, ankle)
+        self._joints_for_plot = (knee, ankle)
+
+    def _plot_items(self) -> list:
+        from brim_cli.simulation.plotter import Line
+
+        knee, ankle = self._joints_for_plot
+        return [Line([self.hip_interpoint, knee.parent_point, ankle.parent_point,
+                      self.foot_interpoint], color="tab:blue")]
 
     def get_param_values(self, bicycle_parameters: Any, **options: Any) -> dict:
         human = human_of(bicycle_parameters, f"Leg {self.name!r}")

@@ -1,0 +1,435 @@
+"""Named controllers and input signals, from a registry so model files can name them.
+
+A controller is data (its parameters, validated by pydantic) until it is bound
+to a simulation; `bind` turns it into a function of ``(t, x)``. Signals are read
+by name: any coordinate or speed (``bicycle_u4``), any other input (evaluated
+first; a loop is an error), and in expressions also the parameters.
+
+===================  ===========================================================
+``constant``         ``value``
+``expression``       ``expression`` of ``t``, states, inputs and parameters
+``sine``             ``amplitude * sin(2 pi frequency t + phase) + offset``
+``chirp``            sine whose frequency goes linearly from ``f0`` to ``f1``
+``step``             ``initial`` before ``time``, ``value`` after
+``proportional``     ``gain * (signal - reference)``, clipped to ``saturation``
+``pid``              proportional, integral and derivative of ``signal``
+``lqr``              state feedback from the linearization at ``speed``
+``time_series``      a column of a CSV file, interpolated linearly in time
+===================  ===========================================================
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any, ClassVar, Literal
+
+import numpy as np
+import sympy as sm
+from pydantic import BaseModel, ConfigDict, Field
+
+from brim_cli.model_files.expressions import ExpressionError, parse_expression
+
+__all__ = ["CONTROLLERS", "Controller", "ControllerError", "SignalContext", "bind_inputs",
+           "controller_from_dict"]
+
+
+class ControllerError(ValueError):
+    """A controller cannot be set up (unknown signal, bad file, loop of inputs).
+
+    ``input_name`` is the input whose controller failed, when known.
+    """
+
+    input_name: str | None = None
+
+
+class SignalContext:
+    """What controllers can read: states and inputs by name, the model's numbers.
+
+    Parameters
+    ----------
+    numeric : NumericEquationsOfMotion
+        The numeric equations (states, inputs, parameters).
+    constants : mapping
+        Parameter values.
+    base_dir : Path
+        Folder for relative file names (time series).
+    steady_state : callable, optional
+        ``speed -> consistent state`` for controllers that linearize (LQR).
+    """
+
+    def __init__(self, numeric: Any, constants: Mapping[sm.Basic, float],
+                 base_dir: Path | None = None,
+                 steady_state: Callable[[float], np.ndarray] | None = None) -> None:
+        self.numeric = numeric
+        self.constants = dict(constants)
+        self.base_dir = base_dir or Path.cwd()
+        self.steady_state = steady_state
+        self.state_index = {_name(s): i for i, s in enumerate(numeric.state)}
+        self.input_names = [_name(r) for r in numeric.inputs]
+        self.functions: dict[str, Callable[[float, np.ndarray], float]] = {}
+        self._evaluating: list[str] = []
+
+    def names(self) -> list[str]:
+        """Every readable signal name."""
+        return sorted([*self.state_index, *self.input_names])
+
+    def reader(self, name: str) -> Callable[[float, np.ndarray], float]:
+        """A function ``(t, x)`` giving the signal ``name``."""
+        if name in self.state_index:
+            index = self.state_index[name]
+            return lambda t, x: float(x[index])
+        if name in self.input_names:
+            def read(t: float, x: np.ndarray) -> float:
+                if name in self._evaluating:
+                    raise ControllerError(f"the inputs depend on each other in a loop: "
+                                          f"{' -> '.join([*self._evaluating, name])}")
+                self._evaluating.append(name)
+                try:
+                    return self.functions[name](t, x)
+                finally:
+                    self._evaluating.pop()
+            return read
+        import difflib
+
+        close = difflib.get_close_matches(name, self.names(), n=2)
+        hint = f"; did you mean {' or '.join(map(repr, close))}?" if close else ""
+        raise ControllerError(f"unknown signal {name!r}{hint} (signals are coordinates, "
+                              "speeds and inputs by name)")
+
+
+def _name(symbol: sm.Basic) -> str:
+    return symbol.func.__name__ if isinstance(symbol, sm.core.function.AppliedUndef) \
+        else str(symbol)
+
+
+class Controller:
+    """Base of controllers: parameters in ``Parameters``, behaviour in `bind`."""
+
+    kind: ClassVar[str] = ""
+    Parameters: ClassVar[type[BaseModel]]
+
+    def __init__(self, **parameters: Any) -> None:
+        self.parameters = self.Parameters(**parameters)
+
+    def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
+        """The input as a function of ``(t, x)``."""
+        raise NotImplementedError
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.parameters!r})"
+
+
+class _Params(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+CONTROLLERS: dict[str, type[Controller]] = {}
+
+
+def _register(cls: type[Controller]) -> type[Controller]:
+    CONTROLLERS[cls.kind] = cls
+    return cls
+
+
+def _clip(value: float, limit: float | None) -> float:
+    return value if limit is None else max(-limit, min(limit, value))
+
+
+@_register
+class Constant(Controller):
+    """A constant input."""
+
+    kind = "constant"
+
+    class Parameters(_Params):
+        type: Literal["constant"] = "constant"
+        value: float
+
+    def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
+        value = self.parameters.value
+        return lambda t, x: value
+
+
+@_register
+class Expression(Controller):
+    """An expression of ``t``, the states, other inputs and the parameters."""
+
+    kind = "expression"
+
+    class Parameters(_Params):
+        type: Literal["expression"] = "expression"
+        expression: str | float
+
+    def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
+        from brim_cli.dynamics.codegen import NumericFunction
+
+        constants = {_name(k): v for k, v in context.constants.items()}
+        used: dict[str, sm.Symbol] = {}
+
+        def resolve(name: str) -> sm.Basic:
+            if name == "t":
+                return used.setdefault("t", sm.Symbol("t"))
+            if name in constants:
+                return sm.Float(constants[name])
+            context.reader(name)  # raises for unknown names
+            return used.setdefault(name, sm.Symbol(f"signal_{name}"))
+
+        try:
+            expr = parse_expression(self.parameters.expression, resolve)
+        except ExpressionError as exc:
+            raise ControllerError(str(exc)) from None
+        names = [n for n in used if n != "t"]
+        function = NumericFunction("signal", [("t", [used.get("t", sm.Symbol("t"))]),
+                                              ("s", [used[n] for n in names])], [expr])
+        readers = [context.reader(n) for n in names]
+        return lambda t, x: float(function([t], [r(t, x) for r in readers])[0])
+
+
+@_register
+class Sine(Controller):
+    """``amplitude * sin(2 pi frequency t + phase) + offset``."""
+
+    kind = "sine"
+
+    class Parameters(_Params):
+        type: Literal["sine"] = "sine"
+        amplitude: float
+        frequency: float = Field(description="Hz")
+        phase: float = 0.0
+        offset: float = 0.0
+
+    def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
+        p = self.parameters
+        return lambda t, x: p.amplitude * math.sin(2 * math.pi * p.frequency * t + p.phase) \
+            + p.offset
+
+
+@_register
+class Chirp(Controller):
+    """A sine sweeping linearly from ``f0`` to ``f1`` Hz over ``duration`` seconds."""
+
+    kind = "chirp"
+
+    class Parameters(_Params):
+        type: Literal["chirp"] = "chirp"
+        amplitude: float
+        f0: float
+        f1: float
+        duration: float = Field(gt=0)
+        offset: float = 0.0
+
+    def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
+        p = self.parameters
+        rate = (p.f1 - p.f0) / p.duration
+        return lambda t, x: p.amplitude * math.sin(
+            2 * math.pi * (p.f0 * t + rate * t * t / 2)) + p.offset
+
+
+@_register
+class Step(Controller):
+    """``initial`` before ``time``, ``value`` from then on."""
+
+    kind = "step"
+
+    class Parameters(_Params):
+        type: Literal["step"] = "step"
+        time: float
+        value: float
+        initial: float = 0.0
+
+    def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
+        p = self.parameters
+        return lambda t, x: p.value if t >= p.time else p.initial
+
+
+@_register
+class Proportional(Controller):
+    """Saturated proportional feedback: ``clip(gain * (signal - reference))``.
+
+    The tutorial's steer torque ``-10 * clip(roll_rate / 0.2, -1, 1)`` is
+    ``gain: -50, saturation: 10`` on the roll rate.
+    """
+
+    kind = "proportional"
+
+    class Parameters(_Params):
+        type: Literal["proportional"] = "proportional"
+        signal: str
+        gain: float
+        reference: float = 0.0
+        saturation: float | None = Field(default=None, gt=0)
+
+    def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
+        p = self.parameters
+        read = context.reader(p.signal)
+        return lambda t, x: _clip(p.gain * (read(t, x) - p.reference), p.saturation)
+
+
+class StatefulInput:
+    """An input with internal states integrated with the model (e.g. a PID integral)."""
+
+    def __init__(self, n_states: int, output: Callable, derivative: Callable) -> None:
+        self.n_states = n_states
+        self._output = output
+        self._derivative = derivative
+        self.z = np.zeros(n_states)
+
+    def __call__(self, t: float, x: np.ndarray) -> float:
+        return self._output(t, x, self.z)
+
+    def derivative(self, t: float, x: np.ndarray) -> np.ndarray:
+        """Rate of the internal states."""
+        return self._derivative(t, x, self.z)
+
+
+@_register
+class PID(Controller):
+    """``kp e + ki integral(e) + kd de/dt`` of ``e = reference - signal``, saturated.
+
+    The derivative uses ``rate`` (a signal, e.g. the speed of the coordinate);
+    without it the derivative term must be 0.
+    """
+
+    kind = "pid"
+
+    class Parameters(_Params):
+        type: Literal["pid"] = "pid"
+        signal: str
+        kp: float = 0.0
+        ki: float = 0.0
+        kd: float = 0.0
+        reference: float = 0.0
+        rate: str | None = Field(default=None, description="Signal that is the rate of "
+                                 "'signal' (for the derivative term).")
+        saturation: float | None = Field(default=None, gt=0)
+
+    def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
+        p = self.parameters
+        read = context.reader(p.signal)
+        if p.kd and p.rate is None:
+            raise ControllerError("a PID with kd needs 'rate': the signal that is the rate "
+                                  f"of {p.signal!r} (e.g. the matching speed)")
+        read_rate = context.reader(p.rate) if p.rate else (lambda t, x: 0.0)
+
+        def output(t: float, x: np.ndarray, z: np.ndarray) -> float:
+            error = p.reference - read(t, x)
+            return _clip(p.kp * error + p.ki * z[0] - p.kd * read_rate(t, x), p.saturation)
+
+        return StatefulInput(1, output, lambda t, x, z: np.array([p.reference - read(t, x)]))
+
+
+@_register
+class LQR(Controller):
+    """Linear-quadratic state feedback about upright motion at ``speed``.
+
+    The gains come from the linearization of the model (independent states
+    without the ignorable ones) with ``Q = q * I`` and ``R = r`` for this one
+    input; the feedback acts on the deviation from the steady motion.
+    """
+
+    kind = "lqr"
+
+    class Parameters(_Params):
+        type: Literal["lqr"] = "lqr"
+        speed: float = Field(description="Forward speed of the linearization, m/s.")
+        q: float | list[float] = Field(default=1.0, description="State weights: one number "
+                                       "or one per reduced state.")
+        r: float = Field(default=1.0, gt=0, description="Input weight.")
+        saturation: float | None = Field(default=None, gt=0)
+
+    def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
+        from scipy.linalg import solve_continuous_are
+
+        from brim_cli.dynamics import linearize
+
+        if context.steady_state is None:
+            raise ControllerError("an LQR controller needs the model's steady motion")
+        p = self.parameters
+        numeric = context.numeric
+        state = context.steady_state(p.speed)
+        lin = linearize(numeric, state, context.constants)
+        a, kept = lin.reduced()
+        keep = [lin.states.index(s) for s in kept]
+        own = getattr(self, "input_name", None)
+        if own is None or own not in context.input_names:
+            raise ControllerError("an LQR controller must drive an input of the model")
+        column = context.input_names.index(own)
+        b = lin.B[keep, column:column + 1]
+        weights = np.atleast_1d(np.asarray(p.q, dtype=float))
+        if weights.size not in (1, len(keep)):
+            raise ControllerError(f"q needs 1 or {len(keep)} weights (states: "
+                                  f"{', '.join(map(str, kept))})")
+        q = np.diag(np.broadcast_to(weights, (len(keep),)))
+        try:
+            riccati = solve_continuous_are(a, b, q, np.array([[p.r]]))
+        except (np.linalg.LinAlgError, ValueError) as exc:
+            raise ControllerError(f"no LQR gains at {p.speed} m/s: {exc}") from None
+        gains = (b.T @ riccati / p.r).ravel()
+        index = [numeric.state.index(s) for s in kept]
+        reference = state[index]
+        self.gains = dict(zip(map(str, kept), gains.tolist()))
+        return lambda t, x: _clip(float(-gains @ (np.asarray(x)[index] - reference)),
+                                  p.saturation)
+
+
+@_register
+class TimeSeries(Controller):
+    """A column of a CSV file (with a header), interpolated linearly in time."""
+
+    kind = "time_series"
+
+    class Parameters(_Params):
+        type: Literal["time_series"] = "time_series"
+        file: str
+        column: str
+        time_column: str = "t"
+
+    def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
+        p = self.parameters
+        path = context.base_dir / p.file
+        try:
+            with open(path, newline="", encoding="utf-8") as stream:
+                rows = list(csv.DictReader(stream))
+        except OSError as exc:
+            raise ControllerError(f"cannot read {p.file}: {exc.strerror or exc}") from None
+        if not rows or p.time_column not in rows[0] or p.column not in rows[0]:
+            columns = ", ".join(rows[0]) if rows else "none"
+            raise ControllerError(f"{p.file} needs the columns {p.time_column!r} and "
+                                  f"{p.column!r} (it has: {columns})")
+        try:
+            times = np.array([float(r[p.time_column]) for r in rows])
+            values = np.array([float(r[p.column]) for r in rows])
+        except ValueError as exc:
+            raise ControllerError(f"{p.file}: not a number: {exc}") from None
+        if np.any(np.diff(times) <= 0):
+            raise ControllerError(f"{p.file}: the times must increase")
+        return lambda t, x: float(np.interp(t, times, values))
+
+
+def controller_from_dict(data: Mapping[str, Any]) -> Controller:
+    """A controller from its model-file mapping (``type`` and parameters)."""
+    kind = data.get("type")
+    if kind not in CONTROLLERS:
+        raise ControllerError(f"unknown controller type {kind!r} (types: "
+                              f"{', '.join(sorted(CONTROLLERS))})")
+    return CONTROLLERS[kind](**dict(data))
+
+
+def bind_inputs(controllers: Mapping[str, Controller], context: SignalContext
+                ) -> dict[str, Callable[[float, np.ndarray], float]]:
+    """Bind controllers by input name; they may read each other."""
+    unknown = [name for name in controllers if name not in context.input_names]
+    if unknown:
+        raise ControllerError(f"not an input of the model: {', '.join(unknown)} (inputs: "
+                              f"{', '.join(context.input_names) or 'none'})")
+    for name, controller in controllers.items():
+        controller.input_name = name  # type: ignore[attr-defined]
+        try:
+            context.functions[name] = controller.bind(context)
+        except ControllerError as exc:
+            exc.input_name = name
+            raise
+    return dict(context.functions)

@@ -1,0 +1,234 @@
+"""A 3D plotter of models (tutorial cells 26 and 31), on matplotlib only.
+
+Each component says what to draw through one hook, ``_plot_items()``: lines
+through points (frames as sticks, rider segments) and circles (wheels). The
+plotter gathers them from the whole model, turns every position into generated
+numeric code of the coordinates, inputs and parameters, and draws them in a
+matplotlib 3D axes; `animate` returns a ``FuncAnimation``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import sympy as sm
+from sympy.physics.mechanics import Point, ReferenceFrame, Vector
+
+from brim_cli.dynamics.codegen import NumericFunction
+
+__all__ = ["Circle", "Line", "Plotter"]
+
+
+@dataclass
+class Line:
+    """A polyline through points."""
+
+    points: list[Point]
+    color: str = "k"
+    width: float = 2.0
+
+
+@dataclass
+class Circle:
+    """A circle: centre, normal axis (a Vector) and radius (an expression)."""
+
+    center: Point
+    axis: Vector
+    radius: Any
+    color: str = "k"
+    width: float = 1.5
+
+
+@dataclass
+class _Arrow:
+    point: Point
+    vector: Vector
+    name: str
+    color: str
+    scale: float
+
+
+class Plotter:
+    """Draw and animate a defined model.
+
+    Parameters
+    ----------
+    model : ModelBase
+        A defined model (its root).
+    ax : matplotlib 3D axes, optional
+        Created when not given.
+    """
+
+    def __init__(self, model: Any, ax: Any = None) -> None:
+        import matplotlib
+
+        if ax is None:
+            matplotlib.use("Agg", force=False)
+            import matplotlib.pyplot as plt
+
+            _, ax = plt.subplots(subplot_kw={"projection": "3d"}, figsize=(8, 8))
+        self.model = model
+        self.ax = ax
+        system = model.system
+        self.frame: ReferenceFrame = system.frame
+        self.origin: Point = system.fixed_point
+        self.items: list[Line | Circle] = []
+        for comp in model._walk():
+            hook = getattr(comp, "_plot_items", None)
+            if hook is not None:
+                self.items.extend(hook())
+        self.arrows: list[_Arrow] = []
+        self._function: NumericFunction | None = None
+        self._values: np.ndarray | None = None
+        self._artists: list[Any] = []
+        self._label: Any = None
+
+    @classmethod
+    def from_model(cls, model: Any, ax: Any = None) -> Plotter:
+        """A plotter of a defined model (as in the tutorial)."""
+        return cls(model, ax)
+
+    def add_vector(self, vector: Vector, point: Point, name: str = "", color: str = "r",
+                   scale: float = 1.0) -> None:
+        """Draw ``scale * vector`` as an arrow at ``point``."""
+        self.arrows.append(_Arrow(point, vector, name, color, scale))
+        self._function = None
+
+    # Numeric code ---------------------------------------------------------------------
+    def _expressions(self) -> list[sm.Expr]:
+        exprs: list[sm.Expr] = []
+        for item in self.items:
+            if isinstance(item, Line):
+                for point in item.points:
+                    exprs += list(point.pos_from(self.origin).to_matrix(self.frame))
+            else:
+                exprs += list(item.center.pos_from(self.origin).to_matrix(self.frame))
+                exprs += list(item.axis.to_matrix(self.frame))
+                exprs.append(sm.sympify(item.radius))
+        for arrow in self.arrows:
+            exprs += list(arrow.point.pos_from(self.origin).to_matrix(self.frame))
+            exprs += list(arrow.vector.to_matrix(self.frame))
+        return exprs
+
+    def lambdify_system(self, arguments: tuple[Sequence[Any], Sequence[Any], Sequence[Any]]
+                        ) -> None:
+        """Generate the position code for ``(states, inputs, parameters)``."""
+        states, inputs, parameters = (list(a) for a in arguments)
+        self._function = NumericFunction("positions", [("x", states), ("r", inputs),
+                                                       ("p", parameters)], self._expressions())
+        self._arguments = (states, inputs, parameters)
+
+    def evaluate_system(self, x: Sequence[float], r: Sequence[float], p: Sequence[float]
+                        ) -> None:
+        """Evaluate the positions at a state, inputs and parameters."""
+        if self._function is None:
+            raise RuntimeError("Call lambdify_system first.")
+        self._values = self._function(x, r, p)
+
+    def _geometry(self) -> tuple[list[np.ndarray], list[tuple[np.ndarray, np.ndarray]]]:
+        values = self._values
+        if values is None:
+            raise RuntimeError("Call evaluate_system first.")
+        pos, polylines = 0, []
+        for item in self.items:
+            if isinstance(item, Line):
+                n = len(item.points)
+                polylines.append(values[pos:pos + 3 * n].reshape(n, 3))
+                pos += 3 * n
+            else:
+                center, axis, radius = values[pos:pos + 3], values[pos + 3:pos + 6], \
+                    values[pos + 6]
+                pos += 7
+                axis = axis / (np.linalg.norm(axis) or 1.0)
+                helper = np.array([1.0, 0, 0]) if abs(axis[0]) < 0.9 else np.array([0, 1.0, 0])
+                e1 = np.cross(axis, helper)
+                e1 /= np.linalg.norm(e1)
+                e2 = np.cross(axis, e1)
+                angles = np.linspace(0, 2 * np.pi, 37)
+                polylines.append(center + radius * (np.outer(np.cos(angles), e1)
+                                                    + np.outer(np.sin(angles), e2)))
+        arrows = []
+        for arrow in self.arrows:
+            start, vector = values[pos:pos + 3], values[pos + 3:pos + 6] * arrow.scale
+            pos += 6
+            arrows.append((start, vector))
+        return polylines, arrows
+
+    # Drawing ------------------------------------------------------------------------------
+    def plot(self) -> list[Any]:
+        """Draw the model at the evaluated state; returns the artists."""
+        polylines, arrows = self._geometry()
+        for artist in self._artists:
+            artist.remove()
+        self._artists = []
+        styles = [(item.color, item.width) for item in self.items]
+        for line, (color, width) in zip(polylines, styles):
+            (artist,) = self.ax.plot(line[:, 0], line[:, 1], line[:, 2], color=color, lw=width)
+            self._artists.append(artist)
+        for (start, vector), arrow in zip(arrows, self.arrows):
+            self._artists.append(self.ax.quiver(*start, *vector, color=arrow.color))
+            if arrow.name:
+                self._artists.append(self.ax.text(*(start + vector), arrow.name,
+                                                  color=arrow.color))
+        return self._artists
+
+    def center(self) -> np.ndarray:
+        """Centre of the drawing at the evaluated state."""
+        polylines, _ = self._geometry()
+        points = np.vstack(polylines) if polylines else np.zeros((1, 3))
+        return (points.min(0) + points.max(0)) / 2
+
+    def follow(self, half_width: float) -> None:
+        """Centre the x-y view on the model, ``half_width`` to each side."""
+        center = self.center()
+        self.ax.set_xlim(center[0] - half_width, center[0] + half_width)
+        self.ax.set_ylim(center[1] + half_width, center[1] - half_width)
+
+    def animate(self, frame_values: Callable[[float], tuple[Any, Any, Any]],
+                frames: Sequence[float], label: bool = True, follow: float | None = None,
+                **kwargs: Any) -> Any:
+        """A matplotlib animation; ``frame_values(t)`` gives ``(x, r, p)`` at time ``t``.
+
+        With ``follow`` the view moves with the model, that many metres to each side.
+        """
+        from matplotlib.animation import FuncAnimation
+
+        figure = self.ax.figure
+        if label and self._label is None:
+            self._label = self.ax.text2D(0.03, 0.95, "", transform=self.ax.transAxes)
+
+        def update(t: float) -> list[Any]:
+            self.evaluate_system(*frame_values(t))
+            if follow is not None:
+                self.follow(follow)
+            artists = self.plot()
+            if self._label is not None:
+                self._label.set_text(f"t = {t:5.2f} s")
+                artists = [*artists, self._label]
+            return artists
+
+        kwargs.setdefault("blit", False)
+        return FuncAnimation(figure, update, frames=list(frames), **kwargs)
+
+    def ground_grid(self, x_range: tuple[float, float], y_range: tuple[float, float],
+                    step: float = 0.5) -> None:
+        """A wireframe of the ground plane z = 0 (the ground frame's x-y plane)."""
+        x = np.arange(x_range[0], x_range[1] + step / 2, step)
+        y = np.arange(y_range[0], y_range[1] + step / 2, step)
+        grid_x, grid_y = np.meshgrid(x, y)
+        self.ax.plot_wireframe(grid_x, grid_y, np.zeros_like(grid_x), color="k", alpha=0.25,
+                               rstride=1, cstride=1, linewidth=0.5)
+
+    def extent(self, states: np.ndarray, r: Sequence[float], p: Sequence[float]
+               ) -> np.ndarray:
+        """Bounding box (3 x 2) of the drawing over the given states (columns)."""
+        low, high = np.full(3, np.inf), np.full(3, -np.inf)
+        for x in np.atleast_2d(states).T:
+            self.evaluate_system(x, r, p)
+            polylines, _ = self._geometry()
+            points = np.vstack(polylines) if polylines else np.zeros((1, 3))
+            low, high = np.minimum(low, points.min(0)), np.maximum(high, points.max(0))
+        return np.column_stack([low, high])

@@ -1,0 +1,314 @@
+"""Running the ``simulation:`` section of a model file and writing its results.
+
+`prepare` sets up a `Simulator` from a derived model file (initial conditions
+by name, controllers, the fall event); `write_results` writes
+``trajectory.csv``, ``metadata.json``, PNG plots and the animation into a folder,
+all through a scratch folder so that nothing half-written is left behind.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import platform
+import shutil
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import sympy as sm
+
+from brim_cli.model_files.derive import Derived
+from brim_cli.model_files.loader import suggest
+from brim_cli.model_files.sources import Diagnostic, FileError
+from brim_cli.simulation.controllers import (
+    ControllerError, SignalContext, bind_inputs, controller_from_dict)
+from brim_cli.simulation.simulator import InitializationError, SimulationResult, Simulator
+
+__all__ = ["PreparedRun", "prepare", "write_results"]
+
+
+@dataclass
+class PreparedRun:
+    """A simulator ready to run a model file's simulation section."""
+
+    derived: Derived
+    settings: dict[str, Any]
+    simulator: Simulator
+    guess: dict[sm.Basic, float]
+    roll: sm.Basic | None
+    extras: dict[str, Any] = field(default_factory=dict)
+
+
+def _name(symbol: sm.Basic) -> str:
+    return symbol.func.__name__ if isinstance(symbol, sm.core.function.AppliedUndef) \
+        else str(symbol)
+
+
+def prepare(derived: Derived) -> PreparedRun:
+    """Set up the simulation of a derived model file.
+
+    Raises
+    ------
+    FileError
+        For a missing section, unknown names, controllers that cannot be set up
+        and parameters without values, located in the file.
+    InitializationError
+        When the initial conditions cannot satisfy the constraints.
+    """
+    built = derived.built
+    loaded = built.file
+    problems: list[Diagnostic] = []
+    settings = loaded.data.get("simulation")
+    if not settings:
+        raise FileError([loaded.diagnostic((), "the model file has no 'simulation' section "
+                                               "(see docs/model_files.md)")])
+    numeric = derived.numeric
+    missing = [s for s in numeric.parameters if s not in built.values]
+    if missing:
+        raise FileError([loaded.diagnostic(("parameters",), "no value for "
+                                           f"{', '.join(sorted(map(str, missing)))}; give "
+                                           "them in parameters.values")])
+    states = {_name(s): s for s in numeric.state}
+    initial = dict(settings.get("initial_conditions") or {})
+    speed = float(initial.pop("forward_speed", 0.0))
+    guess = dict(built.root.steady_state_guess(speed, built.values))
+    for name, value in initial.items():
+        if name not in states:
+            problems.append(loaded.diagnostic(
+                ("simulation", "initial_conditions", name),
+                f"{name!r} is not a coordinate or speed of the model{suggest(name, states)}"))
+            continue
+        guess[states[name]] = float(value)
+    simulator = Simulator(numeric)
+    simulator.constants = built.values
+
+    def steady(speed_: float) -> np.ndarray:
+        from brim_cli.dynamics import steady_state
+
+        return steady_state(numeric, built.root.steady_state_guess(speed_, built.values),
+                            built.values)
+
+    context = SignalContext(numeric, built.values, loaded.path.parent, steady)
+    controllers = {}
+    for name, entry in (settings.get("inputs") or {}).items():
+        try:
+            controllers[name] = controller_from_dict(entry)
+        except (ControllerError, ValueError) as exc:
+            problems.append(loaded.diagnostic(("simulation", "inputs", name), str(exc)))
+    without = [n for n in context.input_names if n not in controllers]
+    if without:
+        problems.append(loaded.diagnostic(
+            ("simulation", "inputs"), f"no controller for the input(s) {', '.join(without)}; "
+            "give each one, e.g. {type: constant, value: 0}"))
+    for name in list(controllers):
+        if name not in context.input_names:
+            problems.append(loaded.diagnostic(
+                ("simulation", "inputs", name),
+                f"{name!r} is not an input of the model{suggest(name, context.input_names)} "
+                f"(inputs: {', '.join(context.input_names) or 'none'})"))
+            controllers.pop(name)
+    if problems:
+        raise FileError(problems)
+    try:
+        functions = bind_inputs(controllers, context)
+    except ControllerError as exc:
+        where = ("simulation", "inputs", exc.input_name) if exc.input_name else \
+            ("simulation", "inputs")
+        raise FileError([loaded.diagnostic(where, str(exc))]) from None
+    simulator.inputs = {r: functions[_name(r)] for r in numeric.inputs}
+    simulator.initial_conditions = guess
+    roll = next((c.roll_coordinate for c in built.root._walk()
+                 if hasattr(c, "roll_coordinate")), None)
+    fall = settings.get("fall", {})
+    if fall is not None and roll is not None:
+        limit = float((fall or {}).get("roll_limit", 1.0))
+        index = numeric.state.index(roll)
+        simulator.events = [("fell", lambda t, x: limit - abs(x[index]))]
+    try:
+        simulator.initialize()
+    except InitializationError:
+        raise
+    return PreparedRun(derived, settings, simulator, guess, roll)
+
+
+def _trajectory_table(run: PreparedRun, result: SimulationResult) -> tuple[list[str], np.ndarray]:
+    simulator, numeric = run.simulator, run.simulator.numeric
+    inputs = simulator.input_history(result.t, result.x)
+    p = simulator._p
+    columns = ["t", *[_name(s) for s in numeric.state], *[_name(r) for r in numeric.inputs]]
+    blocks = [result.t[None, :], result.x, inputs]
+    if numeric.reactions:
+        forces = np.array([numeric.engine.reaction_forces(t, x, r, p)
+                           for t, x, r in zip(result.t, result.x.T, inputs.T)]).T
+        columns += [_name(r) for r in numeric.reactions]
+        blocks.append(forces)
+    kinetic = [numeric.kinetic_energy(t, x, r, p) for t, x, r in
+               zip(result.t, result.x.T, inputs.T)]
+    potential = [numeric.potential_energy(t, x, p) for t, x in zip(result.t, result.x.T)]
+    columns += ["kinetic_energy", "potential_energy"]
+    blocks += [np.array([kinetic]), np.array([potential])]
+    return columns, np.vstack(blocks)
+
+
+def _csv_text(columns: list[str], table: np.ndarray) -> str:
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(columns)
+    for row in table.T:
+        writer.writerow([repr(float(v)) for v in row])
+    return buffer.getvalue()
+
+
+def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun) -> list[str]:
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    numeric = run.simulator.numeric
+    groups = {"coordinates.png": [_name(s) for s in numeric.q],
+              "speeds.png": [_name(s) for s in numeric.u],
+              "inputs.png": [_name(r) for r in numeric.inputs]}
+    written = []
+    t = table[0]
+    for filename, names in groups.items():
+        if not names:
+            continue
+        figure, ax = plt.subplots(figsize=(9, 5))
+        for name in names:
+            ax.plot(t, table[columns.index(name)], label=name, lw=1.2)
+        ax.set_xlabel("time [s]")
+        ax.set_title(filename[:-4].capitalize())
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, ncol=2 if len(names) > 8 else 1, loc="best")
+        figure.tight_layout()
+        figure.savefig(folder / filename, dpi=100)
+        plt.close(figure)
+        written.append(filename)
+    return written
+
+
+def _animation(folder: Path, run: PreparedRun, result: SimulationResult,
+               fps: float) -> list[str]:
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FFMpegWriter, PillowWriter
+    from scipy.interpolate import interp1d
+
+    from brim_cli.model_files.expressions import parse_expression
+    from brim_cli.model_files.paths import resolve_path
+    from brim_cli.simulation.plotter import Plotter
+
+    built = run.derived.built
+    simulator, numeric = run.simulator, run.simulator.numeric
+    values = built.values
+    parameters = sorted(values, key=str)
+    p = [values[s] for s in parameters]
+    figure, ax = plt.subplots(subplot_kw={"projection": "3d"}, figsize=(7, 6))
+    plotter = Plotter(built.root, ax)
+    inputs_by_name = {_name(r): r for r in numeric.inputs}
+    for vector in run.settings.get("animation", {}).get("vectors", []):
+        point = resolve_path(vector["point"], built.components, "point")
+        direction = resolve_path(vector["direction"], built.components, "vector")
+        size = parse_expression(vector.get("magnitude", 1),
+                                lambda n: inputs_by_name.get(n) or sm.Symbol(n))
+        plotter.add_vector(size * direction, point, vector.get("name") or "",
+                           vector.get("color", "tab:red"), float(vector.get("scale", 1.0)))
+    plotter.lambdify_system((numeric.state, numeric.inputs, parameters))
+    history = simulator.input_history(result.t, result.x)
+    if len(result.t) > 1:
+        state_at = interp1d(result.t, result.x, axis=1)
+        input_at = interp1d(result.t, history, axis=1) if len(history) else (lambda t: [])
+    else:  # pragma: no cover - a run stopped at once
+        state_at, input_at = (lambda t: result.x[:, 0]), (lambda t: history[:, 0])
+    frames = np.arange(result.t[0], result.t[-1] + 1e-9, 1.0 / fps)
+    extent = plotter.extent(result.x[:, ::max(1, len(result.t) // 50)], history[:, 0]
+                            if len(history) else [], p)
+    # The view follows the model; the ground grid covers the whole path.
+    size = float(np.max(np.abs(extent[2])))
+    half = max(1.0, 0.75 * size + 0.3)
+    plotter.ground_grid((extent[0, 0] - half, extent[0, 1] + half),
+                        (extent[1, 0] - half, extent[1, 1] + half), step=0.5)
+    ax.set_zlim(0.05, -2 * half + 0.05)  # z points down: the ground at the bottom
+    ax.set_box_aspect((1, 1, 1))
+    ax.view_init(19, 14)
+    ax.set_axis_off()
+    animation = plotter.animate(lambda t: (state_at(t), input_at(t), p), frames, follow=half)
+    written = []
+    animation.save(folder / "animation.gif", writer=PillowWriter(fps=fps), dpi=70)
+    written.append("animation.gif")
+    if shutil.which("ffmpeg"):
+        try:
+            animation.save(folder / "animation.mp4", writer=FFMpegWriter(fps=fps), dpi=100)
+            written.append("animation.mp4")
+        except Exception:  # noqa: BLE001 - a broken ffmpeg is not fatal; the GIF is there
+            pass
+    plt.close(figure)
+    return written
+
+
+def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult, *,
+                  animation: bool = True, plots: bool = True) -> list[str]:
+    """Write the results into ``folder`` (created); returns the written paths."""
+    import brim_cli
+
+    target = Path(folder)
+    target.mkdir(parents=True, exist_ok=True)
+    scratch = Path(tempfile.mkdtemp(dir=target, prefix=".partial-"))
+    start = time.perf_counter()
+    try:
+        columns, table = _trajectory_table(run, result)
+        files = {"trajectory.csv": _csv_text(columns, table)}
+        for name, text in files.items():
+            (scratch / name).write_text(text, encoding="utf-8")
+        made = list(files)
+        if plots:
+            made += _plots(scratch, columns, table, run)
+        settings = run.settings
+        if animation and settings.get("animation", {}).get("enabled", True):
+            made += _animation(scratch, run, result,
+                               float(settings.get("animation", {}).get("fps", 25.0)))
+        built = run.derived.built
+        metadata = {
+            "model_file": str(built.file.path), "model": built.root.name,
+            "model_hash": run.derived.key,
+            "versions": {"brim_cli": brim_cli.__version__, "sympy": sm.__version__,
+                         "numpy": np.__version__, "python": platform.python_version()},
+            "status": result.status, "complete": result.complete, "message": result.message,
+            "events": result.events,
+            "t_start": float(result.t[0]), "t_end": float(result.t[-1]),
+            "duration_requested": float(settings["duration"]),
+            "solver": settings.get("solver", {}),
+            "output_step": float(settings.get("output_step", 0.01)),
+            "initial_state": {_name(s): v for s, v in
+                              zip(run.simulator.numeric.state, run.simulator.x0.tolist())},
+            "parameters": {str(k): v for k, v in sorted(built.values.items(), key=str)},
+            "inputs": settings.get("inputs", {}),
+            "rhs_evaluations": result.evaluations, "max_constraint_residual": result.max_residual,
+            "wall_time_s": {"simulation": round(result.wall_time, 3),
+                            "outputs": round(time.perf_counter() - start, 3),
+                            **{k: round(v, 3) for k, v in run.derived.timings.items()}},
+            "derived_from_cache": run.derived.from_cache,
+            "files": made,
+        }
+        (scratch / "metadata.json").write_text(json.dumps(metadata, indent=2) + "\n",
+                                               encoding="utf-8")
+        made.append("metadata.json")
+        umask = os.umask(0)
+        os.umask(umask)
+        written = []
+        for name in made:
+            os.chmod(scratch / name, 0o666 & ~umask)
+            os.replace(scratch / name, target / name)
+            written.append(str(target / name))
+        return written
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)

@@ -1,0 +1,354 @@
+"""The Simulator: initial conditions, inputs, integration with the constraints kept.
+
+The state derivatives of `brim_cli.dynamics` satisfy the *differentiated*
+constraints, so an integrator alone lets the constraints drift by the
+integration error. The Simulator integrates from one output time to the next
+and there projects the state back onto the constraints: the dependent
+coordinates by Newton's method on the holonomic constraints, then the
+dependent speeds from the (linear) velocity constraints. The projection costs
+one small solve per output time, keeps every residual at Newton's tolerance
+(1e-12), and changes the trajectory by no more than the integration error
+(measured in ``benchmarks/bench_simulation.py``).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import sympy as sm
+from scipy.integrate import solve_ivp
+
+from brim_cli.dynamics import (
+    NumericEquationsOfMotion, SteadyStateError, form_eoms, parameter_vector, steady_state)
+from brim_cli.simulation.controllers import StatefulInput
+
+__all__ = ["InitializationError", "SimulationResult", "Simulator"]
+
+
+class InitializationError(ValueError):
+    """The initial conditions cannot be made to satisfy the constraints."""
+
+
+@dataclass
+class SimulationResult:
+    """What `Simulator.solve` produced; ``status`` is "complete", an event name, or "failed"."""
+
+    t: np.ndarray
+    x: np.ndarray  # (n_states, n_times)
+    status: str = "complete"
+    message: str = ""
+    wall_time: float = 0.0
+    evaluations: int = 0
+    max_residual: float = 0.0
+    events: list[dict[str, Any]] = field(default_factory=list)
+
+    @property
+    def complete(self) -> bool:
+        """Whether the whole time span was integrated."""
+        return self.status == "complete"
+
+
+class Simulator:
+    """Simulate a model's equations of motion (tutorial cells 22-30).
+
+    Parameters
+    ----------
+    system : sympy.physics.mechanics.System or NumericEquationsOfMotion
+        The model (its equations are formed on `initialize`) or its numeric
+        equations (e.g. from a model file's cache).
+
+    Examples
+    --------
+    See ``tests/test_simulation.py`` (the tutorial's simulations).
+    """
+
+    def __init__(self, system: Any) -> None:
+        if isinstance(system, NumericEquationsOfMotion):
+            self._system, self._numeric = None, system
+        elif hasattr(system, "q") and hasattr(system, "bodies"):
+            self._system, self._numeric = system, None
+        else:
+            raise TypeError(f"Simulator needs a sympy System or numeric equations, not "
+                            f"{type(system).__name__}.")
+        self._constants: dict[sm.Basic, float] = {}
+        self._initial_conditions: dict[sm.Basic, float] = {}
+        self._inputs: dict[sm.Basic, Callable[[float, np.ndarray], float]] = {}
+        self._x0: np.ndarray | None = None
+        self._p: np.ndarray | None = None
+        self._result: SimulationResult | None = None
+        self.events: list[tuple[str, Callable[[float, np.ndarray], float]]] = []
+
+    # Settings -------------------------------------------------------------------------
+    @property
+    def system(self) -> Any:
+        """The System given, or None for numeric equations."""
+        return self._system
+
+    @property
+    def numeric(self) -> NumericEquationsOfMotion:
+        """The numeric equations (formed by `initialize` when a System was given)."""
+        if self._numeric is None:
+            raise RuntimeError("The equations are formed by initialize().")
+        return self._numeric
+
+    @property
+    def constants(self) -> dict[sm.Basic, float]:
+        """Values of the parameters."""
+        return self._constants
+
+    @constants.setter
+    def constants(self, values: Mapping[sm.Basic, float]) -> None:
+        self._constants = {k: float(v) for k, v in values.items()}
+        self._x0 = None
+
+    @property
+    def initial_conditions(self) -> dict[sm.Basic, float]:
+        """Initial coordinates and speeds; after `initialize`, the consistent ones."""
+        return self._initial_conditions
+
+    @initial_conditions.setter
+    def initial_conditions(self, values: Mapping[sm.Basic, float]) -> None:
+        self._initial_conditions = {k: float(v) for k, v in values.items()}
+        self._x0 = None
+
+    @property
+    def inputs(self) -> dict[sm.Basic, Callable[[float, np.ndarray], float]]:
+        """Input functions ``f(t, x) -> float`` by input symbol."""
+        return self._inputs
+
+    @inputs.setter
+    def inputs(self, functions: Mapping[sm.Basic, Callable[[float, np.ndarray], float]]) -> None:
+        for symbol, function in functions.items():
+            if not callable(function):
+                raise TypeError(f"The input {symbol} must be a function of (t, x).")
+        self._inputs = dict(functions)
+
+    # Initialization -----------------------------------------------------------------------
+    def initialize(self) -> None:
+        """Form the equations if needed and solve the dependent initial conditions."""
+        if self._numeric is None:
+            self._numeric = form_eoms(self._system).compile()
+        numeric = self._numeric
+        missing_inputs = [r for r in numeric.inputs if r not in self._inputs]
+        if missing_inputs:
+            raise ValueError("No input function for: "
+                             f"{', '.join(map(str, missing_inputs))}; set Simulator.inputs.")
+        try:
+            self._p = parameter_vector(numeric, self._constants)
+        except ValueError as exc:
+            raise ValueError(f"{exc} Set Simulator.constants.") from None
+        unknown = [s for s in self._initial_conditions if s not in numeric.state]
+        if unknown:
+            raise ValueError("Initial conditions for what is not a coordinate or speed: "
+                             f"{', '.join(map(str, unknown))}.")
+        self.solve_initial_conditions()
+
+    def solve_initial_conditions(self) -> None:
+        """Solve the dependent coordinates and speeds; the given values are the guess."""
+        numeric = self.numeric
+        try:
+            x0 = steady_state(numeric, self._initial_conditions, self._constants)
+        except SteadyStateError as exc:
+            guess = {str(s): self._initial_conditions.get(s, 0.0) for s in numeric.q_dep}
+            residual = numeric.holonomic(0.0, [self._initial_conditions.get(s, 0.0)
+                                               for s in numeric.q], self._p)[0]
+            worst = int(np.argmax(np.abs(residual))) if len(residual) else 0
+            raise InitializationError(
+                f"{exc} The guess was {guess}; holonomic constraint {worst} has the largest "
+                f"residual at the guess ({residual[worst]:.3g} before solving)."
+                if len(residual) else str(exc)) from None
+        self._x0 = x0
+        self._initial_conditions = dict(zip(numeric.state, x0.tolist()))
+
+    @property
+    def x0(self) -> np.ndarray:
+        """The consistent initial state, in ``numeric.state`` order."""
+        if self._x0 is None:
+            raise RuntimeError("Call initialize() first.")
+        return self._x0
+
+    # Evaluation ------------------------------------------------------------------------------
+    def _input_values(self, t: float, x: np.ndarray) -> np.ndarray:
+        return np.array([float(self._inputs[r](t, x)) for r in self.numeric.inputs],
+                        dtype=float)
+
+    def eval_rhs(self, t: float, x: Sequence[float]) -> np.ndarray:
+        """State derivative at ``(t, x)`` with the input functions applied."""
+        x = np.asarray(x, dtype=float)
+        return self.numeric.rhs(t, x, self._input_values(t, x), self._p)
+
+    def input_history(self, t: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """Inputs along a trajectory, shape (n_inputs, n_times)."""
+        return np.array([self._input_values(ti, xi) for ti, xi in zip(t, x.T)]).T.reshape(
+            len(self.numeric.inputs), len(t))
+
+    def project(self, x: np.ndarray, t: float = 0.0) -> np.ndarray:
+        """The nearest consistent state keeping the independent coordinates and speeds."""
+        return self.numeric.engine.project(t, x, self._p)
+
+    def residual(self, x: np.ndarray, t: float = 0.0) -> float:
+        """Largest holonomic or velocity-constraint residual at a state."""
+        numeric = self.numeric
+        nq = numeric.n_q
+        parts = [np.zeros(1)]
+        if numeric.n_holonomic:
+            parts.append(numeric.holonomic(t, x[:nq], self._p)[0])
+        if numeric.n_constraints:
+            parts.append(numeric.velocity_constraints(t, x[:nq], x[nq:], self._p)[0])
+        return float(np.max(np.abs(np.concatenate(parts))))
+
+    # Integration ------------------------------------------------------------------------------
+    def solve(self, t_span: Sequence[float] | np.ndarray, *, t_eval: Sequence[float] | None = None,
+              solver: str = "projection", method: str = "DOP853", rtol: float = 1e-8,
+              atol: float = 1e-8, max_step: float = np.inf,
+              progress: Callable[[float], None] | None = None) -> SimulationResult:
+        """Integrate; returns (and keeps, as `t` and `x`) the trajectory.
+
+        Parameters
+        ----------
+        t_span : (start, stop) or array of output times
+            With two numbers, outputs every 0.01 s unless ``t_eval`` is given.
+        solver : {"projection", "solve_ivp"}
+            "projection" (default) integrates between output times and projects
+            onto the constraints there; "solve_ivp" integrates once without
+            projection (the constraints drift by the integration error).
+        method, rtol, atol, max_step
+            Passed to ``scipy.integrate.solve_ivp``.
+        progress : callable, optional
+            Called with the simulated time after each output time.
+        """
+        if self._x0 is None:
+            self.initialize()
+        times = np.asarray(t_span, dtype=float)
+        if t_eval is not None:
+            grid = np.asarray(t_eval, dtype=float)
+        elif times.size == 2:
+            step = 0.01
+            count = int(round((times[1] - times[0]) / step))
+            grid = np.linspace(times[0], times[0] + count * step, count + 1)
+            if grid[-1] < times[1] - 1e-12:
+                grid = np.append(grid, times[1])
+        else:
+            grid = times
+        if grid.size < 2 or np.any(np.diff(grid) <= 0):
+            raise ValueError("Output times must increase, at least two of them.")
+        if solver not in ("projection", "solve_ivp"):
+            raise ValueError(f"solver must be 'projection' or 'solve_ivp', not {solver!r}.")
+        counter = [0]
+        n = len(self._x0)
+        stateful = [f for f in self._inputs.values() if isinstance(f, StatefulInput)]
+        offsets = np.cumsum([0, *[f.n_states for f in stateful]])
+
+        def unpack(y: np.ndarray) -> np.ndarray:
+            for f, start_, stop_ in zip(stateful, offsets[:-1], offsets[1:]):
+                f.z = y[n + start_:n + stop_]
+            return y[:n]
+
+        def rhs(t: float, y: np.ndarray) -> np.ndarray:
+            counter[0] += 1
+            x = unpack(y)
+            xdot = self.eval_rhs(t, x)
+            if not stateful:
+                return xdot
+            return np.concatenate([xdot, *[f.derivative(t, x) for f in stateful]])
+
+        def project(y: np.ndarray, t: float) -> np.ndarray:
+            return np.concatenate([self.project(y[:n], t), y[n:]])
+
+        y0 = np.concatenate([self._x0, np.zeros(offsets[-1])])
+
+        events = []
+        for name, function in self.events:
+            def event(t: float, y: np.ndarray, f=function) -> float:
+                return f(t, y[:n])
+            event.terminal = True  # type: ignore[attr-defined]
+            event.__name__ = name
+            events.append(event)
+        start = time.perf_counter()
+        states = [y0.copy()]
+        reached = [grid[0]]
+        status, message, fired = "complete", "", []
+        if solver == "solve_ivp":
+            try:
+                solution = solve_ivp(rhs, (grid[0], grid[-1]), y0, method=method, rtol=rtol,
+                                     atol=atol, t_eval=grid, events=events or None,
+                                     max_step=max_step)
+            except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
+                raise RuntimeError(f"the equations could not be evaluated: {exc}") from None
+            states = list(solution.y.T)
+            reached = list(solution.t)
+            if solution.status == 1:
+                index = next(i for i, e in enumerate(solution.t_events) if len(e))
+                status, message = self.events[index][0], \
+                    f"event '{self.events[index][0]}' at t = {solution.t_events[index][0]:.4f} s"
+                fired.append({"name": status, "t": float(solution.t_events[index][0])})
+            elif solution.status < 0:
+                status, message = "failed", solution.message
+        else:
+            x = y0.copy()
+            for t0, t1 in zip(grid[:-1], grid[1:]):
+                try:
+                    solution = solve_ivp(rhs, (t0, t1), x, method=method, rtol=rtol,
+                                         atol=atol, events=events or None, max_step=max_step)
+                except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
+                    status = "failed"
+                    message = f"the equations could not be evaluated after t = {t0:.4f} s: " \
+                              f"{type(exc).__name__}: {exc}"
+                    break
+                if solution.status < 0:
+                    status = "failed"
+                    message = f"the solver failed at t = {solution.t[-1]:.4f} s: " \
+                              f"{solution.message}"
+                    break
+                if solution.status == 1:
+                    index = next(i for i, e in enumerate(solution.t_events) if len(e))
+                    t_event = float(solution.t_events[index][0])
+                    x_event = project(solution.y_events[index][0], t_event)
+                    states.append(x_event)
+                    reached.append(t_event)
+                    status = self.events[index][0]
+                    message = f"event '{status}' at t = {t_event:.4f} s"
+                    fired.append({"name": status, "t": t_event})
+                    break
+                try:
+                    x = project(solution.y[:, -1], t1)
+                except np.linalg.LinAlgError as exc:
+                    status, message = "failed", f"the constraints became singular at t = " \
+                        f"{t1:.4f} s: {exc}"
+                    break
+                if not np.all(np.isfinite(x)):
+                    status, message = "failed", f"the state is not finite at t = {t1:.4f} s"
+                    break
+                states.append(x)
+                reached.append(t1)
+                if progress is not None:
+                    progress(t1)
+        y_all = np.array(states).T
+        x_all, t_all = y_all[:n], np.array(reached)
+        unpack(y_all[:, -1])
+        result = SimulationResult(
+            t_all, x_all, status, message, time.perf_counter() - start, counter[0],
+            max(self.residual(xi, ti) for ti, xi in zip(t_all, x_all.T)), fired)
+        self._result = result
+        return result
+
+    @property
+    def result(self) -> SimulationResult:
+        """The last simulation."""
+        if self._result is None:
+            raise RuntimeError("Call solve() first.")
+        return self._result
+
+    @property
+    def t(self) -> np.ndarray:
+        """Output times of the last simulation."""
+        return self.result.t
+
+    @property
+    def x(self) -> np.ndarray:
+        """States of the last simulation, shape (n_states, n_times)."""
+        return self.result.x
