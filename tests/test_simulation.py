@@ -137,7 +137,8 @@ def test_the_model_file_gives_the_same_trajectory(whipple_simulation):
     grid = np.linspace(0, 2.5, 251)
     expected = sim.solve(grid)
     run = _file_run("whipple_tutorial.yaml")
-    result = run.simulator.solve(grid)
+    result = run.solve()  # the file's own grid (2.5 s every 0.01 s) and solver settings
+    np.testing.assert_allclose(result.t, grid, atol=1e-12)
     by_name = {str(s): i for i, s in enumerate(run.simulator.numeric.state)}
     order = [by_name[str(s)] for s in sim.numeric.state]
     np.testing.assert_allclose(result.x[order], expected.x, atol=1e-6, rtol=0)
@@ -165,7 +166,8 @@ def test_the_bicycle_rider_file_gives_the_python_trajectory(browser_jason):
     sim.initialize()
     grid = np.linspace(0, 2.5, 251)
     expected = sim.solve(grid)
-    result = run.simulator.solve(grid)
+    result = run.solve()
+    np.testing.assert_allclose(result.t, grid, atol=1e-12)
     np.testing.assert_allclose(result.x, expected.x, atol=1e-6, rtol=0)
 
 
@@ -318,6 +320,8 @@ def test_simulator_needs_inputs_and_constants(benchmark_whipple):
     sim = Simulator(d.numeric)
     with pytest.raises(ValueError, match="No value for"):
         sim.initialize()
+    with pytest.raises(ValueError, match="no DAE solver: use solver='projection'"):
+        sim.solve((0, 1), solver="dae")  # the reference tutorial's choice
     with pytest.raises(TypeError, match="Simulator needs"):
         Simulator(42)
     with pytest.raises(TypeError, match="must be a function"):

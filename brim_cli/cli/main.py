@@ -445,11 +445,7 @@ def simulate(
         raise SimulationStopped(f"the initial conditions cannot satisfy the constraints: "
                                 f"{exc} Nothing was written.", 2) from None
     settings = run.settings
-    end = float(duration if duration is not None else settings["duration"])
-    step = float(settings.get("output_step", 0.01))
-    count = max(1, int(round(end / step)))
-    grid = [i * end / count for i in range(count + 1)]
-    solver = settings.get("solver", {})
+    end = float(run.times(duration)[-1])
     _progress(f"simulating {end:g} s ({time.perf_counter() - start:.1f} s to set up)")
     from rich.console import Console
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
@@ -457,11 +453,7 @@ def simulate(
     with Progress(TextColumn("simulated"), BarColumn(), TextColumn("{task.fields[t]:7.3f} s"),
                   TimeElapsedColumn(), console=Console(stderr=True), transient=True) as bar:
         task = bar.add_task("t", total=end, t=0.0)
-        result = run.simulator.solve(
-            grid, solver="projection" if solver.get("projection", True) else "solve_ivp",
-            method=solver.get("method", "DOP853"), rtol=solver.get("rtol", 1e-8),
-            atol=solver.get("atol", 1e-8), max_step=solver.get("max_step") or float("inf"),
-            progress=lambda t: bar.update(task, completed=t, t=t))
+        result = run.solve(duration, progress=lambda t: bar.update(task, completed=t, t=t))
     settings["duration"] = end
     _progress(f"{result.status}: t = {result.t[-1]:.3f} s of {end:g} s, "
               f"{result.evaluations} evaluations in {result.wall_time:.1f} s, largest "

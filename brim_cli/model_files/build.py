@@ -45,6 +45,8 @@ class BuiltModel:
     values: dict[sm.Basic, float]
     gravity: sm.Symbol | None
     extra_inputs: list[sm.Basic] = field(default_factory=list)
+    vectors: list[dict[str, Any]] = field(default_factory=list)
+    """Animation vectors of the simulation section, resolved: point, vector, name, ..."""
 
     @property
     def symbols(self) -> set[sm.Basic]:
@@ -284,8 +286,10 @@ def build_model(loaded: LoadedFile, *, with_parameters: bool = True) -> BuiltMod
     gravity_symbol = _apply_gravity(loaded, root, system, components, out)
     extra = _apply_loads(loaded, root, system, components, out)
     _apply_split(loaded, system, out)
+    vectors = _check_simulation(loaded, root, system, components, extra, out)
     out.check()
-    built = BuiltModel(loaded, root, system, components, paths, {}, gravity_symbol, extra)
+    built = BuiltModel(loaded, root, system, components, paths, {}, gravity_symbol, extra,
+                       vectors)
     if gravity_symbol is not None and loaded.data.get("gravity", {}) is not None:
         value = (loaded.data.get("gravity") or {}).get("value", 9.81)
         if value is not None:
@@ -368,6 +372,43 @@ def _apply_loads(loaded: LoadedFile, root: ModelBase, system: System,
         if None not in (size, axis, target, reaction):
             system.add_actuators(TorqueActuator(size, axis, target, reaction))
     return extra
+
+
+def _check_simulation(loaded: LoadedFile, root: ModelBase, system: System,
+                      components: dict[str, BrimBase], extra: list[sm.Basic],
+                      out: _Collector) -> list[dict[str, Any]]:
+    """Names in the simulation section that the model alone can check; the resolved
+    animation vectors. (Inputs and controllers are checked when simulating, against
+    the inputs of the equations of motion.)"""
+    settings = loaded.data.get("simulation") or {}
+    states = {_name(s) for s in [*system.q, *system.u]}
+    for name in settings.get("initial_conditions") or {}:
+        if name != "forward_speed" and name not in states:
+            out.add(("simulation", "initial_conditions", name),
+                    f"{name!r} is not a coordinate or speed of the model"
+                    f"{suggest(name, sorted(states | {'forward_speed'}))}")
+    known = _known_symbols(root, extra)
+    vectors = []
+    for i, entry in enumerate((settings.get("animation") or {}).get("vectors") or []):
+        path = ("simulation", "animation", "vectors", i)
+        resolved = {}
+        for key, want in (("point", "point"), ("direction", "vector")):
+            try:
+                resolved[key] = resolve_path(entry[key], components, want)
+            except PathError as exc:
+                out.add((*path, key), str(exc))
+        try:
+            resolved["magnitude"] = parse_expression(entry.get("magnitude", 1),
+                                                     _symbol_resolver(known, ""))
+        except ExpressionError as exc:
+            out.add((*path, "magnitude"), str(exc))
+        if len(resolved) == 3:
+            vectors.append({"point": resolved["point"],
+                            "vector": resolved["magnitude"] * resolved["direction"],
+                            "name": entry.get("name") or "",
+                            "color": entry.get("color", "tab:red"),
+                            "scale": float(entry.get("scale", 1.0))})
+    return vectors
 
 
 def _apply_split(loaded: LoadedFile, system: System, out: _Collector) -> None:

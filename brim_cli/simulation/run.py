@@ -16,7 +16,8 @@ import platform
 import shutil
 import tempfile
 import time
-from dataclasses import dataclass, field
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -42,7 +43,28 @@ class PreparedRun:
     simulator: Simulator
     guess: dict[sm.Basic, float]
     roll: sm.Basic | None
-    extras: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def solver(self) -> dict[str, Any]:
+        """The solver settings of the file, defaults filled in."""
+        from brim_cli.model_files.schema import SolverSettings
+
+        return SolverSettings(**(self.settings.get("solver") or {})).model_dump()
+
+    def times(self, duration: float | None = None) -> np.ndarray:
+        """Output times: every ``output_step`` up to the duration (the file's by default)."""
+        end = float(duration if duration is not None else self.settings["duration"])
+        count = max(1, int(round(end / float(self.settings.get("output_step", 0.01)))))
+        return np.linspace(0.0, end, count + 1)
+
+    def solve(self, duration: float | None = None,
+              progress: Callable[[float], None] | None = None) -> SimulationResult:
+        """Run the simulation with the file's solver settings."""
+        solver = self.solver
+        return self.simulator.solve(
+            self.times(duration), solver="projection" if solver["projection"] else "solve_ivp",
+            method=solver["method"], rtol=solver["rtol"], atol=solver["atol"],
+            max_step=solver["max_step"] or np.inf, progress=progress)
 
 
 def _name(symbol: sm.Basic) -> str:
@@ -78,12 +100,7 @@ def prepare(derived: Derived) -> PreparedRun:
     initial = dict(settings.get("initial_conditions") or {})
     speed = float(initial.pop("forward_speed", 0.0))
     guess = dict(built.root.steady_state_guess(speed, built.values))
-    for name, value in initial.items():
-        if name not in states:
-            problems.append(loaded.diagnostic(
-                ("simulation", "initial_conditions", name),
-                f"{name!r} is not a coordinate or speed of the model{suggest(name, states)}"))
-            continue
+    for name, value in initial.items():  # the names were checked by build_model
         guess[states[name]] = float(value)
     simulator = Simulator(numeric)
     simulator.constants = built.values
@@ -180,15 +197,25 @@ def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun
     for filename, names in groups.items():
         if not names:
             continue
-        figure, ax = plt.subplots(figsize=(9, 5))
-        for name in names:
-            ax.plot(t, table[columns.index(name)], label=name, lw=1.2)
-        ax.set_xlabel("time [s]")
-        ax.set_title(filename[:-4].capitalize())
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, ncol=2 if len(names) > 8 else 1, loc="best")
+        # One small panel per signal, each with its own scale: positions, angles and
+        # wheel rotations differ by orders of magnitude.
+        columns_ = min(4, len(names))
+        rows = -(-len(names) // columns_)
+        figure, axes = plt.subplots(rows, columns_, figsize=(3.2 * columns_, 1.9 * rows + 0.6),
+                                    sharex=True, squeeze=False)
+        for ax, name in zip(axes.flat, names):
+            ax.plot(t, table[columns.index(name)], lw=1.2)
+            ax.set_title(name, fontsize=8)
+            ax.tick_params(labelsize=7)
+            ax.grid(alpha=0.3)
+        for ax in axes.flat[len(names):]:
+            ax.set_axis_off()
+        for ax in axes[-1]:
+            ax.set_xlabel("time [s]", fontsize=8)
+        figure.suptitle(f"{filename[:-4].capitalize()} of {run.derived.built.root.name}",
+                        fontsize=10)
         figure.tight_layout()
-        figure.savefig(folder / filename, dpi=100)
+        figure.savefig(folder / filename, dpi=90)
         plt.close(figure)
         written.append(filename)
     return written
@@ -203,8 +230,6 @@ def _animation(folder: Path, run: PreparedRun, result: SimulationResult,
     from matplotlib.animation import FFMpegWriter, PillowWriter
     from scipy.interpolate import interp1d
 
-    from brim_cli.model_files.expressions import parse_expression
-    from brim_cli.model_files.paths import resolve_path
     from brim_cli.simulation.plotter import Plotter
 
     built = run.derived.built
@@ -214,14 +239,9 @@ def _animation(folder: Path, run: PreparedRun, result: SimulationResult,
     p = [values[s] for s in parameters]
     figure, ax = plt.subplots(subplot_kw={"projection": "3d"}, figsize=(7, 6))
     plotter = Plotter(built.root, ax)
-    inputs_by_name = {_name(r): r for r in numeric.inputs}
-    for vector in run.settings.get("animation", {}).get("vectors", []):
-        point = resolve_path(vector["point"], built.components, "point")
-        direction = resolve_path(vector["direction"], built.components, "vector")
-        size = parse_expression(vector.get("magnitude", 1),
-                                lambda n: inputs_by_name.get(n) or sm.Symbol(n))
-        plotter.add_vector(size * direction, point, vector.get("name") or "",
-                           vector.get("color", "tab:red"), float(vector.get("scale", 1.0)))
+    for vector in built.vectors:  # resolved and checked by build_model
+        plotter.add_vector(vector["vector"], vector["point"], vector["name"], vector["color"],
+                           vector["scale"])
     plotter.lambdify_system((numeric.state, numeric.inputs, parameters))
     history = simulator.input_history(result.t, result.x)
     if len(result.t) > 1:
@@ -238,7 +258,8 @@ def _animation(folder: Path, run: PreparedRun, result: SimulationResult,
     plotter.ground_grid((extent[0, 0] - half, extent[0, 1] + half),
                         (extent[1, 0] - half, extent[1, 1] + half), step=0.5)
     ax.set_zlim(0.05, -2 * half + 0.05)  # z points down: the ground at the bottom
-    ax.set_box_aspect((1, 1, 1))
+    ax.set_box_aspect((1, 1, 1), zoom=1.3)
+    figure.subplots_adjust(left=0, right=1, bottom=0, top=1)
     ax.view_init(19, 14)
     ax.set_axis_off()
     animation = plotter.animate(lambda t: (state_at(t), input_at(t), p), frames, follow=half)
@@ -286,7 +307,7 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
             "events": result.events,
             "t_start": float(result.t[0]), "t_end": float(result.t[-1]),
             "duration_requested": float(settings["duration"]),
-            "solver": settings.get("solver", {}),
+            "solver": run.solver,
             "output_step": float(settings.get("output_step", 0.01)),
             "initial_state": {_name(s): v for s, v in
                               zip(run.simulator.numeric.state, run.simulator.x0.tolist())},

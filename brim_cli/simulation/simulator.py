@@ -221,6 +221,12 @@ class Simulator:
         progress : callable, optional
             Called with the simulated time after each output time.
         """
+        if solver == "dae":
+            raise ValueError("brim_cli has no DAE solver: use solver='projection' (the "
+                             "default), which integrates the ODE and projects onto the "
+                             "constraints, so they hold as in a DAE solution.")
+        if solver not in ("projection", "solve_ivp"):
+            raise ValueError(f"solver must be 'projection' or 'solve_ivp', not {solver!r}.")
         if self._x0 is None:
             self.initialize()
         times = np.asarray(t_span, dtype=float)
@@ -236,8 +242,6 @@ class Simulator:
             grid = times
         if grid.size < 2 or np.any(np.diff(grid) <= 0):
             raise ValueError("Output times must increase, at least two of them.")
-        if solver not in ("projection", "solve_ivp"):
-            raise ValueError(f"solver must be 'projection' or 'solve_ivp', not {solver!r}.")
         counter = [0]
         n = len(self._x0)
         stateful = [f for f in self._inputs.values() if isinstance(f, StatefulInput)]
