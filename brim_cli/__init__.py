@@ -3,7 +3,8 @@
 The names of the reference library (SymBRiM) are importable from here and
 from the subpackage that holds them (``brim_cli.bicycle``, ``brim_cli.rider``,
 ``brim_cli.brim``, ``brim_cli.core``, ``brim_cli.other``,
-``brim_cli.parameters``, ``brim_cli.dynamics``).
+``brim_cli.parameters``, ``brim_cli.dynamics``); `Simulator` and `Plotter`
+come from ``brim_cli.simulation``.
 
 Examples
 --------
@@ -37,6 +38,7 @@ from brim_cli.other import *  # noqa: F403
 from brim_cli.parameters import (
     BicycleParameterError, available_bicycles, available_riders, load_bicycle)
 from brim_cli.rider import *  # noqa: F403
+from brim_cli.simulation import Plotter, Simulator
 
 __version__ = "0.1.0"
 
@@ -45,6 +47,6 @@ __all__ = sorted({
     "REGISTRY", "Attachment", "BrimBase", "ConnectionBase", "DefinitionError", "Hub",
     "LoadGroupBase", "ModelBase", "check_zero", "set_default_convention",
     "BicycleParameterError", "available_bicycles", "available_riders", "load_bicycle",
-    "__version__",
+    "Plotter", "Simulator", "__version__",
 })
 del _bicycle, _brim, _core, _other, _parameters, _rider

@@ -8,7 +8,7 @@ import brim_cli
 
 SUBPACKAGES = ["brim_cli.core", "brim_cli.bicycle", "brim_cli.rider", "brim_cli.brim",
                "brim_cli.other", "brim_cli.parameters",
-               "brim_cli.dynamics"]
+               "brim_cli.dynamics", "brim_cli.simulation"]
 
 
 def test_every_public_class_is_also_in_a_subpackage():

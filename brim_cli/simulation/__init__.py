@@ -2,8 +2,9 @@
 
 from brim_cli.simulation.controllers import (
     CONTROLLERS, Controller, ControllerError, SignalContext, bind_inputs, controller_from_dict)
+from brim_cli.simulation.plotter import Plotter
 from brim_cli.simulation.simulator import InitializationError, SimulationResult, Simulator
 
 __all__ = ["CONTROLLERS", "Controller", "ControllerError", "InitializationError",
-           "SignalContext", "SimulationResult", "Simulator", "bind_inputs",
+           "Plotter", "SignalContext", "SimulationResult", "Simulator", "bind_inputs",
            "controller_from_dict"]
