@@ -1,0 +1,40 @@
+"""The Python blocks of docs/tutorial.md run, in order, as a researcher would paste them."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+DOCS = Path(__file__).resolve().parents[1] / "docs"
+
+
+def _python_blocks(path: Path) -> list[str]:
+    return re.findall(r"```python\n(.*?)```", path.read_text(), flags=re.S)
+
+
+@pytest.mark.slow
+def test_tutorial_python_route_runs(tmp_path, monkeypatch, capsys):
+    blocks = _python_blocks(DOCS / "tutorial.md")
+    assert len(blocks) >= 6
+    monkeypatch.chdir(tmp_path)
+    namespace: dict = {"__name__": "tutorial"}
+    for i, block in enumerate(blocks):
+        exec(compile(block, f"docs/tutorial.md, python block {i + 1}", "exec"), namespace)
+    printed = capsys.readouterr().out
+    # The six symbols the tutorial's cell 20 lists, with descriptions.
+    for name in ("front_frame_c", "front_frame_d9", "front_frame_k", "left_elbow_T(t)",
+                 "right_elbow_T(t)", "seat_pitch"):
+        assert f"{name} - " in printed
+    sim_def, sim_br = namespace["sim_def"], namespace["sim_br"]
+    assert sim_def.t[-1] == pytest.approx(2.49) and sim_br.t[-1] == pytest.approx(2.49)
+    assert (tmp_path / "bicycle_rider.gif").stat().st_size > 10_000
+
+
+def test_tutorial_pictures_exist():
+    text = (DOCS / "tutorial.md").read_text()
+    pictures = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
+    assert pictures
+    for picture in pictures:
+        assert (DOCS / picture).is_file(), picture
