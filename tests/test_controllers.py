@@ -67,7 +67,7 @@ def test_lqr_holds_the_bicycle_up_below_the_stable_speed_range(tmp_path):
 
 
 def test_lqr_gains_make_the_linear_closed_loop_stable(tmp_path):
-    run = _run(tmp_path, "    steer_T: {type: lqr, speed: 2.0}\n", speed=2.0)
+    run = _run(tmp_path, "    steer_T: {type: lqr, speed: 2.0}\n", speed=2.0, roll_rate=0.0)
     numeric = run.simulator.numeric
     context = SignalContext(numeric, run.simulator.constants,
                             steady_state=lambda v: run.simulator.x0)
@@ -207,3 +207,14 @@ def test_inputs_that_read_each_other_in_a_loop_are_an_error(benchmark_whipple):
 def test_unknown_controller_type_lists_the_types():
     with pytest.raises(ControllerError, match="unknown controller type 'bang_bang'.*lqr"):
         controller_from_dict({"type": "bang_bang"})
+
+
+def test_controllers_read_other_inputs_by_name(benchmark_whipple):
+    context = SignalContext(benchmark_whipple.numeric, benchmark_whipple.values)
+    context.input_names = ["push", "steer"]  # made-up inputs (this model has none)
+    functions = bind_inputs({
+        "push": controller_from_dict({"type": "step", "time": 1.0, "value": 2.0}),
+        "steer": controller_from_dict({"type": "expression", "expression": "-3 * push"}),
+    }, context)
+    x = np.zeros(len(benchmark_whipple.numeric.state))
+    assert functions["steer"](0.5, x) == 0.0 and functions["steer"](1.5, x) == -6.0

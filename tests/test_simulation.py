@@ -327,3 +327,23 @@ def test_simulator_needs_inputs_and_constants(benchmark_whipple):
     with pytest.raises(TypeError, match="must be a function"):
         sim.inputs = {sm.Symbol("x"): 3}
     _ = bc  # the package is used through the fixtures
+
+
+def test_both_solvers_report_equations_that_cannot_be_evaluated(benchmark_whipple):
+    # This model has no inputs; an event function that fails after 0.05 s stands in for
+    # equations (or controllers) that cannot be evaluated.
+    d = benchmark_whipple
+    sim = Simulator(d.numeric)
+    sim.constants = d.values
+    sim.initial_conditions = d.model.steady_state_guess(5.0, d.values)
+    sim.inputs = {}
+
+    def breaks_after_a_while(t, x):
+        return 1.0 if t < 0.05 else 1.0 / 0.0
+
+    sim.events = [("broken", breaks_after_a_while)]
+    sim.initialize()
+    for solver in ("projection", "solve_ivp"):
+        result = sim.solve((0, 0.2), solver=solver)
+        assert result.status == "failed" and "ZeroDivisionError" in result.message, solver
+        assert not result.complete and result.t[-1] < 0.2

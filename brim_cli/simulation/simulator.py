@@ -6,9 +6,10 @@ integration error. The Simulator integrates from one output time to the next
 and there projects the state back onto the constraints: the dependent
 coordinates by Newton's method on the holonomic constraints, then the
 dependent speeds from the (linear) velocity constraints. The projection costs
-one small solve per output time, keeps every residual at Newton's tolerance
-(1e-12), and changes the trajectory by no more than the integration error
-(measured in ``benchmarks/bench_simulation.py``).
+one small solve per output time and keeps every residual near rounding (1e-13
+over 10 s of the tutorial bicycle, against 4.6e-7 without it; see
+``tests/test_simulation.py``); it moves the state by no more than the
+integration error, which is what has drifted.
 """
 
 from __future__ import annotations
@@ -282,15 +283,18 @@ class Simulator:
                                      atol=atol, t_eval=grid, events=events or None,
                                      max_step=max_step)
             except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
-                raise RuntimeError(f"the equations could not be evaluated: {exc}") from None
-            states = list(solution.y.T)
-            reached = list(solution.t)
-            if solution.status == 1:
+                solution = None  # without output times between, only the start is kept
+                status = "failed"
+                message = f"the equations could not be evaluated: {type(exc).__name__}: {exc}"
+            if solution is not None:
+                states = list(solution.y.T)
+                reached = list(solution.t)
+            if solution is not None and solution.status == 1:
                 index = next(i for i, e in enumerate(solution.t_events) if len(e))
                 status, message = self.events[index][0], \
                     f"event '{self.events[index][0]}' at t = {solution.t_events[index][0]:.4f} s"
                 fired.append({"name": status, "t": float(solution.t_events[index][0])})
-            elif solution.status < 0:
+            elif solution is not None and solution.status < 0:
                 status, message = "failed", solution.message
         else:
             x = y0.copy()
