@@ -289,6 +289,30 @@ def test_simulate_writes_every_output(tmp_path, capsys):
     assert np.max(np.abs(energy - energy[0])) < 1e-6 * abs(energy[0])
 
 
+SIMULATED = sorted(p for p in [*MODELS.glob("*.yaml"), *MODELS.glob("*.toml")]
+                   if "simulation" in load_model_file(p).data)
+
+
+@pytest.mark.parametrize("path", SIMULATED, ids=lambda p: p.name)
+def test_every_bundled_simulation_runs_with_its_animation(path, tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["simulate", str(path), "-o", str(out), "--duration", "0.2", "--json"]) == 0
+    metadata = json.loads(capsys.readouterr().out)
+    assert metadata["complete"]
+    assert {"trajectory.csv", "metadata.json", "coordinates.png", "speeds.png",
+            "animation.gif"} <= {p.name for p in out.iterdir()}
+
+
+def test_the_benchmark_animation_leaves_out_what_has_no_values(tmp_path, capsys):
+    # The Benchmark parameter set has no saddle, handlebar or bottom-bracket positions.
+    out = tmp_path / "out"
+    assert main(["simulate", str(MODELS / "benchmark_whipple.yaml"), "-o", str(out),
+                 "--duration", "0.2", "--no-plots"]) == 0
+    assert "animation: parts that need values for front_frame_d6" in capsys.readouterr().err
+    notes = json.loads((out / "metadata.json").read_text())["notes"]
+    assert len(notes) == 1 and "rear_frame_d4" in notes[0]
+
+
 def test_outputs_are_written_atomically(tmp_path, monkeypatch):
     import brim_cli.simulation.run as run_module
 

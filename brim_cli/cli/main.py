@@ -459,7 +459,7 @@ def simulate(
               f"{result.evaluations} evaluations in {result.wall_time:.1f} s, largest "
               f"constraint residual {result.max_residual:.1e}")
     written = write_results(output, run, result, animation=not no_animation,
-                            plots=not no_plots)
+                            plots=not no_plots, progress=_progress)
     for path in written:
         _progress(f"wrote {path}")
     if as_json:

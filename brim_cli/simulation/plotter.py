@@ -81,6 +81,7 @@ class Plotter:
             if hook is not None:
                 self.items.extend(hook())
         self.arrows: list[_Arrow] = []
+        self.skipped: list[str] = []  # symbols without values (see lambdify_system)
         self._function: NumericFunction | None = None
         self._values: np.ndarray | None = None
         self._artists: list[Any] = []
@@ -113,13 +114,63 @@ class Plotter:
             exprs += list(arrow.vector.to_matrix(self.frame))
         return exprs
 
-    def lambdify_system(self, arguments: tuple[Sequence[Any], Sequence[Any], Sequence[Any]]
-                        ) -> None:
-        """Generate the position code for ``(states, inputs, parameters)``."""
+    def lambdify_system(self, arguments: tuple[Sequence[Any], Sequence[Any], Sequence[Any]],
+                        *, skip_unknown: bool = False) -> None:
+        """Generate the position code for ``(states, inputs, parameters)``.
+
+        With ``skip_unknown`` the points, circles and vectors that depend on
+        other symbols (geometry a parameter set does not give, such as the hand
+        grips of a bicycle without rider) are left out instead of raising;
+        `skipped` names those symbols.
+        """
         states, inputs, parameters = (list(a) for a in arguments)
+        if skip_unknown:
+            self._drop_unknown({*states, *inputs, *parameters})
         self._function = NumericFunction("positions", [("x", states), ("r", inputs),
                                                        ("p", parameters)], self._expressions())
         self._arguments = (states, inputs, parameters)
+
+    def _drop_unknown(self, known: set[Any]) -> None:
+        t = sm.Symbol("t")
+
+        def unknown(*exprs: Any) -> set[Any]:
+            found: set[Any] = set()
+            for expr in exprs:
+                expr = sm.sympify(expr)
+                found |= {s for s in expr.free_symbols if s != t and s not in known}
+                found |= {f for f in expr.atoms(sm.core.function.AppliedUndef)
+                          if f not in known}
+            return found
+
+        def position(point: Point) -> list[Any]:
+            return list(point.pos_from(self.origin).to_matrix(self.frame))
+
+        missing: set[Any] = set()
+        items: list[Line | Circle] = []
+        for item in self.items:
+            if isinstance(item, Line):
+                kept = []
+                for point in item.points:
+                    lacking = unknown(*position(point))
+                    missing |= lacking
+                    if not lacking:
+                        kept.append(point)
+                if len(kept) >= 2:
+                    items.append(Line(kept, item.color, item.width))
+            else:
+                lacking = unknown(*position(item.center), *item.axis.to_matrix(self.frame),
+                                  item.radius)
+                missing |= lacking
+                if not lacking:
+                    items.append(item)
+        arrows = []
+        for arrow in self.arrows:
+            lacking = unknown(*position(arrow.point), *arrow.vector.to_matrix(self.frame))
+            missing |= lacking
+            if not lacking:
+                arrows.append(arrow)
+        self.items, self.arrows = items, arrows
+        self.skipped = sorted(map(str, missing))
 
     def evaluate_system(self, x: Sequence[float], r: Sequence[float], p: Sequence[float]
                         ) -> None:

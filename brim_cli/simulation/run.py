@@ -222,7 +222,7 @@ def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun
 
 
 def _animation(folder: Path, run: PreparedRun, result: SimulationResult,
-               fps: float) -> list[str]:
+               fps: float, notes: list[str]) -> list[str]:
     import matplotlib
 
     matplotlib.use("Agg", force=True)
@@ -242,7 +242,12 @@ def _animation(folder: Path, run: PreparedRun, result: SimulationResult,
     for vector in built.vectors:  # resolved and checked by build_model
         plotter.add_vector(vector["vector"], vector["point"], vector["name"], vector["color"],
                            vector["scale"])
-    plotter.lambdify_system((numeric.state, numeric.inputs, parameters))
+    # Geometry the equations do not need may lack values (the Benchmark bicycle has no
+    # saddle or hand-grip positions): draw what can be drawn and say what was left out.
+    plotter.lambdify_system((numeric.state, numeric.inputs, parameters), skip_unknown=True)
+    if plotter.skipped:
+        notes.append("animation: parts that need values for "
+                     f"{', '.join(plotter.skipped)} are not drawn")
     history = simulator.input_history(result.t, result.x)
     if len(result.t) > 1:
         state_at = interp1d(result.t, result.x, axis=1)
@@ -277,14 +282,19 @@ def _animation(folder: Path, run: PreparedRun, result: SimulationResult,
 
 
 def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult, *,
-                  animation: bool = True, plots: bool = True) -> list[str]:
-    """Write the results into ``folder`` (created); returns the written paths."""
+                  animation: bool = True, plots: bool = True,
+                  progress: Callable[[str], None] | None = None) -> list[str]:
+    """Write the results into ``folder`` (created); returns the written paths.
+
+    Notes on what could not be drawn go to ``progress`` and into metadata.json.
+    """
     import brim_cli
 
     target = Path(folder)
     target.mkdir(parents=True, exist_ok=True)
     scratch = Path(tempfile.mkdtemp(dir=target, prefix=".partial-"))
     start = time.perf_counter()
+    notes: list[str] = []
     try:
         columns, table = _trajectory_table(run, result)
         files = {"trajectory.csv": _csv_text(columns, table)}
@@ -296,7 +306,7 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
         settings = run.settings
         if animation and settings.get("animation", {}).get("enabled", True):
             made += _animation(scratch, run, result,
-                               float(settings.get("animation", {}).get("fps", 25.0)))
+                               float(settings.get("animation", {}).get("fps", 25.0)), notes)
         built = run.derived.built
         metadata = {
             "model_file": str(built.file.path), "model": built.root.name,
@@ -319,10 +329,14 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
                             **{k: round(v, 3) for k, v in run.derived.timings.items()}},
             "derived_from_cache": run.derived.from_cache,
             "files": made,
+            "notes": notes,
         }
         (scratch / "metadata.json").write_text(json.dumps(metadata, indent=2) + "\n",
                                                encoding="utf-8")
         made.append("metadata.json")
+        for note in notes:
+            if progress is not None:
+                progress(note)
         umask = os.umask(0)
         os.umask(umask)
         written = []
