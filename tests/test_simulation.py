@@ -319,10 +319,26 @@ def test_outputs_are_written_atomically(tmp_path, monkeypatch):
     def broken(*args, **kwargs):
         raise RuntimeError("disk full")
 
-    monkeypatch.setattr(run_module, "_plots", broken)
+    monkeypatch.setattr(run_module, "_csv_text", broken)
     out = tmp_path / "out"
     assert main(["simulate", str(MODELS / "rolling_disc.yaml"), "-o", str(out)]) == 1
     assert list(out.iterdir()) == []  # not even the scratch folder is left
+
+
+def test_a_failing_plot_keeps_the_simulation(tmp_path, monkeypatch, capsys):
+    import brim_cli.simulation.run as run_module
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("no fonts")
+
+    monkeypatch.setattr(run_module, "_plots", broken)
+    out = tmp_path / "out"
+    assert main(["simulate", str(MODELS / "rolling_disc.yaml"), "-o", str(out),
+                 "--no-animation"]) == 3
+    assert "the plots could not be made: RuntimeError: no fonts" in capsys.readouterr().err
+    assert {p.name for p in out.iterdir()} == {"trajectory.csv", "metadata.json"}
+    metadata = json.loads((out / "metadata.json").read_text())
+    assert metadata["complete"] and "no fonts" in metadata["notes"][0]
 
 
 def test_initialization_error_names_the_guess(benchmark_whipple):

@@ -423,15 +423,17 @@ def simulate(
 
     Exit codes: 0 complete; 1 stopped by an event (the bicycle fell) or an invalid
     file; 2 the solver failed (the partial trajectory is written, marked
-    incomplete) or the run cannot start (nothing is written).
+    incomplete) or the run cannot start (nothing is written); 3 complete, but the
+    plots or the animation could not be made (the rest is written).
     """
     from brim_cli.model_files import FileError
     from brim_cli.model_files.derive import derive as derive_model
     from brim_cli.simulation import InitializationError
-    from brim_cli.simulation.run import prepare, write_results
+    from brim_cli.simulation.run import OutputError, prepare, write_results
 
     if duration is not None and not duration > 0:
         raise UsageError("--duration must be positive")
+    _check_output_folder(output)
     start = time.perf_counter()
     built = _load_and_build(file)
     derived = derive_model(built, use_cache=not no_cache, progress=_progress)
@@ -458,8 +460,11 @@ def simulate(
     _progress(f"{result.status}: t = {result.t[-1]:.3f} s of {end:g} s, "
               f"{result.evaluations} evaluations in {result.wall_time:.1f} s, largest "
               f"constraint residual {result.max_residual:.1e}")
-    written = write_results(output, run, result, animation=not no_animation,
-                            plots=not no_plots, progress=_progress)
+    try:
+        written, failure = write_results(output, run, result, animation=not no_animation,
+                                         plots=not no_plots, progress=_progress), None
+    except OutputError as exc:
+        written, failure = exc.written, exc
     for path in written:
         _progress(f"wrote {path}")
     if as_json:
@@ -472,6 +477,8 @@ def simulate(
     if not result.complete:
         raise SimulationStopped(f"stopped early: {result.message} (the bicycle fell); the "
                                 "trajectory up to then is written, marked in metadata.json", 1)
+    if failure is not None:
+        raise SimulationStopped(f"the simulation is complete and written, but {failure}", 3)
 
 
 def _owners(built) -> dict[Any, tuple[str, str]]:

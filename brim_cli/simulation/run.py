@@ -281,12 +281,27 @@ def _animation(folder: Path, run: PreparedRun, result: SimulationResult,
     return written
 
 
+class OutputError(RuntimeError):
+    """Some outputs (plots, animation) could not be made; ``written`` are the others."""
+
+    def __init__(self, message: str, written: list[str]) -> None:
+        super().__init__(message)
+        self.written = written
+
+
 def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult, *,
                   animation: bool = True, plots: bool = True,
                   progress: Callable[[str], None] | None = None) -> list[str]:
     """Write the results into ``folder`` (created); returns the written paths.
 
     Notes on what could not be drawn go to ``progress`` and into metadata.json.
+    Every file appears complete or not at all.
+
+    Raises
+    ------
+    OutputError
+        When the plots or the animation could not be made; the trajectory, the
+        metadata (with the reason) and the other outputs are written.
     """
     import brim_cli
 
@@ -301,12 +316,23 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
         for name, text in files.items():
             (scratch / name).write_text(text, encoding="utf-8")
         made = list(files)
+        failures: list[str] = []
+
+        def optional(what: str, make: Callable[[], list[str]]) -> list[str]:
+            # Pictures are worth less than the simulation: a failure to draw keeps the rest.
+            try:
+                return make()
+            except Exception as exc:  # noqa: BLE001 - reported, and the exit code says so
+                failures.append(f"the {what} could not be made: {type(exc).__name__}: {exc}")
+                return []
+
         if plots:
-            made += _plots(scratch, columns, table, run)
+            made += optional("plots", lambda: _plots(scratch, columns, table, run))
         settings = run.settings
         if animation and settings.get("animation", {}).get("enabled", True):
-            made += _animation(scratch, run, result,
-                               float(settings.get("animation", {}).get("fps", 25.0)), notes)
+            fps = float(settings.get("animation", {}).get("fps", 25.0))
+            made += optional("animation", lambda: _animation(scratch, run, result, fps, notes))
+        notes += failures
         built = run.derived.built
         metadata = {
             "model_file": str(built.file.path), "model": built.root.name,
@@ -344,6 +370,8 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
             os.chmod(scratch / name, 0o666 & ~umask)
             os.replace(scratch / name, target / name)
             written.append(str(target / name))
+        if failures:
+            raise OutputError("; ".join(failures), written)
         return written
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
