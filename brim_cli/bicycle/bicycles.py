@@ -178,6 +178,12 @@ class WhippleBicycleMoore(WhippleBicycle):
         """The roll angle of the rear frame (``q4``), for fall detection."""
         return self.q[3]
 
+    @property
+    def forward_speed(self) -> Any:
+        """The speed of the rear contact point along the ground's x axis (``u1``): the
+        forward speed of upright, straight-ahead motion."""
+        return self.u[0]
+
     def _upright_guess(self, speed: float, values: dict) -> dict:
         """Guess of the upright, straight-ahead motion at ``speed`` (m/s)."""
         def rolling_radius(wheel: WheelBase) -> float:

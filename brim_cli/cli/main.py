@@ -97,105 +97,6 @@ def parse_speeds(text: str) -> list[float]:
     return values
 
 
-def _whipple_eigenvalues(bicycle: str, rider: str | None, data: str | None):
-    import sympy as sm
-
-    import brim_cli as bc
-    from brim_cli.dynamics import form_eoms, linearize, steady_state
-
-    start = time.perf_counter()
-    try:
-        parameters = bc.load_bicycle(bicycle, rider=rider, path=data)
-    except bc.BicycleParameterError as exc:
-        raise UsageError(str(exc)) from None
-    bike = bc.default_whipple_bicycle("bicycle")
-    bike.define_all()
-    system = bike.to_system()
-    g = sm.Symbol("g")
-    system.apply_uniform_gravity(-g * bike.ground.get_normal())
-    _progress(f"defined the Whipple bicycle ({time.perf_counter() - start:.1f} s)")
-    start = time.perf_counter()
-    numeric = form_eoms(system).compile()
-    _progress(f"formed and compiled its equations of motion "
-              f"({time.perf_counter() - start:.1f} s)")
-    values = bike.get_param_values(parameters, include_rider=True)
-    values[g] = 9.81
-
-    def eigenvalues_at(speed: float):
-        state = steady_state(numeric, bike.steady_state_guess(speed, values), values)
-        return linearize(numeric, state, values).eigenvalues()
-
-    return eigenvalues_at
-
-
-def _crossings(speeds: list[float], growth: list[float], sign: int
-               ) -> list[tuple[float, float]]:
-    """Brackets where ``growth`` changes sign from ``-sign`` to ``sign``."""
-    return [(speeds[i], speeds[i + 1]) for i in range(len(speeds) - 1)
-            if sign * growth[i] < 0 < sign * growth[i + 1]]
-
-
-@app.command("eig")
-@_handle_errors
-def eig(
-    bicycle: Annotated[str, typer.Option(help="Bundled bicycle, e.g. Benchmark, Browser.")]
-    = "Benchmark",
-    rider: Annotated[str | None, typer.Option(
-        help="Rider lumped into the rear frame, e.g. Jason.")] = None,
-    speeds: Annotated[str, typer.Option(help="start:stop:step (m/s) or a list.")] = "0:10:1",
-    data: Annotated[str | None, typer.Option(
-        help="A BicycleParameters data folder instead of the bundled data.")] = None,
-    as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
-) -> None:
-    """Eigenvalues of the upright Whipple bicycle against forward speed.
-
-    Linearizes the nonlinear Carvallo-Whipple model (Moore's convention) at
-    each speed and prints the eigenvalues without the zero eigenvalues of
-    ignorable coordinates, plus the weave and capsize speeds in the range.
-    """
-    from brim_cli.dynamics import critical_speed
-
-    speed_list = parse_speeds(speeds)
-    eigenvalues_at = _whipple_eigenvalues(bicycle, rider, data)
-    table = [eigenvalues_at(v) for v in speed_list]
-    critical: dict[str, float | None] = {}
-    for mode in ("weave", "capsize"):
-        growth = []
-        for values in table:
-            oscillatory = abs(values.imag) > 1e-9
-            chosen = values[oscillatory] if mode == "weave" else values[~oscillatory]
-            growth.append(float(max(chosen.real)) if chosen.size else float("nan"))
-        # Weave stabilizes (+ to -) with speed, capsize destabilizes (- to +).
-        brackets = _crossings(speed_list, growth, -1 if mode == "weave" else 1)
-        critical[mode] = (critical_speed(eigenvalues_at, *brackets[0], mode)
-                          if brackets else None)
-    if as_json:
-        print(json.dumps({
-            "bicycle": bicycle, "rider": rider, "speeds": speed_list,
-            "eigenvalues": [[[float(e.real), float(e.imag)] for e in sorted(
-                values, key=lambda z: (z.real, z.imag))] for values in table],
-            "weave_speed": critical["weave"], "capsize_speed": critical["capsize"]}))
-        return
-    who = bicycle + (f" with rider {rider} (lumped into the rear frame)" if rider else "")
-    print(f"Whipple bicycle (Moore), parameters: {who}")
-    print(f"{'speed [m/s]':>11s}  eigenvalues [1/s] (real +- imaginary)")
-    for speed, values in zip(speed_list, table):
-        parts = []
-        for e in sorted(values, key=lambda z: (z.real, z.imag)):
-            if abs(e.imag) < 1e-9:
-                parts.append(f"{e.real:10.5f}")
-            elif e.imag > 0:
-                parts.append(f"{e.real:10.5f} +- {e.imag:.5f}i")
-        print(f"{speed:11.3f}  " + "  ".join(parts))
-    for mode in ("weave", "capsize"):
-        value = critical[mode]
-        print(f"{mode} speed: " + (f"{value:.10f} m/s" if value is not None
-                                   else "not in the speed range"))
-    if critical["weave"] is not None and critical["capsize"] is not None and \
-            critical["weave"] < critical["capsize"]:
-        print(f"self-stable from {critical['weave']:.3f} to {critical['capsize']:.3f} m/s")
-
-
 class Findings(Exception):
     """The input is invalid (exit code 1); the diagnostics were printed."""
 
@@ -300,7 +201,7 @@ def _check_output_folder(folder: str) -> None:
         raise UsageError(f"cannot write in {existing}; choose another output folder")
 
 
-def _write_outputs(folder: str, files: dict[str, str]) -> list[str]:
+def _write_outputs(folder: str, files: dict[str, str | bytes]) -> list[str]:
     import os
     import tempfile
     from pathlib import Path
@@ -320,8 +221,12 @@ def _write_outputs(folder: str, files: dict[str, str]) -> list[str]:
         except OSError as exc:
             raise UsageError(f"cannot write in {target}: {exc.strerror or exc}") from None
         try:
-            with os.fdopen(handle, "w", encoding="utf-8") as stream:
-                stream.write(text)
+            if isinstance(text, bytes):
+                with os.fdopen(handle, "wb") as stream:
+                    stream.write(text)
+            else:
+                with os.fdopen(handle, "w", encoding="utf-8") as stream:
+                    stream.write(text)
             os.chmod(temporary, 0o666 & ~umask)
             os.replace(temporary, target / name)
         except OSError as exc:
@@ -655,6 +560,10 @@ def list_components(
             for symbol in entry["symbols"]:
                 print(f"      <name>_{symbol['key']} ({symbol['kind']}): "
                       f"{symbol['description']}")
+
+
+# The linear-analysis commands live in their own module and register on `app`.
+from brim_cli.cli import linear as _linear  # noqa: E402,F401
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -83,6 +83,12 @@ class RollingDisc(ModelBase):
         """The roll angle of the disc (``q4``), for fall detection."""
         return self.q[3]
 
+    @property
+    def forward_speed(self):
+        """The speed of the contact point along the ground's x axis (``u1``): the forward
+        speed of upright rolling."""
+        return self.u[0]
+
     def _upright_guess(self, speed: float, values: dict) -> dict:
         """Rolling upright along the ground x axis at ``speed`` (m/s)."""
         radius = float(sm.sympify(self.wheel.symbols["r"]).xreplace(values))

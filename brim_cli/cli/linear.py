@@ -1,0 +1,274 @@
+"""``brim eig`` and ``brim linearize``: stability of upright motion against speed.
+
+Both take a model file (any model with a forward speed) or, for ``eig``
+without a file, the Whipple bicycle with a bundled parameter set. The work is
+done by `brim_cli.dynamics.stability`, which notebooks use directly.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import sys
+import time
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from brim_cli.cli.main import (
+    Findings, UsageError, _check_output_folder, _handle_errors, _load_and_build, _progress,
+    _write_outputs, app, parse_speeds)
+
+__all__ = ["eig", "linearize"]
+
+
+def _bundled_whipple(bicycle: str, rider: str | None, data: str | None) -> tuple:
+    """The Whipple bicycle with a bundled (or given) parameter set."""
+    import sympy as sm
+
+    import brim_cli as bc
+    from brim_cli.dynamics import form_eoms
+
+    start = time.perf_counter()
+    try:
+        parameters = bc.load_bicycle(bicycle, rider=rider, path=data)
+    except bc.BicycleParameterError as exc:
+        raise UsageError(str(exc)) from None
+    bike = bc.default_whipple_bicycle("bicycle")
+    bike.define_all()
+    system = bike.to_system()
+    g = sm.Symbol("g")
+    system.apply_uniform_gravity(-g * bike.ground.get_normal())
+    _progress(f"defined the Whipple bicycle ({time.perf_counter() - start:.1f} s)")
+    start = time.perf_counter()
+    numeric = form_eoms(system).compile()
+    _progress(f"formed and compiled its equations of motion "
+              f"({time.perf_counter() - start:.1f} s)")
+    values = bike.get_param_values(parameters, include_rider=True)
+    values[g] = 9.81
+    return bike, numeric, values, g
+
+
+def _file_model(file: str) -> tuple:
+    """A model file's model, numeric equations (from the cache when there), values, g."""
+    from brim_cli.model_files.derive import derive
+
+    built = _load_and_build(file)
+    derived = derive(built, progress=_progress)
+    missing = sorted(str(s) for s in derived.numeric.parameters if s not in built.values)
+    if missing:
+        print(built.file.diagnostic(("parameters",), f"no value for {', '.join(missing)}; "
+                                    "give them in parameters.values"))
+        raise Findings(f"{file}: 1 problem(s)")
+    return built.root, derived.numeric, built.values, built.gravity
+
+
+def _linear_model(file: str | None, bicycle: str = "Benchmark", rider: str | None = None,
+                  data: str | None = None) -> tuple:
+    """``(model, numeric, values, gravity symbol, description)``; the model must move."""
+    from brim_cli.dynamics.stability import NoForwardSpeedError, forward_speed_symbol
+
+    if file is not None:
+        model, numeric, values, gravity = _file_model(file)
+        where = f"{type(model).__name__} {model.name!r} from {file}"
+    else:
+        model, numeric, values, gravity = _bundled_whipple(bicycle, rider, data)
+        where = "Whipple bicycle (Moore), parameters: " + bicycle + (
+            f" with rider {rider} (lumped into the rear frame)" if rider else "")
+    try:
+        forward_speed_symbol(model)
+    except NoForwardSpeedError as exc:
+        raise UsageError(f"{exc}; 'brim eig' and 'brim linearize' vary the forward "
+                         "speed") from None
+    return model, numeric, values, gravity, where
+
+
+def _format_eigenvalues(values: Any, names: list[str]) -> str:
+    parts = []
+    for e, name in zip(values, names):
+        label = f" ({name})" if name else ""
+        if abs(e.imag) < 1e-9:
+            parts.append(f"{e.real:10.5f}{label}")
+        elif e.imag > 0:
+            parts.append(f"{e.real:10.5f} +- {e.imag:.5f}i{label}")
+    return "  ".join(parts)
+
+
+def _figure_png(draw: Any) -> bytes:
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    figure, ax = plt.subplots(figsize=(9, 5.5))
+    draw(ax)
+    figure.tight_layout()
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", dpi=110)
+    plt.close(figure)
+    return buffer.getvalue()
+
+
+@app.command("eig")
+@_handle_errors
+def eig(
+    file: Annotated[str | None, typer.Argument(
+        help="Model file; without it, the Whipple bicycle with --bicycle/--rider.")] = None,
+    speeds: Annotated[str, typer.Option(help="start:stop:step (m/s) or a list.")] = "0:10:1",
+    bicycle: Annotated[str, typer.Option(help="Bundled bicycle, e.g. Benchmark, Browser "
+                                         "(without a model file).")] = "Benchmark",
+    rider: Annotated[str | None, typer.Option(
+        help="Rider lumped into the rear frame, e.g. Jason (without a model file).")] = None,
+    data: Annotated[str | None, typer.Option(
+        help="A BicycleParameters data folder instead of the bundled data.")] = None,
+    output: Annotated[str | None, typer.Option(
+        "--output", "-o", help="Folder for <name>_eigenvalues.csv and the plot "
+        "<name>_eigenvalues.png.")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
+    as_csv: Annotated[bool, typer.Option("--csv", help="Print CSV only.")] = False,
+) -> None:
+    """Eigenvalues of upright, straight-ahead motion against forward speed.
+
+    Linearizes the nonlinear model at each speed, drops the zero eigenvalues of
+    ignorable coordinates, names the weave, capsize and castor modes of a
+    Whipple bicycle and finds the weave and capsize speeds by root finding.
+    Any model file with a forward speed works: riders, suspension, tyres.
+    """
+    from brim_cli.dynamics.stability import eigenvalue_sweep, symbol_name
+
+    if as_json and as_csv:
+        raise UsageError("choose one of --json and --csv")
+    if file is not None and (rider is not None or data is not None):
+        raise UsageError("--rider and --data are for the bundled Whipple bicycle; a model "
+                         "file names its parameters itself")
+    speed_list = parse_speeds(speeds)
+    if output is not None:
+        _check_output_folder(output)
+    model, numeric, values, _, where = _linear_model(file, bicycle, rider, data)
+    start = time.perf_counter()
+    try:
+        sweep = eigenvalue_sweep(numeric, model, values, speed_list)
+    except (ValueError, RuntimeError) as exc:
+        raise UsageError(f"cannot linearize {where}: {exc}") from None
+    _progress(f"linearized at {len(speed_list)} speed(s) "
+              f"({time.perf_counter() - start:.1f} s)")
+    if output is not None:
+        stem = Path(file).stem if file else bicycle + (f"_{rider}" if rider else "")
+        written = _write_outputs(output, {
+            f"{stem}_eigenvalues.csv": sweep.csv_text(),
+            f"{stem}_eigenvalues.png": _figure_png(lambda ax: sweep.plot(ax, where))})
+        for path in written:
+            _progress(f"wrote {path}")
+    if as_json:
+        print(json.dumps({"model": where, "file": file, "bicycle": None if file else bicycle,
+                          "rider": None if file else rider, **sweep.to_json()}))
+        return
+    if as_csv:
+        sys.stdout.write(sweep.csv_text())
+        return
+    print(where)
+    print(f"states: {', '.join(map(symbol_name, sweep.states))}")
+    print(f"{'speed [m/s]':>11s}  eigenvalues [1/s] (real +- imaginary)")
+    for speed, row, names in zip(sweep.speeds, sweep.eigenvalues, sweep.modes):
+        print(f"{speed:11.3f}  " + _format_eigenvalues(row, names))
+    for mode in ("weave", "capsize"):
+        value = sweep.critical[mode]
+        print(f"{mode} speed: " + (f"{value:.10f} m/s" if value is not None
+                                   else "not in the speed range"))
+    ranges = sweep.stable_ranges()
+    print("stable: " + (", ".join(f"{a:.4f} to {b:.4f} m/s" for a, b in ranges)
+                        if ranges else "at none of these speeds"))
+
+
+@app.command("linearize")
+@_handle_errors
+def linearize(
+    file: Annotated[str, typer.Argument(help="Model file with a forward speed.")],
+    speed: Annotated[float, typer.Option("--speed", help="Forward speed, m/s.")],
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
+    as_csv: Annotated[bool, typer.Option("--csv", help="Print [A | B] as CSV only.")] = False,
+) -> None:
+    """State-space A and B about upright, straight-ahead motion at --speed.
+
+    The matrices are in the independent coordinates and speeds (the dependent
+    ones eliminated consistently); states nothing depends on (contact position,
+    yaw, wheel angles) are marked ignorable. For a Whipple bicycle also
+    Meijaard's canonical M, C1, K0 and K2.
+    """
+    import numpy as np
+
+    import brim_cli as bc
+    from brim_cli.dynamics.stability import (
+        canonical_matrices, symbol_name, upright_linearization)
+
+    if as_json and as_csv:
+        raise UsageError("choose one of --json and --csv")
+    if not math.isfinite(speed):
+        raise UsageError("--speed must be a finite number of m/s")
+    model, numeric, values, gravity, where = _linear_model(file)
+    try:
+        lin = upright_linearization(numeric, model, values)(speed)
+    except (ValueError, RuntimeError) as exc:
+        raise UsageError(f"cannot linearize {where} at {speed} m/s: {exc}") from None
+    canonical, why_not = None, "the canonical form is for a Whipple bicycle with gravity"
+    if isinstance(model, bc.WhippleBicycle) and gravity is not None:
+        try:
+            canonical = canonical_matrices(numeric, model, values, values[gravity])
+        except ValueError as exc:
+            why_not = str(exc)
+    states = [symbol_name(s) for s in lin.states]
+    inputs = [symbol_name(r) for r in lin.inputs]
+    if as_csv:
+        buffer = io.StringIO()
+        writer = csv.writer(buffer, lineterminator="\n")
+        writer.writerow(["state", *[f"A:{s}" for s in states], *[f"B:{r}" for r in inputs]])
+        for i, name in enumerate(states):
+            writer.writerow([name, *[repr(float(v)) for v in lin.A[i]],
+                             *[repr(float(v)) for v in lin.B[i]]])
+        sys.stdout.write(buffer.getvalue())
+        return
+    report = {
+        "model": where, "speed": speed, "states": states, "inputs": inputs,
+        "ignorable": [symbol_name(s) for s in lin.ignorable],
+        "A": lin.A.tolist(), "B": lin.B.tolist(),
+        "eigenvalues": [[float(e.real), float(e.imag)] for e in sorted(
+            lin.eigenvalues(), key=lambda z: (z.real, z.imag))],
+        "operating_point": {symbol_name(k): v for k, v in lin.operating_point.items()},
+        "canonical": {k: v.tolist() for k, v in canonical.items()} if canonical else None,
+    }
+    if as_json:
+        print(json.dumps(report, indent=1))
+        return
+
+    def table(matrix: Any, rows: list[str], columns: list[str]) -> None:
+        # Entries at rounding level (below 1e-12 of the largest) print as 0; --json and
+        # --csv give the numbers as computed.
+        matrix = np.atleast_2d(matrix)
+        noise = 1e-12 * max(1.0, float(np.max(np.abs(matrix)))) if matrix.size else 0.0
+        width = max(12, *map(len, columns))
+        label = max(map(len, rows), default=5)
+        print(" " * label + "  " + "  ".join(f"{c:>{width}s}" for c in columns))
+        for name, row in zip(rows, matrix):
+            print(f"{name:{label}s}  " + "  ".join(
+                f"{0.0 if abs(v) < noise else v:{width}.6g}" for v in row))
+
+    print(f"{where}, linearized at {speed:g} m/s (upright, straight ahead)")
+    print(f"ignorable (each adds a zero eigenvalue): {', '.join(report['ignorable']) or '-'}")
+    print("\nA =")
+    table(lin.A, states, states)
+    if inputs:
+        print("\nB =")
+        table(lin.B, states, inputs)
+    print("\neigenvalues without the ignorable states: " + "  ".join(
+        f"{re:.6g}{im:+.6g}i" if abs(im) > 1e-9 else f"{re:.6g}"
+        for re, im in report["eigenvalues"]))
+    if canonical:
+        print("\ncanonical form M q'' + v C1 q' + (g K0 + v^2 K2) q = f, q = [roll, steer]:")
+        for name, matrix in canonical.items():
+            print(f"{name:>2s} = [[{matrix[0, 0]:.14g}, {matrix[0, 1]:.14g}], "
+                  f"[{matrix[1, 0]:.14g}, {matrix[1, 1]:.14g}]]")
+    elif isinstance(model, bc.WhippleBicycle):
+        print(f"\nno canonical form: {why_not}")
