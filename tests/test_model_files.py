@@ -11,12 +11,13 @@ import sympy as sm
 
 from brim_cli.dynamics import form_eoms, parameter_vector, steady_state
 from brim_cli.model_files import build_model, json_schema_text, load_model_file
+from brim_cli.model_files.check import model_files
 from brim_cli.model_files.derive import derive
 
 from conftest import defined_tutorial_bicycle_rider, tutorial_whipple
 
 ROOT = Path(__file__).resolve().parents[1]
-MODELS = sorted((ROOT / "models").iterdir())
+MODELS = model_files([ROOT / "models"])  # the golden *.check.json files beside them are not
 SCHEMA = ROOT / "schemas" / "brim-model.schema.json"
 
 

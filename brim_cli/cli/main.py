@@ -562,7 +562,9 @@ def list_components(
                       f"{symbol['description']}")
 
 
-# The linear-analysis commands live in their own module and register on `app`.
+# The linear-analysis and regression commands live in their own modules and register
+# on `app`.
+from brim_cli.cli import check as _check  # noqa: E402,F401
 from brim_cli.cli import linear as _linear  # noqa: E402,F401
 
 
