@@ -184,13 +184,20 @@ class WhippleBicycleMoore(WhippleBicycle):
         forward speed of upright, straight-ahead motion."""
         return self.u[0]
 
-    def _upright_guess(self, speed: float, values: dict) -> dict:
-        """Guess of the upright, straight-ahead motion at ``speed`` (m/s)."""
-        def rolling_radius(wheel: WheelBase) -> float:
-            radius = float(sm.sympify(wheel.radius).xreplace(values))
+    @property
+    def ground_velocity(self) -> tuple[Any, Any]:
+        """The rear contact point's velocity along the ground's x and y axes (``u1``,
+        ``u2``): its length is the speed of travel in any direction."""
+        return self.u[0], self.u[1]
+
+    def _upright_guess(self, speed: Any, values: dict | None) -> dict:
+        """Guess of the upright, straight-ahead motion at ``speed`` (m/s); with
+        ``values=None`` as expressions of the speed and the parameters."""
+        def rolling_radius(wheel: WheelBase) -> Any:
+            radius = sm.sympify(wheel.radius)
             if isinstance(wheel, ToroidalWheel):
-                radius += float(sm.sympify(wheel.transverse_radius).xreplace(values))
-            return radius
+                radius += sm.sympify(wheel.transverse_radius)
+            return radius if values is None else float(radius.xreplace(values))
 
         guess = dict.fromkeys([*self.q, *self.u], 0.0)
         guess[self.q[4]] = 0.314

@@ -479,13 +479,16 @@ class ModelBase(BrimBase, abstract=True):
         return values
 
     # Steady motion --------------------------------------------------------------
-    def steady_state_guess(self, speed: float, values: dict[sm.Basic, float]
-                           ) -> dict[sm.Basic, float]:
+    def steady_state_guess(self, speed: Any, values: dict[sm.Basic, float] | None
+                           ) -> dict[sm.Basic, Any]:
         """Guess of upright, straight-ahead motion at forward ``speed`` (m/s).
 
         Every component may contribute (the bicycle sets the wheel rates and
         a pitch guess); the dependent coordinates and speeds are then solved
-        by `brim_cli.dynamics.steady_state`. ``values`` are parameter values.
+        by `brim_cli.dynamics.steady_state`. ``values`` are parameter values;
+        with ``values=None`` the guess is made of expressions of ``speed`` (a
+        symbol) and the parameters, for generated code
+        (`brim_cli.dynamics.stability.UprightMotion`).
         """
         guess: dict[sm.Basic, float] = {}
         for comp in reversed(list(self._walk())):

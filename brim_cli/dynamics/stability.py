@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -29,11 +30,44 @@ from brim_cli.dynamics.eoms import NumericEquationsOfMotion
 from brim_cli.dynamics.linearize import (
     LinearizedModel, critical_speed, linearize, parameter_vector, steady_state)
 
-__all__ = ["EigenvalueSweep", "NoForwardSpeedError", "canonical_matrices",
-           "eigenvalue_sweep", "forward_speed_symbol", "symbol_name", "upright_linearization"]
+__all__ = ["EigenvalueSweep", "NoForwardSpeedError", "UprightMotion", "canonical_matrices",
+           "eigenvalue_sweep", "forward_speed_symbol", "parse_speeds", "symbol_name",
+           "upright_linearization"]
 
 _OSCILLATORY = 1e-9  # |imaginary part| above which an eigenvalue is oscillatory
 _ZERO_GROWTH = 1e-9  # |real part| below which a mode neither grows nor decays
+
+
+def parse_speeds(text: str) -> list[float]:
+    """Speeds from ``start:stop:step`` (stop included) or a comma-separated list.
+
+    Raises
+    ------
+    ValueError
+        Saying what is wrong with ``text``.
+    """
+    try:
+        if ":" in text:
+            parts = [float(p) for p in text.split(":")]
+            if len(parts) != 3:
+                raise ValueError
+        else:
+            parts = []
+            values = [float(p) for p in text.split(",") if p.strip()]
+    except ValueError:
+        raise ValueError(f"{text!r}: expected start:stop:step (e.g. 0:10:0.5) or a list "
+                         "such as 1,2.5,4") from None
+    if parts:
+        start, stop, step = parts
+        if not all(math.isfinite(v) for v in parts) or step <= 0 or stop < start:
+            raise ValueError(f"{text!r}: need start <= stop and step > 0")
+        count = int(math.floor((stop - start) / step + 1e-9)) + 1
+        if count > 100_000:
+            raise ValueError(f"{text!r} gives {count} speeds; at most 100000")
+        return [start + i * step for i in range(count)]
+    if not values or not all(math.isfinite(v) for v in values):
+        raise ValueError(f"{text!r}: no finite speeds")
+    return values
 
 
 def symbol_name(symbol: sm.Basic) -> str:
@@ -63,14 +97,85 @@ def forward_speed_symbol(model: Any) -> sm.Basic:
         "components rolls on the ground (a Whipple bicycle or a rolling disc does)")
 
 
+class UprightMotion:
+    """The guess of upright, straight-ahead motion at a speed, as generated code.
+
+    Made from a model's ``steady_state_guess`` in symbols (`of`), it needs no
+    model tree afterwards and pickles as source text, so sweep workers can
+    find steady motions from the numeric equations alone. ``forward``,
+    ``roll`` and ``velocity`` are the indices in ``numeric.state`` of the
+    forward speed, the roll angle and the contact point's ground velocity
+    (x, y), each None when the model has none.
+    """
+
+    def __init__(self, source: str, n_states: int, description: str,
+                 forward: int | None, roll: int | None,
+                 velocity: tuple[int, int] | None = None) -> None:
+        self.source, self.n_states, self.description = source, n_states, description
+        self.forward, self.roll, self.velocity = forward, roll, velocity
+        self._function: Any = None
+
+    @classmethod
+    def of(cls, model: Any, numeric: NumericEquationsOfMotion) -> UprightMotion:
+        """From a defined model and its numeric equations."""
+        from brim_cli.dynamics.codegen import NumericFunction
+
+        speed = sm.Symbol("_speed")
+        expressions = model.steady_state_guess(speed, None)
+        vector = [sm.sympify(expressions.get(s, 0)) for s in numeric.state]
+        function = NumericFunction("upright_guess", [("v", [speed]),
+                                                     ("p", list(numeric.parameters))], vector)
+        try:
+            forward: int | None = numeric.state.index(forward_speed_symbol(model))
+        except NoForwardSpeedError:
+            forward = None
+        roll_symbol = next((c.roll_coordinate for c in model._walk()
+                            if hasattr(c, "roll_coordinate")), None)
+        roll = numeric.state.index(roll_symbol) if roll_symbol in numeric.state else None
+        pair = next((c.ground_velocity for c in model._walk()
+                     if hasattr(c, "ground_velocity")), None)
+        velocity = (numeric.state.index(pair[0]), numeric.state.index(pair[1])) \
+            if pair is not None else None
+        return cls(function.source, len(vector), f"{type(model).__name__} {model.name!r}",
+                   forward, roll, velocity)
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {**self.__dict__, "_function": None}
+
+    def guess(self, numeric: NumericEquationsOfMotion, speed: float,
+              values: Mapping[sm.Basic, float]) -> dict[sm.Basic, float]:
+        """The guessed state at ``speed`` (m/s) for these parameter values."""
+        from brim_cli.dynamics.runtime import CompiledFunction
+
+        if self._function is None:
+            self._function = CompiledFunction(self.source, "upright_guess", self.n_states)
+        vector = self._function([speed], parameter_vector(numeric, values))
+        return dict(zip(numeric.state, vector.tolist()))
+
+    def require_forward_speed(self) -> None:
+        """Raise `NoForwardSpeedError` for a model that cannot move forward."""
+        if self.forward is None:
+            raise NoForwardSpeedError(
+                f"{self.description} has no forward speed: none of its components rolls "
+                "on the ground (a Whipple bicycle or a rolling disc does)")
+
+
+def _motion(model: Any, numeric: NumericEquationsOfMotion) -> UprightMotion:
+    return model if isinstance(model, UprightMotion) else UprightMotion.of(model, numeric)
+
+
 def upright_linearization(numeric: NumericEquationsOfMotion, model: Any,
                           values: Mapping[sm.Basic, float]
                           ) -> Callable[[float], LinearizedModel]:
-    """``speed -> LinearizedModel`` about upright, straight-ahead motion at that speed."""
-    forward_speed_symbol(model)
+    """``speed -> LinearizedModel`` about upright, straight-ahead motion at that speed.
+
+    ``model`` is the defined model or its `UprightMotion`.
+    """
+    motion = _motion(model, numeric)
+    motion.require_forward_speed()
 
     def at(speed: float) -> LinearizedModel:
-        state = steady_state(numeric, model.steady_state_guess(speed, values), values)
+        state = steady_state(numeric, motion.guess(numeric, speed, values), values)
         return linearize(numeric, state, values)
 
     return at

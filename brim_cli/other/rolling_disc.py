@@ -89,11 +89,19 @@ class RollingDisc(ModelBase):
         speed of upright rolling."""
         return self.u[0]
 
-    def _upright_guess(self, speed: float, values: dict) -> dict:
-        """Rolling upright along the ground x axis at ``speed`` (m/s)."""
-        radius = float(sm.sympify(self.wheel.symbols["r"]).xreplace(values))
+    @property
+    def ground_velocity(self):
+        """The contact point's velocity along the ground's x and y axes (``u1``, ``u2``)."""
+        return self.u[0], self.u[1]
+
+    def _upright_guess(self, speed, values):
+        """Rolling upright along the ground x axis at ``speed`` (m/s); with
+        ``values=None`` as expressions of the speed and the parameters."""
+        radius = sm.sympify(self.wheel.symbols["r"])
         if "tr" in self.wheel.symbols:
-            radius += float(sm.sympify(self.wheel.symbols["tr"]).xreplace(values))
+            radius += sm.sympify(self.wheel.symbols["tr"])
+        if values is not None:
+            radius = float(radius.xreplace(values))
         guess = dict.fromkeys([*self.q, *self.u], 0.0)
         guess[self.u[4]] = -speed / radius
         guess[self.u[0]] = speed

@@ -83,49 +83,69 @@ def prepare(derived: Derived) -> PreparedRun:
     InitializationError
         When the initial conditions cannot satisfy the constraints.
     """
+    from brim_cli.dynamics.stability import UprightMotion
+
     built = derived.built
     loaded = built.file
-    problems: list[Diagnostic] = []
     settings = loaded.data.get("simulation")
     if not settings:
         raise FileError([loaded.diagnostic((), "the model file has no 'simulation' section "
                                                "(see docs/model_files.md)")])
-    numeric = derived.numeric
-    missing = [s for s in numeric.parameters if s not in built.values]
+    motion = UprightMotion.of(built.root, derived.numeric)
+    simulator = simulator_for(derived.numeric, motion, built.values, settings,
+                              loaded.path.parent, loaded.diagnostic)
+    return PreparedRun(derived, settings, simulator, dict(simulator.initial_conditions),
+                       None if motion.roll is None else derived.numeric.state[motion.roll])
+
+
+def simulator_for(numeric: Any, motion: Any, values: dict[sm.Basic, float],
+                  settings: dict[str, Any], base_dir: Path,
+                  locate: Callable[[tuple, str], Diagnostic]) -> Simulator:
+    """An initialized Simulator for a simulation section: the model-free part of
+    `prepare`, also used by sweep workers (``motion`` is an `UprightMotion`).
+
+    Raises
+    ------
+    FileError
+        With diagnostics made by ``locate(key path, message)``.
+    InitializationError
+        When the initial conditions cannot satisfy the constraints.
+    """
+    problems: list[Diagnostic] = []
+    missing = [s for s in numeric.parameters if s not in values]
     if missing:
-        raise FileError([loaded.diagnostic(("parameters",), "no value for "
-                                           f"{', '.join(sorted(map(str, missing)))}; give "
-                                           "them in parameters.values")])
+        raise FileError([locate(("parameters",), "no value for "
+                                f"{', '.join(sorted(map(str, missing)))}; give them in "
+                                "parameters.values")])
     states = {_name(s): s for s in numeric.state}
     initial = dict(settings.get("initial_conditions") or {})
     speed = float(initial.pop("forward_speed", 0.0))
-    guess = dict(built.root.steady_state_guess(speed, built.values))
+    guess = motion.guess(numeric, speed, values)
     for name, value in initial.items():  # the names were checked by build_model
         guess[states[name]] = float(value)
     simulator = Simulator(numeric)
-    simulator.constants = built.values
+    simulator.constants = values
 
     def steady(speed_: float) -> np.ndarray:
         from brim_cli.dynamics import steady_state
 
-        return steady_state(numeric, built.root.steady_state_guess(speed_, built.values),
-                            built.values)
+        return steady_state(numeric, motion.guess(numeric, speed_, values), values)
 
-    context = SignalContext(numeric, built.values, loaded.path.parent, steady)
+    context = SignalContext(numeric, values, base_dir, steady)
     controllers = {}
     for name, entry in (settings.get("inputs") or {}).items():
         try:
             controllers[name] = controller_from_dict(entry)
         except (ControllerError, ValueError) as exc:
-            problems.append(loaded.diagnostic(("simulation", "inputs", name), str(exc)))
+            problems.append(locate(("simulation", "inputs", name), str(exc)))
     without = [n for n in context.input_names if n not in controllers]
     if without:
-        problems.append(loaded.diagnostic(
+        problems.append(locate(
             ("simulation", "inputs"), f"no controller for the input(s) {', '.join(without)}; "
             "give each one, e.g. {type: constant, value: 0}"))
     for name in list(controllers):
         if name not in context.input_names:
-            problems.append(loaded.diagnostic(
+            problems.append(locate(
                 ("simulation", "inputs", name),
                 f"{name!r} is not an input of the model{suggest(name, context.input_names)} "
                 f"(inputs: {', '.join(context.input_names) or 'none'})"))
@@ -137,21 +157,16 @@ def prepare(derived: Derived) -> PreparedRun:
     except ControllerError as exc:
         where = ("simulation", "inputs", exc.input_name) if exc.input_name else \
             ("simulation", "inputs")
-        raise FileError([loaded.diagnostic(where, str(exc))]) from None
+        raise FileError([locate(where, str(exc))]) from None
     simulator.inputs = {r: functions[_name(r)] for r in numeric.inputs}
     simulator.initial_conditions = guess
-    roll = next((c.roll_coordinate for c in built.root._walk()
-                 if hasattr(c, "roll_coordinate")), None)
     fall = settings.get("fall", {})
-    if fall is not None and roll is not None:
+    if fall is not None and motion.roll is not None:
         limit = float((fall or {}).get("roll_limit", 1.0))
-        index = numeric.state.index(roll)
+        index = motion.roll
         simulator.events = [("fell", lambda t, x: limit - abs(x[index]))]
-    try:
-        simulator.initialize()
-    except InitializationError:
-        raise
-    return PreparedRun(derived, settings, simulator, guess, roll)
+    simulator.initialize()
+    return simulator
 
 
 def _trajectory_table(run: PreparedRun, result: SimulationResult) -> tuple[list[str], np.ndarray]:
