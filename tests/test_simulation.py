@@ -296,8 +296,10 @@ def test_every_bundled_simulation_runs_with_its_animation(path, tmp_path, capsys
     assert main(["simulate", str(path), "-o", str(out), "--duration", "0.2", "--json"]) == 0
     metadata = json.loads(capsys.readouterr().out)
     assert metadata["complete"]
-    assert {"trajectory.csv", "metadata.json", "coordinates.png", "speeds.png",
-            "animation.gif"} <= {p.name for p in out.iterdir()}
+    expected = {"trajectory.csv", "metadata.json", "coordinates.png", "speeds.png"}
+    animated = load_model_file(path).data["simulation"].get("animation", {}).get("enabled", True)
+    assert expected | ({"animation.gif"} if animated else set()) <= {p.name for p in out.iterdir()}
+    assert ("animation.gif" in metadata["files"]) == animated
 
 
 def test_the_benchmark_animation_leaves_out_what_has_no_values(tmp_path, capsys):

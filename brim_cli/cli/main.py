@@ -8,7 +8,6 @@ Results go to stdout, progress and errors to stderr. Exit codes: 0 success,
 from __future__ import annotations
 
 import json
-import math
 import sys
 import time
 from typing import Annotated, Any
@@ -76,25 +75,12 @@ def _options(debug: Annotated[bool, typer.Option(
 
 def parse_speeds(text: str) -> list[float]:
     """Speeds from ``start:stop:step`` (stop included) or a comma-separated list."""
+    from brim_cli.dynamics.stability import parse_speeds as parse
+
     try:
-        if ":" in text:
-            parts = [float(p) for p in text.split(":")]
-            if len(parts) != 3:
-                raise ValueError
-            start, stop, step = parts
-            if not all(math.isfinite(v) for v in parts) or step <= 0 or stop < start:
-                raise UsageError(f"--speeds {text!r}: need start <= stop and step > 0")
-            count = int(math.floor((stop - start) / step + 1e-9)) + 1
-            if count > 100_000:
-                raise UsageError(f"--speeds {text!r} gives {count} speeds; at most 100000")
-            return [start + i * step for i in range(count)]
-        values = [float(p) for p in text.split(",") if p.strip()]
-    except ValueError:
-        raise UsageError(f"--speeds {text!r}: expected start:stop:step (e.g. 0:10:0.5) or "
-                         "a list such as 1,2.5,4") from None
-    if not values or not all(math.isfinite(v) for v in values):
-        raise UsageError(f"--speeds {text!r}: no finite speeds")
-    return values
+        return parse(text)
+    except ValueError as exc:
+        raise UsageError(f"--speeds {exc}") from None
 
 
 class Findings(Exception):
@@ -566,6 +552,7 @@ def list_components(
 # on `app`.
 from brim_cli.cli import check as _check  # noqa: E402,F401
 from brim_cli.cli import linear as _linear  # noqa: E402,F401
+from brim_cli.cli import sweep as _sweep  # noqa: E402,F401
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,8 +1,8 @@
 """Deriving the equations of motion of a model file, with an on-disk cache.
 
 The cache key is a hash of the validated model (includes resolved; parameter
-values, descriptions and the value of gravity left out, since they do not
-change the equations) and of the versions of brim_cli, sympy and Python. An
+values, descriptions, the value of gravity and the simulation and sweep
+sections left out, since they do not change the equations) and of the versions of brim_cli, sympy and Python. An
 entry holds the numeric equations (generated code and sizes, see
 `brim_cli.dynamics.runtime`) and the exported symbolic forms, so a second run
 does no symbolic work. Entries are written atomically.
@@ -51,7 +51,7 @@ def _versions() -> dict[str, str]:
 def cache_key(built: BuiltModel) -> str:
     """Hash of what determines the equations of motion of a model file."""
     data = {k: v for k, v in built.file.data.items()
-            if k not in ("parameters", "description")}
+            if k not in ("parameters", "description", "simulation", "sweep")}
     if isinstance(data.get("gravity"), dict):
         data["gravity"] = {k: v for k, v in data["gravity"].items() if k != "value"}
     text = json.dumps({"model": data, "versions": _versions()}, sort_keys=True,

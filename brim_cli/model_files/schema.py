@@ -272,6 +272,46 @@ def simulation_class() -> type[BaseModel]:
     )
 
 
+class SweepRange(Strict):
+    """Evenly spaced values from ``start`` to ``stop`` (both included)."""
+
+    start: float
+    stop: float
+    count: int = Field(ge=1, le=100_000)
+
+
+class RandomSamples(Strict):
+    """Seeded samples, uniform in each range; combined with every grid point."""
+
+    count: int = Field(ge=1, le=100_000)
+    seed: int = 0
+    ranges: dict[str, tuple[float, float]] = Field(
+        description="Swept name -> [low, high].")
+
+
+class SweepSettings(Strict):
+    """What 'brim sweep' varies and computes (see docs/sweeps.md).
+
+    Swept names are parameters (symbol names), free variables used in ``set``,
+    ``initial_conditions.<name>``, ``inputs.<input>.<parameter>`` or ``duration``
+    (the last three for simulations).
+    """
+
+    compute: Literal["eigenvalues", "simulation"] = Field(
+        description="Per point: eigenvalues and critical speeds, or a simulation with "
+        "summary metrics.")
+    speeds: str | list[float] | None = Field(
+        default=None, description="For eigenvalues: start:stop:step (m/s) or a list.")
+    grid: dict[str, SweepRange | list[float]] = Field(
+        default_factory=dict, description="Swept name -> values; every combination.")
+    random: RandomSamples | None = None
+    set: dict[str, Expression] = Field(
+        default_factory=dict, description="Parameter -> expression of the swept names and "
+        "the other parameters, evaluated in order at each point.")
+    save_trajectories: bool = Field(default=False, description="Simulations: write each "
+                                    "point's trajectory CSV too.")
+
+
 @cache
 def model_file_class(for_schema: bool = False) -> type[BaseModel]:
     """The top-level model of a model file (see `entry_model` for ``for_schema``)."""
@@ -289,6 +329,7 @@ def model_file_class(for_schema: bool = False) -> type[BaseModel]:
         parameters=(list[ParameterEntry], Field(default_factory=list, description=(
             "Parameter sources; later entries override earlier ones."))),
         simulation=(simulation_class() | None, None),
+        sweep=(SweepSettings | None, None),
     )
 
 

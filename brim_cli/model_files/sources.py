@@ -109,6 +109,9 @@ _STANDARD_TAGS = {
 }
 
 
+_NUMBER_TAGS = {"tag:yaml.org,2002:int", "tag:yaml.org,2002:float"}
+
+
 def _mark(name: str, mark: Any) -> Location:
     return Location(name, mark.line + 1, mark.column + 1) if mark is not None else Location(name)
 
@@ -154,6 +157,10 @@ def _read_yaml(name: str, text: str) -> Document:
                     document.locations[(*path, i)] = _mark(name, item.start_mark)
                     items.append(convert(item, (*path, i)))
                 return items
+            if node.tag in _NUMBER_TAGS and ":" in node.value:
+                # YAML 1.1 reads 0:10:0.5 as a base-60 number; YAML 1.2 and people
+                # read text (a speed range here).
+                return node.value
             return loader.construct_object(node, deep=True)
 
         document.locations[()] = Location(name)

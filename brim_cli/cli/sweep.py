@@ -1,0 +1,135 @@
+"""``brim sweep`` and ``brim plot-sweep``: many points of one derived model."""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from brim_cli.cli.main import (
+    Findings, UsageError, _check_output_folder, _handle_errors, _load_and_build, _progress,
+    _write_outputs, app)
+
+__all__ = ["plot_sweep", "sweep"]
+
+
+def _plots(folder: str) -> list[str]:
+    from brim_cli.sweeps.plots import sweep_figures
+
+    figures = sweep_figures(folder)
+    return _write_outputs(folder, figures) if figures else []
+
+
+@app.command("sweep")
+@_handle_errors
+def sweep(
+    file: Annotated[str, typer.Argument(help="Model file with a 'sweep' section.")],
+    output: Annotated[str, typer.Option("--output", "-o", help="Folder for the results.")],
+    workers: Annotated[int | None, typer.Option(
+        help="Local worker processes (default: one per CPU; 0: in this process).")] = None,
+    scheduler: Annotated[str | None, typer.Option(
+        help="Address of a Dask scheduler (e.g. tcp://10.0.0.5:8786) to run the points on "
+        "its workers instead.")] = None,
+    retry_failed: Annotated[bool, typer.Option(
+        "--retry-failed", help="Compute the points that failed before again.")] = False,
+    no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the pictures.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the counts as JSON.")]
+    = False,
+) -> None:
+    """Run a model file's sweep: eigenvalues or simulations at many points.
+
+    The equations are derived once (or taken from the cache); workers get them
+    once and compute only numbers. Each finished point is written at once to
+    DIR/points/, so an interrupted sweep resumes where it stopped; a point that
+    fails is recorded with its error and the sweep goes on. DIR/summary.csv has
+    one row per point; the pictures show the stability map or the metrics.
+    Exit codes: 0 all points done, 1 some failed (see summary.csv) or an invalid
+    file, 2 usage errors, 130 interrupted.
+    """
+    from brim_cli.dynamics.stability import NoForwardSpeedError
+    from brim_cli.model_files import FileError
+    from brim_cli.model_files.derive import derive
+    from brim_cli.sweeps import (
+        SweepError, manifest_for, payload_for, plan_sweep, run_sweep)
+
+    if workers is not None and workers < 0:
+        raise UsageError("--workers must be 0 or more")
+    if workers is not None and scheduler is not None:
+        raise UsageError("give --workers or --scheduler, not both")
+    _check_output_folder(output)
+    start = time.perf_counter()
+    built = _load_and_build(file)
+    derived = derive(built, progress=_progress)
+    try:
+        plan = plan_sweep(built, derived.numeric)
+        payload = payload_for(derived, plan)
+    except FileError as exc:
+        for diagnostic in exc.diagnostics:
+            print(diagnostic)
+        raise Findings(f"{file}: {len(exc.diagnostics)} problem(s)") from None
+    except NoForwardSpeedError as exc:
+        raise UsageError(f"{exc}; an eigenvalue sweep varies the forward speed") from None
+    where = f"the Dask cluster at {scheduler}" if scheduler else (
+        "this process" if workers == 0 else f"{workers or 'one per CPU'} local worker(s)")
+    _progress(f"{len(plan.points)} point(s) of {plan.compute} over "
+              f"{', '.join(plan.variables)} on {where} "
+              f"({time.perf_counter() - start:.1f} s to set up)")
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, \
+        TimeElapsedColumn
+
+    with Progress(TextColumn("points"), BarColumn(), MofNCompleteColumn(),
+                  TimeElapsedColumn(), console=Console(stderr=True), transient=True) as bar:
+        task = bar.add_task("points", total=len(plan.points))
+
+        def advance(record: dict, done: int, total: int) -> None:
+            bar.update(task, completed=done)
+            if record["status"] == "failed":
+                bar.console.print(f"point {record['index']} ({record['id']}) failed: "
+                                  f"{record.get('error', '')}")
+
+        try:
+            outcome = run_sweep(plan, payload, output, manifest_for(derived, plan),
+                                workers=workers, scheduler=scheduler,
+                                retry_failed=retry_failed, on_point=advance)
+        except SweepError as exc:
+            raise UsageError(str(exc)) from None
+    written = [] if no_plots or outcome.interrupted else _plots(output)
+    for path in written:
+        _progress(f"wrote {path}")
+    counts = {"points": outcome.total, "done_before": outcome.skipped,
+              "computed": outcome.computed, "failed": outcome.failed,
+              "interrupted": outcome.interrupted,
+              "summary": str(Path(output) / "summary.csv"),
+              "wall_time_s": round(time.perf_counter() - start, 3)}
+    if as_json:
+        print(json.dumps(counts))
+    else:
+        print(f"{outcome.total} point(s): {outcome.skipped} done before, {outcome.computed} "
+              f"computed now ({outcome.failed} failed) in {counts['wall_time_s']:.1f} s; "
+              f"results in {counts['summary']}")
+    if outcome.interrupted:
+        print("brim sweep: interrupted; run the same command again to finish",
+              file=sys.stderr)
+        raise typer.Exit(130)
+    if outcome.failed:
+        raise typer.Exit(1)
+
+
+@app.command("plot-sweep")
+@_handle_errors
+def plot_sweep(
+    folder: Annotated[str, typer.Argument(help="Output folder of 'brim sweep'.")],
+) -> None:
+    """Draw the pictures of a sweep again from its output folder."""
+    if not (Path(folder) / "sweep.json").is_file():
+        raise UsageError(f"{folder} is not the output folder of 'brim sweep' (no sweep.json)")
+    written = _plots(folder)
+    if not written:
+        raise UsageError(f"{folder}: no finished points to draw")
+    for path in written:
+        print(f"wrote {path}")

@@ -1,0 +1,233 @@
+"""Running a sweep: local worker processes or a Dask cluster, resumable.
+
+Results live in the output folder:
+
+* ``sweep.json``: what the sweep is (model file and hash, the sweep and simulation
+  sections, the swept names, the number of points); a rerun refuses a folder
+  that holds another sweep;
+* ``points/<id>.json``: one file per finished point (its values, status, metrics,
+  details or error), written atomically as soon as the point is done, so an
+  interrupted sweep loses nothing finished and a rerun skips those points;
+* ``trajectories/<id>.csv`` when asked;
+* ``summary.csv``: one row per point in point order, remade at the end of each run.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import tempfile
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from brim_cli.sweeps.points import SweepPlan
+from brim_cli.sweeps.work import SweepPayload, init_local_worker, run_local_point, run_point
+
+__all__ = ["SweepError", "SweepOutcome", "manifest_for", "read_results", "run_sweep",
+           "summary_csv"]
+
+METRICS = {
+    "eigenvalues": ["weave_speed", "capsize_speed", "stable_from", "stable_to"],
+    "simulation": ["outcome", "fell", "t_end", "max_roll", "final_speed",
+                   "max_constraint_residual", "rhs_evaluations"],
+}
+
+
+def manifest_for(derived: Any, plan: SweepPlan) -> dict[str, Any]:
+    """What identifies a sweep's results: a folder holds the results of one manifest."""
+    data = derived.built.file.data
+    return {"format": 1, "model_file": derived.built.file.path.name,
+            "model_hash": derived.key,
+            "parameter_values": {str(k): float(v) for k, v in sorted(
+                derived.built.values.items(), key=lambda item: str(item[0]))},
+            "sweep": data.get("sweep"), "simulation": data.get("simulation"),
+            "compute": plan.compute, "speeds": plan.speeds, "variables": plan.variables,
+            "points": len(plan.points)}
+
+
+class SweepError(RuntimeError):
+    """The sweep cannot run (e.g. the output folder holds another sweep)."""
+
+
+@dataclass
+class SweepOutcome:
+    """Counts of a run: points in all, skipped (done before), computed now, failed."""
+
+    total: int
+    skipped: int
+    computed: int
+    failed: int
+    interrupted: bool = False
+
+
+def _write_json(path: Path, data: Any) -> None:
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8") as stream:
+            json.dump(data, stream, indent=1, default=str)
+        os.replace(temporary, path)
+    finally:
+        if os.path.exists(temporary):
+            os.unlink(temporary)
+
+
+def _write_text(path: Path, text: str) -> None:
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8") as stream:
+            stream.write(text)
+        os.replace(temporary, path)
+    finally:
+        if os.path.exists(temporary):
+            os.unlink(temporary)
+
+
+def _prepare_folder(folder: Path, manifest: dict[str, Any]) -> None:
+    (folder / "points").mkdir(parents=True, exist_ok=True)
+    path = folder / "sweep.json"
+    if path.exists():
+        try:
+            existing = json.loads(path.read_text(encoding="utf-8"))
+        except ValueError:
+            existing = None
+        if existing != manifest:
+            raise SweepError(f"{folder} holds the results of another sweep (or of another "
+                             "version of this model file); give another output folder, or "
+                             "remove that one to start again")
+    else:
+        _write_json(path, manifest)
+
+
+def read_results(folder: Path) -> dict[str, dict[str, Any]]:
+    """The finished points in a sweep folder, by point id."""
+    results = {}
+    for path in sorted((folder / "points").glob("*.json")):
+        try:
+            record = json.loads(path.read_text(encoding="utf-8"))
+        except ValueError:  # pragma: no cover - files are written atomically
+            continue
+        results[record["id"]] = record
+    return results
+
+
+def _local(payload: SweepPayload, points: list[dict[str, Any]], workers: int
+           ) -> Iterator[dict[str, Any]]:
+    if workers == 0:  # in this process (debugging, tests)
+        for point in points:
+            yield run_point(payload, point)
+        return
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
+                             initializer=init_local_worker, initargs=(payload,)) as pool:
+        futures = [pool.submit(run_local_point, point) for point in points]
+        try:
+            for future in as_completed(futures):
+                yield future.result()
+        finally:
+            for future in futures:
+                future.cancel()
+
+
+def _dask(payload: SweepPayload, points: list[dict[str, Any]], address: str
+          ) -> Iterator[dict[str, Any]]:
+    try:
+        from distributed import Client, as_completed
+    except ImportError:
+        raise SweepError("--scheduler needs Dask's distributed: pip install "
+                         "'brim_cli[dask]'") from None
+    try:
+        client = Client(address, timeout="20s")
+    except (OSError, TimeoutError) as exc:
+        raise SweepError(f"cannot reach the Dask scheduler at {address}: {exc}") from None
+    try:
+        # The model goes to every worker once; the tasks refer to that copy.
+        shared = client.scatter(payload, broadcast=True, hash=False)
+        futures = client.map(run_point, [shared] * len(points), points, pure=False)
+        try:
+            for future in as_completed(futures):
+                yield future.result()
+        finally:
+            client.cancel(futures)
+    finally:
+        client.close()
+
+
+def run_sweep(plan: SweepPlan, payload: SweepPayload, folder: str | Path,
+              manifest: dict[str, Any], *, workers: int | None = None,
+              scheduler: str | None = None, retry_failed: bool = False,
+              on_point: Callable[[dict[str, Any], int, int], None] | None = None
+              ) -> SweepOutcome:
+    """Compute the points not yet done in ``folder``; write each as it finishes.
+
+    ``workers``: local worker processes (default: the number of CPUs; 0 runs in
+    this process); ``scheduler``: the address of a Dask scheduler instead.
+    ``on_point(outcome, done, total)`` is called after each point.
+    """
+    folder = Path(folder)
+    _prepare_folder(folder, manifest)
+    done = read_results(folder)
+    todo = [p for p in plan.points
+            if p.id not in done or (retry_failed and done[p.id]["status"] == "failed")]
+    skipped = len(plan.points) - len(todo)
+    records = {p.id: {"index": p.index, "id": p.id, "variables": p.variables,
+                      "parameters": p.parameters, "simulation": p.simulation}
+               for p in todo}
+    if plan.save_trajectories:
+        (folder / "trajectories").mkdir(exist_ok=True)
+    outcome = SweepOutcome(len(plan.points), skipped, 0, 0)
+    if not todo:
+        summary_csv(plan, folder)
+        return outcome
+    count = (os.cpu_count() or 1) if workers is None else workers
+    stream = (_dask(payload, list(records.values()), scheduler) if scheduler else
+              _local(payload, list(records.values()), count))
+    try:
+        for result in stream:
+            record = records[result["id"]]
+            trajectory = result.pop("trajectory_csv", None)
+            if trajectory is not None:
+                _write_text(folder / "trajectories" / f"{result['id']}.csv", trajectory)
+            saved = {**{k: v for k, v in record.items() if k != "simulation"}, **result}
+            _write_json(folder / "points" / f"{result['id']}.json", saved)
+            outcome.computed += 1
+            outcome.failed += result["status"] == "failed"
+            if on_point is not None:
+                on_point(saved, skipped + outcome.computed, outcome.total)
+    except KeyboardInterrupt:
+        outcome.interrupted = True
+    finally:
+        summary_csv(plan, folder)
+    return outcome
+
+
+def summary_csv(plan: SweepPlan, folder: Path) -> Path:
+    """Remake ``summary.csv`` from the point files: one row per point, in order."""
+    results = read_results(folder)
+    metrics = METRICS[plan.compute]
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(["index", "id", "status", *plan.variables, *metrics, "error",
+                     "wall_time_s"])
+    for point in plan.points:
+        record = results.get(point.id)
+        if record is None:
+            writer.writerow([point.index, point.id, "pending",
+                             *[point.variables[n] for n in plan.variables],
+                             *[""] * len(metrics), "", ""])
+            continue
+        values = record.get("metrics") or {}
+        writer.writerow([point.index, point.id, record["status"],
+                         *[repr(point.variables[n]) for n in plan.variables],
+                         *["" if values.get(m) is None else
+                           (repr(values[m]) if isinstance(values[m], float) else values[m])
+                           for m in metrics],
+                         record.get("error", ""), f"{record.get('wall_time_s', 0):.4f}"])
+    path = folder / "summary.csv"
+    _write_text(path, buffer.getvalue())
+    return path

@@ -1,0 +1,164 @@
+"""What a sweep worker holds and does: the payload, shipped once, and one point.
+
+The payload is numbers and generated code only (the numeric equations as their
+record, the upright-motion guess as source, parameter values by name, the
+simulation section), so it pickles small and a worker needs neither the model
+file nor sympy work. It compiles the equations on first use and keeps them:
+a local worker process gets it once at start-up, a Dask worker once through a
+broadcast, and every task on that worker reuses it.
+"""
+
+from __future__ import annotations
+
+import time
+import traceback
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from brim_cli.dynamics.stability import UprightMotion, eigenvalue_sweep, symbol_name
+
+__all__ = ["SweepPayload", "payload_for", "run_point"]
+
+COMPILATIONS = 0  # payloads compiled in this process (a worker should compile one)
+
+
+class SweepPayload:
+    """Everything a worker needs for the points of one sweep."""
+
+    def __init__(self, numeric_record: dict[str, Any], motion: UprightMotion,
+                 values: dict[str, float], compute: str, speeds: list[float],
+                 simulation: dict[str, Any] | None, base_dir: str, file_name: str,
+                 save_trajectories: bool) -> None:
+        self.numeric_record, self.motion, self.values = numeric_record, motion, values
+        self.compute, self.speeds, self.simulation = compute, speeds, simulation
+        self.base_dir, self.file_name = base_dir, file_name
+        self.save_trajectories = save_trajectories
+        self._numeric: Any = None
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {**self.__dict__, "_numeric": None}
+
+    @property
+    def numeric(self) -> Any:
+        """The numeric equations, compiled once per process."""
+        global COMPILATIONS
+        if self._numeric is None:
+            from brim_cli.dynamics import NumericEquationsOfMotion
+
+            self._numeric = NumericEquationsOfMotion.from_dict(self.numeric_record)
+            COMPILATIONS += 1
+        return self._numeric
+
+    def values_for(self, overrides: dict[str, float]) -> dict[Any, float]:
+        """Parameter values by symbol, with a point's overrides."""
+        by_name = {**self.values, **overrides}
+        return {s: by_name[symbol_name(s)] for s in self.numeric.parameters
+                if symbol_name(s) in by_name}
+
+
+def run_point(payload: SweepPayload, point: dict[str, Any]) -> dict[str, Any]:
+    """Compute one point; never raises: a failure is returned with its error."""
+    start = time.perf_counter()
+    outcome: dict[str, Any] = {"id": point["id"], "index": point["index"]}
+    try:
+        if payload.compute == "eigenvalues":
+            outcome.update(_eigenvalues(payload, point))
+        else:
+            outcome.update(_simulation(payload, point))
+    except Exception as exc:  # noqa: BLE001 - the sweep records it and goes on
+        outcome.update(status="failed", error=f"{type(exc).__name__}: {exc}",
+                       traceback=traceback.format_exc(limit=6))
+    outcome["wall_time_s"] = time.perf_counter() - start
+    return outcome
+
+
+def _eigenvalues(payload: SweepPayload, point: dict[str, Any]) -> dict[str, Any]:
+    values = payload.values_for(point["parameters"])
+    sweep = eigenvalue_sweep(payload.numeric, payload.motion, values, payload.speeds)
+    ranges = sweep.stable_ranges()
+    metrics = {
+        "weave_speed": sweep.weave_speed, "capsize_speed": sweep.capsize_speed,
+        "stable_from": ranges[0][0] if ranges else None,
+        "stable_to": ranges[0][1] if ranges else None,
+    }
+    details = {"stable_ranges": ranges, "speeds": payload.speeds,
+               "max_real": [float(np.max(e.real)) if len(e) else None
+                            for e in sweep.eigenvalues],
+               "eigenvalues": [[[float(v.real), float(v.imag)] for v in row]
+                               for row in sweep.eigenvalues]}
+    return {"status": "done", "metrics": metrics, "details": details}
+
+
+def _simulation(payload: SweepPayload, point: dict[str, Any]) -> dict[str, Any]:
+    from brim_cli.model_files.sources import Diagnostic, FileError, Location, format_path
+    from brim_cli.simulation.run import PreparedRun, _csv_text, _trajectory_table, simulator_for
+
+    numeric = payload.numeric
+    values = payload.values_for(point["parameters"])
+    settings = point["simulation"]
+
+    def locate(path: tuple, message: str) -> Diagnostic:
+        return Diagnostic(Location(payload.file_name), format_path(path), message)
+
+    try:
+        simulator = simulator_for(numeric, payload.motion, values, settings,
+                                  Path(payload.base_dir), locate)
+    except FileError as exc:
+        raise ValueError("; ".join(f"{d.key}: {d.message}" for d in exc.diagnostics)) \
+            from None
+    run = PreparedRun(None, settings, simulator, {}, None)
+    result = run.solve()
+    motion = payload.motion
+    metrics: dict[str, Any] = {
+        "outcome": result.status, "fell": result.status == "fell",
+        "t_end": float(result.t[-1]),
+        "max_roll": float(np.max(np.abs(result.x[motion.roll])))
+        if motion.roll is not None else None,
+        "final_speed": float(np.hypot(*result.x[list(motion.velocity), -1]))
+        if motion.velocity is not None else None,
+        "max_constraint_residual": result.max_residual,
+        "rhs_evaluations": result.evaluations,
+    }
+    outcome: dict[str, Any] = {"status": "failed" if result.status == "failed" else "done",
+                               "metrics": metrics}
+    if result.status == "failed":
+        outcome["error"] = result.message
+    if payload.save_trajectories:
+        columns, table = _trajectory_table(run, result)
+        outcome["trajectory_csv"] = _csv_text(columns, table)
+    return outcome
+
+
+_LOCAL: SweepPayload | None = None
+
+
+def init_local_worker(payload: SweepPayload) -> None:
+    """Initializer of local worker processes: keep the payload for every task."""
+    global _LOCAL
+    _LOCAL = payload
+
+
+def run_local_point(point: dict[str, Any]) -> dict[str, Any]:
+    """A task of a local worker process (the payload came with the initializer)."""
+    assert _LOCAL is not None, "init_local_worker was not called"
+    return run_point(_LOCAL, point)
+
+
+def payload_for(derived: Any, plan: Any) -> SweepPayload:
+    """The payload of a derived model file's sweep.
+
+    Raises
+    ------
+    NoForwardSpeedError
+        For an eigenvalue sweep of a model that does not move forward.
+    """
+    built = derived.built
+    motion = UprightMotion.of(built.root, derived.numeric)
+    if plan.compute == "eigenvalues":
+        motion.require_forward_speed()
+    values = {symbol_name(s): float(v) for s, v in built.values.items()}
+    return SweepPayload(derived.numeric.to_dict(), motion, values, plan.compute, plan.speeds,
+                        built.file.data.get("simulation"), str(built.file.path.parent),
+                        str(built.file.path), plan.save_trajectories)
