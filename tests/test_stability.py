@@ -172,3 +172,27 @@ def test_bad_options_are_usage_errors(capsys):
     assert main(["eig", path, "--rider", "Jason"]) == 2
     assert "model file names its parameters" in capsys.readouterr().err
     assert main(["eig", path, "--json", "--csv"]) == 2
+
+
+def test_inputs_are_held_at_zero_unless_given(capsys):
+    path = str(MODELS / "full_rider.yaml")
+    assert main(["linearize", path, "--speed", "4", "--json"]) == 0
+    captured = capsys.readouterr()
+    data = json.loads(captured.out)
+    assert "inputs held at 0: drive_T, lean_c, lean_k, lean_q_ref, steer_T" in captured.err
+    stiff = _json(capsys, "linearize", path, "--speed", "4", "--json", "--input", "lean_k=500",
+                  "--input", "lean_c=50")
+    lean = data["states"].index("seat_u")
+    lean_angle = data["states"].index("seat_q")
+    # The seat's lean spring (stiffness and damping are inputs) now acts on the lean.
+    assert stiff["A"][lean][lean_angle] < data["A"][lean][lean_angle] - 1.0
+    assert main(["linearize", path, "--speed", "4", "--input", "lean_kk=5"]) == 2
+    assert "did you mean 'lean_k'" in capsys.readouterr().err
+    assert main(["eig", path, "--speeds", "4", "--input", "lean_k"]) == 2
+    assert "give NAME=VALUE" in capsys.readouterr().err
+
+
+def test_unnamed_models_say_what_the_critical_speeds_mean(capsys):
+    assert main(["eig", str(MODELS / "bicycle_rider_tutorial.yaml"), "--speeds", "0:4:2"]) == 0
+    out = capsys.readouterr().out
+    assert "weave speed (an oscillatory mode turns stable): none between 0 and 4 m/s" in out

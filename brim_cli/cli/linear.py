@@ -86,6 +86,31 @@ def _linear_model(file: str | None, bicycle: str = "Benchmark", rider: str | Non
     return model, numeric, values, gravity, where
 
 
+def _inputs(numeric: Any, given: list[str] | None) -> dict:
+    """``--input NAME=VALUE`` options as input values; the others are 0 (and said so)."""
+    from brim_cli.dynamics.stability import symbol_name
+    from brim_cli.model_files.loader import suggest
+
+    by_name = {symbol_name(r): r for r in numeric.inputs}
+    values = {}
+    for text in given or []:
+        name, equals, number = text.partition("=")
+        name = name.strip()
+        if not equals:
+            raise UsageError(f"--input {text!r}: give NAME=VALUE, e.g. --input lean_k=50")
+        if name not in by_name:
+            raise UsageError(f"--input {text!r}: {name!r} is not an input of the model"
+                             f"{suggest(name, by_name)} (inputs: {', '.join(by_name) or 'none'})")
+        try:
+            values[by_name[name]] = float(number)
+        except ValueError:
+            raise UsageError(f"--input {text!r}: {number.strip()!r} is not a number") from None
+    zero = [n for n, r in by_name.items() if r not in values]
+    if zero:
+        _progress(f"inputs held at 0: {', '.join(zero)} (set them with --input NAME=VALUE)")
+    return values
+
+
 def _format_eigenvalues(values: Any, names: list[str]) -> str:
     parts = []
     for e, name in zip(values, names):
@@ -127,6 +152,9 @@ def eig(
     output: Annotated[str | None, typer.Option(
         "--output", "-o", help="Folder for <name>_eigenvalues.csv and the plot "
         "<name>_eigenvalues.png.")] = None,
+    given_inputs: Annotated[list[str] | None, typer.Option(
+        "--input", help="NAME=VALUE: hold an input at a value (default 0); repeatable.")]
+    = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
     as_csv: Annotated[bool, typer.Option("--csv", help="Print CSV only.")] = False,
 ) -> None:
@@ -148,9 +176,10 @@ def eig(
     if output is not None:
         _check_output_folder(output)
     model, numeric, values, _, where = _linear_model(file, bicycle, rider, data)
+    inputs = _inputs(numeric, given_inputs)
     start = time.perf_counter()
     try:
-        sweep = eigenvalue_sweep(numeric, model, values, speed_list)
+        sweep = eigenvalue_sweep(numeric, model, values, speed_list, inputs=inputs)
     except (ValueError, RuntimeError) as exc:
         raise UsageError(f"cannot linearize {where}: {exc}") from None
     _progress(f"linearized at {len(speed_list)} speed(s) "
@@ -174,10 +203,14 @@ def eig(
     print(f"{'speed [m/s]':>11s}  eigenvalues [1/s] (real +- imaginary)")
     for speed, row, names in zip(sweep.speeds, sweep.eigenvalues, sweep.modes):
         print(f"{speed:11.3f}  " + _format_eigenvalues(row, names))
+    named = any(name for row in sweep.modes for name in row)
+    meaning = {"weave": "an oscillatory mode turns stable", "capsize": "a real mode turns "
+               "unstable"}
     for mode in ("weave", "capsize"):
         value = sweep.critical[mode]
-        print(f"{mode} speed: " + (f"{value:.10f} m/s" if value is not None
-                                   else "not in the speed range"))
+        label = f"{mode} speed" if named else f"{mode} speed ({meaning[mode]})"
+        print(f"{label}: " + (f"{value:.10f} m/s" if value is not None else
+                              f"none between {speed_list[0]:g} and {speed_list[-1]:g} m/s"))
     ranges = sweep.stable_ranges()
     print("stable: " + (", ".join(f"{a:.4f} to {b:.4f} m/s" for a, b in ranges)
                         if ranges else "at none of these speeds"))
@@ -188,6 +221,9 @@ def eig(
 def linearize(
     file: Annotated[str, typer.Argument(help="Model file with a forward speed.")],
     speed: Annotated[float, typer.Option("--speed", help="Forward speed, m/s.")],
+    given_inputs: Annotated[list[str] | None, typer.Option(
+        "--input", help="NAME=VALUE: hold an input at a value (default 0); repeatable.")]
+    = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
     as_csv: Annotated[bool, typer.Option("--csv", help="Print [A | B] as CSV only.")] = False,
 ) -> None:
@@ -209,8 +245,9 @@ def linearize(
     if not math.isfinite(speed):
         raise UsageError("--speed must be a finite number of m/s")
     model, numeric, values, gravity, where = _linear_model(file)
+    inputs = _inputs(numeric, given_inputs)
     try:
-        lin = upright_linearization(numeric, model, values)(speed)
+        lin = upright_linearization(numeric, model, values, inputs)(speed)
     except (ValueError, RuntimeError) as exc:
         raise UsageError(f"cannot linearize {where} at {speed} m/s: {exc}") from None
     canonical, why_not = None, "the canonical form is for a Whipple bicycle with gravity"
@@ -245,11 +282,17 @@ def linearize(
 
     def table(matrix: Any, rows: list[str], columns: list[str]) -> None:
         # Entries at rounding level (below 1e-12 of the largest) print as 0; --json and
-        # --csv give the numbers as computed.
+        # --csv give the numbers as computed. Wide matrices print their nonzero entries
+        # row by row instead of a table that no terminal shows.
         matrix = np.atleast_2d(matrix)
         noise = 1e-12 * max(1.0, float(np.max(np.abs(matrix)))) if matrix.size else 0.0
-        width = max(12, *map(len, columns))
         label = max(map(len, rows), default=5)
+        if len(columns) > 10:
+            for name, row in zip(rows, matrix):
+                entries = [f"{c} {v:.6g}" for c, v in zip(columns, row) if abs(v) >= noise]
+                print(f"{name:{label}s}  " + (", ".join(entries) or "0"))
+            return
+        width = max(12, *map(len, columns))
         print(" " * label + "  " + "  ".join(f"{c:>{width}s}" for c in columns))
         for name, row in zip(rows, matrix):
             print(f"{name:{label}s}  " + "  ".join(
@@ -257,14 +300,18 @@ def linearize(
 
     print(f"{where}, linearized at {speed:g} m/s (upright, straight ahead)")
     print(f"ignorable (each adds a zero eigenvalue): {', '.join(report['ignorable']) or '-'}")
+    if len(states) > 10:
+        print("(rows of A and B: the nonzero entries, by column)")
     print("\nA =")
     table(lin.A, states, states)
     if inputs:
         print("\nB =")
         table(lin.B, states, inputs)
-    print("\neigenvalues without the ignorable states: " + "  ".join(
-        f"{re:.6g}{im:+.6g}i" if abs(im) > 1e-9 else f"{re:.6g}"
-        for re, im in report["eigenvalues"]))
+    shown = [f"{re:.6g}{im:+.6g}i" if abs(im) > 1e-9 else f"{re:.6g}"
+             for re, im in report["eigenvalues"]]
+    print("\neigenvalues without the ignorable states:")
+    for i in range(0, len(shown), 6):
+        print("  " + "  ".join(shown[i:i + 6]))
     if canonical:
         print("\ncanonical form M q'' + v C1 q' + (g K0 + v^2 K2) q = f, q = [roll, steer]:")
         for name, matrix in canonical.items():

@@ -165,18 +165,20 @@ def _motion(model: Any, numeric: NumericEquationsOfMotion) -> UprightMotion:
 
 
 def upright_linearization(numeric: NumericEquationsOfMotion, model: Any,
-                          values: Mapping[sm.Basic, float]
+                          values: Mapping[sm.Basic, float],
+                          inputs: Mapping[sm.Basic, float] | None = None
                           ) -> Callable[[float], LinearizedModel]:
     """``speed -> LinearizedModel`` about upright, straight-ahead motion at that speed.
 
-    ``model`` is the defined model or its `UprightMotion`.
+    ``model`` is the defined model or its `UprightMotion`; ``inputs`` are held
+    at these values (0 when not given).
     """
     motion = _motion(model, numeric)
     motion.require_forward_speed()
 
     def at(speed: float) -> LinearizedModel:
         state = steady_state(numeric, motion.guess(numeric, speed, values), values)
-        return linearize(numeric, state, values)
+        return linearize(numeric, state, values, inputs)
 
     return at
 
@@ -304,6 +306,22 @@ class EigenvalueSweep:
                 ax.axvline(value, color="k", lw=0.8, ls="--")
                 ax.annotate(f"{mode} {value:.3f} m/s", (value, 0), xytext=(4, 6),
                             textcoords="offset points", fontsize=8, rotation=90)
+        # A stiff mode (a suspension at -500 1/s) would flatten every other curve: the
+        # scale follows the bulk of the values, and says what falls outside.
+        everything = np.array([part for values in self.eigenvalues for e in values
+                               for part in (e.real, e.imag) if part == e.real or part > 0])
+        if everything.size:
+            middle = float(np.median(everything))
+            spread = float(np.median(np.abs(everything - middle))) + 0.5
+            low, high = middle - 12 * spread, middle + 12 * spread
+            out = (everything < low) | (everything > high)
+            outside, inside = everything[out], everything[~out]
+            if outside.size and inside.size:
+                margin = 0.06 * (inside.max() - inside.min()) + 0.1
+                ax.set_ylim(inside.min() - margin, inside.max() + margin)
+                ax.text(0.99, 0.01, f"{outside.size} value(s) off the scale, from "
+                        f"{outside.min():.4g} to {outside.max():.4g}",
+                        transform=ax.transAxes, ha="right", va="bottom", fontsize=7)
         ax.axhline(0, color="k", lw=0.6)
         ax.set_xlabel("forward speed [m/s]")
         ax.set_ylabel("eigenvalue [1/s]")
@@ -316,14 +334,16 @@ class EigenvalueSweep:
 
 def eigenvalue_sweep(numeric: NumericEquationsOfMotion, model: Any,
                      values: Mapping[sm.Basic, float], speeds: Sequence[float], *,
-                     critical: bool = True) -> EigenvalueSweep:
+                     critical: bool = True, inputs: Mapping[sm.Basic, float] | None = None
+                     ) -> EigenvalueSweep:
     """Eigenvalues of upright motion at each speed, and the weave and capsize speeds.
 
     The critical speeds are found by root finding (to 1e-14 m/s) between the
     swept speeds where the weave's real part turns negative and where a real
     eigenvalue turns positive; None when that does not happen in the range.
+    ``inputs`` are held at these values (0 when not given).
     """
-    at = upright_linearization(numeric, model, values)
+    at = upright_linearization(numeric, model, values, inputs)
     speeds = np.asarray(speeds, dtype=float)
     if speeds.ndim != 1 or not speeds.size:
         raise ValueError("Give at least one speed.")
