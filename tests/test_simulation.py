@@ -12,6 +12,7 @@ import sympy.physics.mechanics as me
 
 import brim_cli as bc
 from brim_cli.cli.main import main
+from brim_cli.dynamics import linearize, steady_state
 from brim_cli.model_files import build_model, load_model_file
 from brim_cli.model_files.derive import derive
 from brim_cli.simulation import InitializationError, Simulator
@@ -182,7 +183,9 @@ def _benchmark_roll(d, speed, duration=6.0, roll_rate=0.5):
     sim.initialize()
     result = sim.solve(np.linspace(0, duration, 601), rtol=1e-10, atol=1e-10)
     states = d.numeric.state
-    return result.t, result.x[states.index(bike.q[3])], result.x[states.index(bike.q[6])]
+    travel = -result.x[states.index(bike.u[5])] * d.values[bike.rear_wheel.radius]
+    return (result.t, result.x[states.index(bike.q[3])], result.x[states.index(bike.q[6])],
+            travel)
 
 
 def _fit_weave(t, roll):
@@ -209,19 +212,26 @@ def test_benchmark_weave_decays_at_5_and_grows_at_3_mps(benchmark_whipple):
     d = benchmark_whipple
     weave = MEIJAARD[5][1]
     assert weave.real < 0 < weave.imag
-    t, roll, steer = _benchmark_roll(d, 5.0)
+    t, roll, steer, travel = _benchmark_roll(d, 5.0)
     assert np.max(np.abs(roll[t > 5.0])) < 0.2 * np.max(np.abs(roll))
     assert np.max(np.abs(steer[t > 5.0])) < 0.2 * np.max(np.abs(steer))
-    # A 0.5 rad/s kick is large enough for the nonlinear terms to show ...
+    # The 0.5 rad/s kick adds energy: the bicycle then travels at about 5.02 m/s, where
+    # the weave decays 2 % faster. Compared with the linearization at the speed it travels
+    # at, the weave read off the roll signal agrees within 2 %.
+    speed = float(np.mean(travel[t > 1.0]))
+    assert 5.005 < speed < 5.05
+    state = steady_state(d.numeric, d.model.steady_state_guess(speed, d.values), d.values)
+    eigenvalues = linearize(d.numeric, state, d.values).eigenvalues()
+    at_speed = eigenvalues[np.argmax(eigenvalues.imag)]
     sigma, omega = _fit_weave(t, roll)
-    assert omega == pytest.approx(weave.imag, rel=0.02)
-    assert sigma == pytest.approx(weave.real, rel=0.05)
-    # ... a 0.05 rad/s kick is not: the nonlinear simulation follows the linear mode.
-    t, roll, _ = _benchmark_roll(d, 5.0, roll_rate=0.05)
+    assert omega == pytest.approx(at_speed.imag, rel=0.02)
+    assert sigma == pytest.approx(at_speed.real, rel=0.02)
+    # A 0.05 rad/s kick hardly changes the speed: the weave is table 2's within 0.2 %.
+    t, roll, _, _ = _benchmark_roll(d, 5.0, roll_rate=0.05)
     sigma, omega = _fit_weave(t, roll)
     assert omega == pytest.approx(weave.imag, rel=0.002)
     assert sigma == pytest.approx(weave.real, rel=0.002)
-    t3, roll3, steer3 = _benchmark_roll(d, 3.0, duration=3.0)
+    t3, roll3, steer3, _ = _benchmark_roll(d, 3.0, duration=3.0)
     assert np.max(np.abs(roll3[t3 > 2.5])) > 2 * np.max(np.abs(roll3[t3 < 0.5]))
 
 
