@@ -61,6 +61,10 @@ def test_trail_sweep_finds_the_benchmark_critical_speeds(tmp_path, capsys):
     capsize = [float(rows[c]["capsize_speed"]) for c in (0.06, 0.08, 0.1)]
     assert weave == sorted(weave) and capsize == sorted(capsize)
     assert (out / "stability_map.png").read_bytes()[:4] == b"\x89PNG"
+    umask = os.umask(0)
+    os.umask(umask)
+    for written in (out / "summary.csv", out / "sweep.json", *(out / "points").iterdir()):
+        assert written.stat().st_mode & 0o777 == 0o666 & ~umask, written  # as open() makes
     # Rerunning does nothing new.
     assert main(["sweep", str(_trail_sweep(tmp_path)), "-o", str(out)]) == 0
     assert "3 done before, 0 computed now" in capsys.readouterr().out

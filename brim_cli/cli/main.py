@@ -51,6 +51,12 @@ def _handle_errors(command: Any) -> Any:
         except KeyboardInterrupt:
             print("brim: interrupted", file=sys.stderr)
             raise typer.Exit(130) from None
+        except BrokenPipeError:
+            # The reader went away (brim ... | head): stop quietly, as a shell tool does.
+            import os
+
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            raise typer.Exit(141) from None
         except Exception as exc:
             if _STATE["debug"]:
                 raise
