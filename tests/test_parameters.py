@@ -51,6 +51,10 @@ TUTORIAL_CELL_17 = {
 }
 # The reference solves for the grips with fsolve; agree to its tolerance.
 FSOLVED = {"front_frame_d6", "front_frame_d8"}
+# The reference recomputes the rear frame from the raw measurements; brim_cli uses the one
+# benchmark set that bicycleparameters loaded (BrowserBenchmark.txt, which holds that
+# computation rounded to 12 significant digits) for every part, rider taken out.
+FROM_ROUNDED_FILE = {name for name in TUTORIAL_CELL_17 if name.startswith("rear_frame_")}
 
 
 def _by_name(values):
@@ -72,7 +76,7 @@ def test_browser_bicycle_only_matches_tutorial_cell_17(browser_jason):
     values = _by_name(bike.get_param_values(browser_jason))
     assert set(values) == set(TUTORIAL_CELL_17)
     for name, expected in TUTORIAL_CELL_17.items():
-        rel = 1e-11 if name in FSOLVED else 1e-13
+        rel = 1e-11 if name in FSOLVED | FROM_ROUNDED_FILE else 1e-13
         assert values[name] == pytest.approx(expected, rel=rel), name
     # Every symbol the model needs has a value (tutorial cell 18), g aside.
     assert bike.get_all_symbols() - set(bike.get_param_values(browser_jason)) == set()
@@ -122,7 +126,7 @@ def test_unknown_rider():
 
 
 def test_missing_measurements_are_reported(benchmark_parameters):
-    with pytest.raises(BicycleParameterError, match="raw measurements of Benchmark"):
+    with pytest.raises(BicycleParameterError, match="Benchmark has no raw measurements"):
         hand_grip_offsets(benchmark_parameters)
 
 

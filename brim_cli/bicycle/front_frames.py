@@ -9,7 +9,7 @@ from sympy.physics.mechanics import Force, Point, RigidBody, System, dynamicsymb
 
 from brim_cli.core import Attachment, Hub, ModelBase, set_default_convention
 from brim_cli.core.base import inertia_matrix
-from brim_cli.parameters.values import has_measured, hand_grip_offsets, moore_parameters
+from brim_cli.parameters.values import ParameterValues, hand_grip_offsets, moore_parameters
 
 __all__ = ["FrontFrameBase", "RigidFrontFrame", "RigidFrontFrameMoore",
            "SuspensionRigidFrontFrame", "SuspensionRigidFrontFrameMoore"]
@@ -67,14 +67,14 @@ class _RigidBodyFrontFrame:
         """The rigid body of the front frame."""
         return self._body
 
-    def get_param_values(self, bicycle_parameters: Any, **options: Any) -> dict[sm.Basic, float]:
+    def get_param_values(self, bicycle_parameters: Any, **options: Any) -> ParameterValues:
         """Mass and inertia of the front frame (fork and handlebar)."""
         moore = moore_parameters(bicycle_parameters)
         matrix = inertia_matrix(self._body)
-        values = {self._body.mass: moore["me"], matrix[0, 0]: moore["ie11"],
-                  matrix[1, 1]: moore["ie22"], matrix[2, 2]: moore["ie33"],
-                  matrix[2, 0]: moore["ie31"]}
-        return {k: v for k, v in values.items() if isinstance(k, sm.Symbol)}
+        values = ParameterValues({self._body.mass: moore["me"], matrix[0, 0]: moore["ie11"],
+                                  matrix[1, 1]: moore["ie22"], matrix[2, 2]: moore["ie33"],
+                                  matrix[2, 0]: moore["ie31"]})
+        return values.symbols_only()
 
 
 @set_default_convention("moore")
@@ -113,14 +113,13 @@ class _MooreGeometry:
         self.right_hand_grip.point.set_pos(steer, s["d6"] * frame.x + s["d7"] * frame.y
                                            + s["d8"] * frame.z)
 
-    def _moore_values(self, bicycle_parameters: Any) -> dict[sm.Basic, float]:
+    def _moore_values(self, bicycle_parameters: Any) -> ParameterValues:
         moore = moore_parameters(bicycle_parameters)
         s = self.symbols
-        values = {s["d2"]: moore["d2"], s["d3"]: moore["d3"], s["l3"]: moore["l3"],
-                  s["l4"]: moore["l4"]}
-        if has_measured(bicycle_parameters):
-            values[s["d6"]], values[s["d7"]], values[s["d8"]] = hand_grip_offsets(
-                bicycle_parameters)
+        values = ParameterValues({s["d2"]: moore["d2"], s["d3"]: moore["d3"],
+                                  s["l3"]: moore["l3"], s["l4"]: moore["l4"]})
+        values.set_measured([s["d6"], s["d7"], s["d8"]],
+                            lambda: hand_grip_offsets(bicycle_parameters))
         return values
 
 
@@ -152,10 +151,10 @@ class RigidFrontFrameMoore(_MooreGeometry, RigidFrontFrame):
                                       s["l3"] * frame.x + s["l4"] * frame.z)
         self._set_grips()
 
-    def get_param_values(self, bicycle_parameters: Any, **options: Any) -> dict[sm.Basic, float]:
+    def get_param_values(self, bicycle_parameters: Any, **options: Any) -> ParameterValues:
         values = super().get_param_values(bicycle_parameters, **options)
         values.update(self._moore_values(bicycle_parameters))
-        return {k: v for k, v in values.items() if isinstance(k, sm.Symbol)}
+        return values.symbols_only()
 
 
 @set_default_convention("moore")
@@ -233,9 +232,10 @@ class SuspensionRigidFrontFrameMoore(_MooreGeometry, SuspensionRigidFrontFrame):
         force = -s["k"] * self.q[0] - s["c"] * self.u[0]
         self.system.add_loads(Force(self._stanchions, force * frame.z),
                               Force(self._lowers, -force * frame.z))
+        self._add_spring_energy(s["k"] * self.q[0] ** 2 / 2)
 
-    def get_param_values(self, bicycle_parameters: Any, **options: Any) -> dict[sm.Basic, float]:
+    def get_param_values(self, bicycle_parameters: Any, **options: Any) -> ParameterValues:
         """As the rigid front frame; ``d9``, ``k`` and ``c`` are not measured."""
         values = super().get_param_values(bicycle_parameters, **options)
         values.update(self._moore_values(bicycle_parameters))
-        return {k: v for k, v in values.items() if isinstance(k, sm.Symbol)}
+        return values.symbols_only()

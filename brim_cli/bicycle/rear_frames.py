@@ -10,7 +10,7 @@ from sympy.physics.mechanics import Point, RigidBody, System, inertia
 from brim_cli.core import Attachment, Hub, ModelBase, set_default_convention
 from brim_cli.core.base import inertia_matrix
 from brim_cli.parameters.values import (
-    bottom_bracket_offsets, has_measured, moore_parameters, saddle_offsets)
+    ParameterValues, bottom_bracket_offsets, moore_parameters, saddle_offsets)
 
 __all__ = ["RearFrameBase", "RigidRearFrame", "RigidRearFrameMoore"]
 
@@ -84,14 +84,14 @@ class RigidRearFrame(RearFrameBase):
         self._bottom_bracket.set_pos(self.wheel_hub.point, self.symbols["l_bbx"] * frame.x
                                      + self.symbols["l_bbz"] * frame.z)
 
-    def _inertia_values(self, moore: dict[str, float]) -> dict[sm.Basic, float]:
+    def _inertia_values(self, moore: dict[str, float]) -> ParameterValues:
         matrix = inertia_matrix(self._body)
-        return {self._body.mass: moore["mc"], matrix[0, 0]: moore["ic11"],
+        return ParameterValues({self._body.mass: moore["mc"], matrix[0, 0]: moore["ic11"],
                 matrix[1, 1]: moore["ic22"], matrix[2, 2]: moore["ic33"],
-                matrix[2, 0]: moore["ic31"]}
+                matrix[2, 0]: moore["ic31"]})
 
     def get_param_values(self, bicycle_parameters: Any, *, include_rider: bool = False,
-                         **options: Any) -> dict[sm.Basic, float]:
+                         **options: Any) -> ParameterValues:
         """Mass, inertia and attachment offsets of the rear frame.
 
         Parameters
@@ -102,14 +102,16 @@ class RigidRearFrame(RearFrameBase):
             Lump a rider that was added to the bicycle into the rear frame (as
             bicycleparameters does). Default False: the rear frame is the
             bicycle alone, for models that have the rider as bodies of their own.
+
+        The bottom bracket comes from the raw measurements; without them (or
+        without ``hbb`` and ``lcs``) ``l_bbx`` and ``l_bbz`` get no value, and
+        the returned `ParameterValues` says why.
         """
         moore = moore_parameters(bicycle_parameters, include_rider=include_rider)
         values = self._inertia_values(moore)
-        if has_measured(bicycle_parameters):
-            l_bbx, l_bbz = bottom_bracket_offsets(bicycle_parameters)
-            values[self.symbols["l_bbx"]] = l_bbx
-            values[self.symbols["l_bbz"]] = l_bbz
-        return {k: v for k, v in values.items() if isinstance(k, sm.Symbol)}
+        values.set_measured([self.symbols["l_bbx"], self.symbols["l_bbz"]],
+                            lambda: bottom_bracket_offsets(bicycle_parameters))
+        return values.symbols_only()
 
 
 class RigidRearFrameMoore(RigidRearFrame):
@@ -148,13 +150,11 @@ class RigidRearFrameMoore(RigidRearFrame):
         self.saddle.point.set_pos(hub, s["d4"] * frame.x + s["d5"] * frame.z)
 
     def get_param_values(self, bicycle_parameters: Any, *, include_rider: bool = False,
-                         **options: Any) -> dict[sm.Basic, float]:
+                         **options: Any) -> ParameterValues:
         values = super().get_param_values(bicycle_parameters, include_rider=include_rider,
                                           **options)
         moore = moore_parameters(bicycle_parameters, include_rider=include_rider)
         s = self.symbols
         values.update({s["d1"]: moore["d1"], s["l1"]: moore["l1"], s["l2"]: moore["l2"]})
-        if has_measured(bicycle_parameters):
-            values[s["d4"]], values[s["d5"]] = saddle_offsets(
-                bicycle_parameters, include_rider=include_rider)
-        return {k: v for k, v in values.items() if isinstance(k, sm.Symbol)}
+        values.set_measured([s["d4"], s["d5"]], lambda: saddle_offsets(bicycle_parameters))
+        return values.symbols_only()

@@ -9,7 +9,7 @@ from sympy.physics.mechanics import Point, Vector, inertia
 
 from brim_cli.core import ModelBase, NewtonianBodyMixin
 from brim_cli.core.base import inertia_entries
-from brim_cli.parameters.values import benchmark_parameters, plain
+from brim_cli.parameters.values import ParameterValues, benchmark_parameters, plain
 
 __all__ = ["KnifeEdgeWheel", "ToroidalWheel", "WheelBase"]
 
@@ -47,10 +47,10 @@ class WheelBase(NewtonianBodyMixin, ModelBase, abstract=True):
         par = benchmark_parameters(bicycle_parameters, include_rider=True)
         letter = "R" if position == "rear" else "F"
         entries = inertia_entries(self.body)
-        values = {self.body.mass: plain(par[f"m{letter}"]),
-                  entries[(0, 0)]: plain(par[f"I{letter}xx"]),
-                  entries[(1, 1)]: plain(par[f"I{letter}yy"])}
-        return {k: v for k, v in values.items() if not k.is_number}
+        values = ParameterValues({self.body.mass: plain(par[f"m{letter}"]),
+                                  entries[(0, 0)]: plain(par[f"I{letter}xx"]),
+                                  entries[(1, 1)]: plain(par[f"I{letter}yy"])})
+        return values.symbols_only()
 
 
 class KnifeEdgeWheel(WheelBase):

@@ -37,7 +37,7 @@ from brim_cli.core.auxiliary import AuxiliaryDataHandler
 from brim_cli.core.registry import REGISTRY
 from brim_cli.core.slots import ConnectionSlot, ModelSlot, Slot
 
-__all__ = ["BrimBase", "ConnectionBase", "LoadGroupBase", "ModelBase", "PHASES",
+__all__ = ["BrimBase", "ConnectionBase", "LoadGroupBase", "ModelBase", "ModelSystem", "PHASES",
            "SymbolInfo", "DefinitionError"]
 
 PHASES = ("define_connections", "define_objects", "define_kinematics",
@@ -120,6 +120,7 @@ class BrimBase:
         self._phases_done: set[str] = set()
         self._auxiliary_handler: AuxiliaryDataHandler | None = None
         self._load_groups: list[LoadGroupBase] = []
+        self._spring_energies: list[sm.Expr] = []
 
     # Identity ---------------------------------------------------------------
     @property
@@ -281,9 +282,25 @@ class BrimBase:
     def get_param_values(self, bicycle_parameters: Any, **options: Any) -> dict[sm.Basic, float]:
         """Values of this component's symbols from a ``bicycleparameters.Bicycle``.
 
-        Models merge the values of their submodels and connections.
+        Models merge the values of their submodels and connections. The
+        result is a `brim_cli.parameters.values.ParameterValues` (a dict),
+        whose ``unavailable`` says why a symbol got no value, e.g. the
+        measurement the data set lacks.
         """
-        return {}
+        from brim_cli.parameters.values import ParameterValues
+
+        return ParameterValues()
+
+    # Energy -------------------------------------------------------------------
+    def _add_spring_energy(self, energy: Any) -> None:
+        """Declare the potential energy of a spring this component adds (in define_loads).
+
+        sympy's System knows loads, not energies; a component that adds a
+        conservative force (``-k x``) also declares its energy (``k x**2 / 2``)
+        here, so energy outputs count it. `to_system` collects them all as
+        ``ModelSystem.spring_energy``.
+        """
+        self._spring_energies.append(sm.sympify(energy))
 
     # System -------------------------------------------------------------------
     @property
@@ -472,7 +489,9 @@ class ModelBase(BrimBase, abstract=True):
         return {}
 
     def get_param_values(self, bicycle_parameters: Any, **options: Any) -> dict[sm.Basic, float]:
-        values: dict[sm.Basic, float] = {}
+        from brim_cli.parameters.values import ParameterValues
+
+        values = ParameterValues()
         for child in (*self.submodels, *self.connections):
             values.update(child.get_param_values(
                 bicycle_parameters, **{**options, **self._child_param_options(child)}))
@@ -643,12 +662,14 @@ class ModelBase(BrimBase, abstract=True):
                                f"has not run for {self!r} (call define_all()).")
         if not self._is_root:
             raise RuntimeError(f"{self!r} is a submodel; export the root model.")
-        merged = System(self.system.frame, self.system.fixed_point)
+        merged = ModelSystem(self.system.frame, self.system.fixed_point)
         velocity_constraints: list[sm.Expr] = []
         for system in self._systems():
             _merge_into(merged, system)
             velocity_constraints.extend(system.velocity_constraints)
         merged.velocity_constraints = velocity_constraints
+        merged.spring_energy = sm.Add(*(e for comp in self._walk()
+                                        for e in comp._spring_energies))
         _apply_dependent_split(merged, self)
         return merged
 
@@ -661,6 +682,17 @@ class ModelBase(BrimBase, abstract=True):
             u_pref.extend(u)
         order = lambda pairs: [s for _, s in sorted(pairs, key=lambda p: p[0])]  # noqa: E731
         return order(q_pref), order(u_pref)
+
+
+class ModelSystem(System):
+    """The ``System`` that `ModelBase.to_system` returns: a sympy System, plus energy.
+
+    ``spring_energy`` is the potential energy of the springs the components
+    added (their loads are in the System as usual); gravity's is found from
+    the loads by `brim_cli.dynamics.form_eoms`, which adds both.
+    """
+
+    spring_energy: sm.Expr = sm.S.Zero
 
 
 def _unique_add(existing: Iterable[Any], new: Iterable[Any]) -> list[Any]:

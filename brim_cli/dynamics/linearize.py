@@ -32,10 +32,17 @@ class SteadyStateError(RuntimeError):
 
 def parameter_vector(numeric: NumericEquationsOfMotion,
                      constants: Mapping[sm.Basic, float]) -> np.ndarray:
-    """Parameter values in the order of ``numeric.parameters``; names what is missing."""
+    """Parameter values in the order of ``numeric.parameters``; names what is missing.
+
+    When ``constants`` is a `brim_cli.parameters.values.ParameterValues`, the
+    message says why each missing symbol has no value (e.g. the measurement
+    the bicycle's data lack).
+    """
+    from brim_cli.parameters.values import missing_values_message
+
     missing = [s for s in numeric.parameters if s not in constants]
     if missing:
-        raise ValueError("No value for: " + ", ".join(sorted(map(str, missing))) + ".")
+        raise ValueError("No value for: " + missing_values_message(missing, constants) + ".")
     return np.array([float(constants[s]) for s in numeric.parameters])
 
 

@@ -91,5 +91,43 @@ def load_bicycle(name: str, rider: str | None = None, *, path: str | Path | None
         warnings.simplefilter("ignore")
         bicycle = bp.Bicycle(name, pathToData=str(root))
         if rider is not None:
-            bicycle.add_rider(rider, reCalc=True)
+            with _pristine_yeadon_densities() as densities:
+                try:
+                    bicycle.add_rider(rider, reCalc=True)
+                except Exception as exc:  # yeadon and bicycleparameters raise bare ones
+                    raise BicycleParameterError(
+                        f"cannot seat rider {rider!r} on {name!r}: bicycleparameters/yeadon "
+                        f"failed: {type(exc).__name__}: {exc}") from exc
+            human = getattr(bicycle, "human", None)
+            if human is not None:
+                # The rider keeps the densities it was scaled with, whatever loads later.
+                human.segmental_densities = densities
     return bicycle
+
+
+_DENSITIES: dict[str, dict[str, float]] | None = None
+
+
+@contextlib.contextmanager
+def _pristine_yeadon_densities() -> Any:
+    """yeadon's density table, fresh for one rider.
+
+    ``yeadon.Human.scale_human_by_mass`` scales the class-level table of
+    segment densities in place, so every rider loaded in a process starts from
+    the previous rider's scaled densities (the third load of Rigidcl with
+    Charlie fails its mass check). Each load gets its own copy of the table as
+    it was when brim_cli first saw it.
+    """
+    import copy
+
+    from yeadon.human import Human
+
+    global _DENSITIES
+    if _DENSITIES is None:
+        _DENSITIES = copy.deepcopy(Human.segmental_densities)
+    fresh = copy.deepcopy(_DENSITIES)
+    Human.segmental_densities = fresh
+    try:
+        yield fresh
+    finally:
+        Human.segmental_densities = copy.deepcopy(_DENSITIES)
