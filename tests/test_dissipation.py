@@ -128,3 +128,38 @@ def test_suspension_dissipates(model):
     values[front.symbols["k"]] = 0.0
     values[front.symbols["c"]] = 1.5
     assert _evaluate(power, values) == pytest.approx(-1.5 * values[front.u[0]] ** 2, rel=1e-9)
+
+
+def _loads_of(component):
+    if isinstance(component, bc.LoadGroupBase):
+        return list(component.loads)
+    system = component.system
+    return [*system.loads, *(ld for act in system.actuators for ld in act.to_loads())]
+
+
+def test_every_declared_spring_energy_is_the_potential_of_its_spring(model):
+    """With no damping, a spring's loads do work -dV/dt, V the energy it declares.
+
+    So trajectory.csv's potential energy (gravity plus every declared spring) makes a
+    conservative model's total energy constant.
+    """
+    from brim_cli.core.base import _kinematic_map
+
+    model_, system, _ = model
+    kdes = {q.diff(_t): rate for q, rate in _kinematic_map(system).items()}
+    springs = [c for c in model_._walk() if c._spring_energies]
+    assert {type(c).__name__ for c in springs} >= {
+        "PinElbowSpringDamper", "TwoPinLegSpringDamper", "SphericalHipSpringDamper",
+        "SphericalShoulderSpringDamper", "SideLeanSeatSpringDamper",
+        "SpringDamperHandGrips", "SpringDamperPedals", "SuspensionRigidFrontFrameMoore"}
+    for component in springs:
+        power = _power(model_, system, _loads_of(component))
+        energy = sm.Add(*component._spring_energies)
+        rate = me.msubs(energy.diff(_t), kdes)
+        rate = rate.xreplace({d: 0 for d in rate.atoms(sm.Derivative)})  # constant k, q_ref
+        for seed in range(2):
+            values = {**_parameters(model_, seed), **_random_state(system, seed)}
+            values.update({s: 0.0 for key, s in component.symbols.items()
+                           if key.startswith("c")})
+            assert _evaluate(power, values) == pytest.approx(-_evaluate(rate, values),
+                                                              rel=1e-9, abs=1e-12), component

@@ -228,9 +228,10 @@ class _SpringDampers:
         inertial = self.auxiliary_handler.inertial_frame
         k, c = self.symbols["k"], self.symbols["c"]
         for _, body_point, attachment in self._pairs():
-            force = -k * body_point.pos_from(attachment) - c * (
-                body_point.vel(inertial) - attachment.vel(inertial))
+            offset = body_point.pos_from(attachment)
+            force = -k * offset - c * (body_point.vel(inertial) - attachment.vel(inertial))
             self.system.add_loads(Force(body_point, force), Force(attachment, -force))
+            self._add_spring_energy(k * offset.dot(offset) / 2)
 
 
 class SpringDamperHandGrips(_SpringDampers, HandGripsBase):

@@ -44,5 +44,6 @@ class SideLeanSeatSpringDamper(LoadGroupBase):
         super()._define_loads()
         seat, s = self.parent, self.symbols
         torque = -s["k"] * (seat.q[0] - s["q_ref"]) - s["c"] * seat.u[0]
+        self._add_spring_energy(s["k"] * (seat.q[0] - s["q_ref"]) ** 2 / 2)
         self.system.add_actuators(TorqueActuator(
             torque, seat.frame_lean_axis, seat.pelvis.frame, seat.rear_frame.saddle.frame))

@@ -113,7 +113,7 @@ class EquationsOfMotion:
     bias: Program
     inputs: list[sm.Basic]
     parameters: list[sm.Basic]
-    potential_energy: sm.Expr = sm.S.Zero  # of uniform force fields (gravity)
+    potential_energy: sm.Expr = sm.S.Zero  # gravity (uniform fields) and declared springs
     timings: dict[str, float] = field(default_factory=dict)
 
     def to_dynamic(self, expr: Any) -> Any:
@@ -265,7 +265,8 @@ def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> Equ
     loads: list[_LoadTerms] = []
     reaction_loads: list[_LoadTerms] = []
     jacobians: dict[tuple[Any, Any], sm.Matrix] = {}
-    potential = sm.S.Zero
+    # Springs declare their energy (ModelSystem.spring_energy); gravity's is found here.
+    potential = to_u(sm.sympify(getattr(system, "spring_energy", 0)))
     for load in all_loads:
         if isinstance(load, Force):
             potential += _uniform_field_potential(load, system, to_u, plain)

@@ -33,7 +33,9 @@ def _spring_damper(group: LoadGroupBase, suffix: str, what: str) -> None:
 
 
 def _spring_damper_torque(group: LoadGroupBase, suffix: str, q, u):
+    """``-k (q - q_ref) - c u`` on the angle ``q``; declares the spring's energy too."""
     s = group.symbols
+    group._add_spring_energy(s[f"k{suffix}"] * (q - s[f"q_ref{suffix}"]) ** 2 / 2)
     return -s[f"k{suffix}"] * (q - s[f"q_ref{suffix}"]) - s[f"c{suffix}"] * u
 
 
