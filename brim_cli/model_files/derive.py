@@ -2,7 +2,9 @@
 
 The cache key is a hash of the validated model (includes resolved; parameter
 values, descriptions, the value of gravity and the simulation and sweep
-sections left out, since they do not change the equations) and of the versions of brim_cli, sympy and Python. An
+sections left out, since they do not change the equations), of the versions of
+sympy and Python, and of brim_cli's own source code (a hash of its ``.py`` files,
+so a changed component or derivation never reads an entry made by older code). An
 entry holds the numeric equations (generated code and sizes, see
 `brim_cli.dynamics.runtime`) and the exported symbolic forms, so a second run
 does no symbolic work. Entries are written atomically.
@@ -43,9 +45,26 @@ def cache_dir() -> Path:
     return Path(base) / "brim_cli"
 
 
+_SOURCE_HASH: str | None = None
+
+
+def _source_hash() -> str:
+    """Hash of brim_cli's Python source: the code that derives the equations."""
+    global _SOURCE_HASH
+    if _SOURCE_HASH is None:
+        root = Path(brim_cli.__file__).resolve().parent
+        digest = hashlib.sha256()
+        for path in sorted(root.rglob("*.py")):
+            digest.update(path.relative_to(root).as_posix().encode())
+            digest.update(path.read_bytes())
+        _SOURCE_HASH = digest.hexdigest()[:16]
+    return _SOURCE_HASH
+
+
 def _versions() -> dict[str, str]:
-    return {"brim_cli": brim_cli.__version__, "sympy": sm.__version__,
-            "python": platform.python_version(), "cache_format": str(CACHE_FORMAT)}
+    return {"brim_cli": brim_cli.__version__, "source": _source_hash(),
+            "sympy": sm.__version__, "python": platform.python_version(),
+            "cache_format": str(CACHE_FORMAT)}
 
 
 def cache_key(built: BuiltModel) -> str:
