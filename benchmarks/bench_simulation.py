@@ -1,10 +1,13 @@
 """`brim simulate` on the tutorial's two model files, cold and with the cache.
 
-The reference tutorial (both models: derive, parametrize, initialize, simulate
-2.5 s, one plot) took 686 s on this machine, 606 s of it lambdifying the
-bicycle-rider; that figure is quoted from the issue, since the reference
-library is not a dependency. brim_cli does more work per run (three PNG plots,
-a GIF animation, the CSV with energies), which is included in its times.
+With ``--reference`` the reference tutorial (both models: derive, parametrize,
+initialize, simulate 2.5 s, one plot) runs in the same session, through
+``../shared/reference/run.sh`` (it builds its own environment outside the
+project; about 7 minutes), and the ratio is against that measured time. This
+machine's speed moves by 1.5x from hour to hour, so no figure from another run
+is a baseline: without the flag only brim_cli's own times are printed.
+brim_cli does more work per run (three PNG plots, a GIF animation, the CSV
+with energies), which is included in its times.
 
 Printed, per model file:
 
@@ -14,7 +17,7 @@ Printed, per model file:
   and per evaluation during the run, controllers included);
 * simulated seconds per wall second of the integration.
 
-Run: ``python benchmarks/bench_simulation.py``
+Run: ``python benchmarks/bench_simulation.py [--reference]``
 """
 
 from __future__ import annotations
@@ -29,7 +32,16 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 FILES = ["models/whipple_tutorial.yaml", "models/bicycle_rider_tutorial.yaml"]
-REFERENCE_S = 686.0
+REFERENCE_SCRIPT = ROOT.parent / "shared" / "reference" / "run.sh"
+
+
+def _reference_seconds(scratch: Path) -> float:
+    """Wall time of the reference tutorial, run now (its own stage total)."""
+    if not REFERENCE_SCRIPT.exists():
+        sys.exit(f"--reference needs {REFERENCE_SCRIPT}")
+    out = scratch / "reference.json"
+    subprocess.run(["bash", str(REFERENCE_SCRIPT), str(out)], check=True)
+    return float(json.loads(out.read_text())["total_s"])
 
 
 def _simulate(path: str, out: Path, cache: Path) -> tuple[float, dict]:
@@ -67,8 +79,12 @@ print(best * 1e6)
 
 
 def main() -> None:
+    with_reference = "--reference" in sys.argv[1:]
     rows = []
+    reference = None
     with tempfile.TemporaryDirectory() as scratch:
+        if with_reference:
+            reference = _reference_seconds(Path(scratch))
         cache = Path(scratch) / "cache"
         for path in FILES:
             cold, meta = _simulate(path, Path(scratch) / "cold", cache)
@@ -90,8 +106,13 @@ def main() -> None:
               f"{r['run_us_per_eval']:15.1f} {r['simulated_per_wall']:13.2f} "
               f"{r['residual']:9.1e}")
     total = sum(r["cold_s"] for r in rows)
-    print(f"\nboth models cold: {total:.1f} s against the reference tutorial's "
-          f"{REFERENCE_S:.0f} s: {REFERENCE_S / total:.1f}x faster (target: 20x)")
+    if reference is None:
+        print(f"\nboth models cold: {total:.1f} s (run with --reference for the ratio "
+              "against the reference tutorial, measured now)")
+    else:
+        print(f"\nboth models cold: {total:.1f} s against the reference tutorial's "
+              f"{reference:.0f} s measured in this run: {reference / total:.1f}x faster "
+              "(target: 20x)")
     print(f"bicycle-rider with the derived model cached: {rows[1]['cached_s']:.1f} s "
           "(target: under 10 s)")
 

@@ -158,3 +158,71 @@ def test_parameter_values_merge_their_reasons():
     assert first.why_missing(b) == "no data"
     first[b] = 2.0
     assert first.why_missing(b) is None
+
+
+WHIPPLE_FILE = """schema_version: 1
+model:
+  type: WhippleBicycle
+  name: bicycle
+  ground: {{type: FlatGround, name: ground}}
+  rear_frame: {{type: RigidRearFrame, name: rear_frame}}
+  front_frame: {{type: RigidFrontFrame, name: front_frame}}
+  rear_wheel: {{type: KnifeEdgeWheel, name: rear_wheel}}
+  front_wheel: {{type: KnifeEdgeWheel, name: front_wheel}}
+  rear_tire: {{type: NonHolonomicTire, name: rear_tire}}
+  front_tire: {{type: NonHolonomicTire, name: front_tire}}
+parameters:
+  - {entry}
+"""
+ROUTE_CASES = [(name, None) for name in WHIPPLE_BICYCLES] + RIDER_PAIRS
+
+
+def _eig_json(capsys, arguments):
+    import json
+
+    from brim_cli.cli.main import main
+
+    capsys.readouterr()
+    code = main(["eig", *arguments, "--speeds", ",".join(map(str, SPEEDS)), "--json"])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    result = json.loads(out)
+    return [[complex(*z) for z in row] for row in result["eigenvalues"]]
+
+
+def _assert_matches_bicycleparameters(rows, bicycle):
+    expected, _ = bicycle.eig(SPEEDS)
+    key = lambda z: (round(z.real, 6), round(z.imag, 6))  # noqa: E731
+    for got, reference in zip(rows, expected):
+        assert len(got) == 4
+        for a, b in zip(sorted(got, key=key), sorted(reference, key=key)):
+            assert abs(a - b) < 1e-8, (a, b)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name, rider", ROUTE_CASES)
+def test_model_file_and_command_line_routes_match_bicycleparameters(name, rider, tmp_path,
+                                                                    capsys):
+    """The same oracle through `brim eig FILE` and `brim eig --bicycle --rider`, with the
+    data set's own gravity (no gravity value in the file)."""
+    bicycle = bc.load_bicycle(name, rider=rider)
+    entry = f"{{bicycle: {name}" + (f", rider: {rider}, include_rider: true}}" if rider
+                                    else "}")
+    path = tmp_path / "bicycle.yaml"
+    path.write_text(WHIPPLE_FILE.format(entry=entry))
+    _assert_matches_bicycleparameters(_eig_json(capsys, [str(path)]), bicycle)
+    flags = ["--bicycle", name] + (["--rider", rider] if rider else [])
+    _assert_matches_bicycleparameters(_eig_json(capsys, flags), bicycle)
+
+
+def test_tms_is_refused_on_every_route_with_the_reason(tmp_path, capsys):
+    from brim_cli.cli.main import main
+
+    path = tmp_path / "tms.yaml"
+    path.write_text(WHIPPLE_FILE.format(entry="{bicycle: Tms}"))
+    assert main(["validate", str(path)]) == 1
+    out, err = capsys.readouterr()
+    assert f"{path}:13:" in out and "Tms has wheel radii rR = 0, rF = 0" in out, out
+    assert main(["eig", "--bicycle", "Tms", "--speeds", "1"]) == 2
+    out, err = capsys.readouterr()
+    assert "Tms has wheel radii" in err and "Traceback" not in out + err
