@@ -8,13 +8,14 @@ mapped back onto the file's keys (the tags of discriminated unions removed).
 from __future__ import annotations
 
 import difflib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
 from brim_cli.core import REGISTRY
+from brim_cli.model_files import limits
 from brim_cli.model_files.schema import SCHEMA_VERSION, entry_model, model_file_class
 from brim_cli.model_files.sources import (
     Diagnostic, Document, FileError, KeyPath, Location, format_path, locate, read_document)
@@ -39,6 +40,8 @@ class LoadedFile:
     locations: dict[KeyPath, Location]
     model: BaseModel
     included: list[Path]
+    texts: dict[KeyPath, str] = field(default_factory=dict)
+    """Source text of plain YAML scalars that are not strings, by key path."""
 
     def locate(self, path: KeyPath) -> Location:
         """Location of a key path (or its longest located prefix)."""
@@ -50,41 +53,67 @@ class LoadedFile:
 
 
 def _resolve_includes(document: Document, data: Any, path: KeyPath, locations: dict,
-                      stack: list[Path], problems: list[Diagnostic], included: list[Path]
-                      ) -> Any:
-    """Replace ``{file: other}`` entries under ``model`` by the other file's model."""
+                      stack: list[Path], problems: list[Diagnostic], included: list[Path],
+                      texts: dict, local: KeyPath | None = None) -> Any:
+    """Replace ``{file: other}`` entries under ``model`` by the other file's model.
+
+    ``path`` is the key path in the merged data, ``local`` the same place in
+    ``document`` (they differ inside an included file): problems with an include are
+    reported at its ``file:`` key in the file that includes.
+    """
+    local = path if local is None else local
     if isinstance(data, dict):
         if set(data) == {"file"} and path[:1] == ("model",) and len(path) > 1:
-            target = (Path(document.path).parent / str(data["file"])).resolve()
-            where = document.locate(path)
+            where = document.locate((*local, "file"))
+            key = format_path((*path, "file"))
+
+            def problem(message: str) -> None:
+                problems.append(Diagnostic(where, key, message))
+
+            if not isinstance(data["file"], str) or not data["file"].strip():
+                problem("an include names a model file: {file: other.yaml}")
+                return None
+            if len(stack) > limits.MAX_INCLUDE_DEPTH:
+                problem(f"includes nested more than {limits.MAX_INCLUDE_DEPTH} deep")
+                return None
+            try:
+                target = (Path(document.path).parent / data["file"]).resolve()
+            except (OSError, RuntimeError, ValueError) as exc:  # e.g. a symlink loop
+                problem(f"cannot use included file {data['file']}: {exc}")
+                return None
             if target in stack:
-                problems.append(Diagnostic(where, format_path(path),
-                                           f"include cycle through {data['file']}"))
+                chain = " -> ".join(p.name for p in [*stack[stack.index(target):], target])
+                problem(f"include cycle: {chain}")
                 return None
             try:
                 other = read_document(target)
             except OSError as exc:
-                problems.append(Diagnostic(where, format_path(path),
-                                           f"cannot read included file {data['file']}: "
-                                           f"{exc.strerror or exc}"))
+                problem(f"cannot read included file {data['file']}: {exc.strerror or exc}")
                 return None
             except FileError as exc:
+                first = exc.diagnostics[0]
+                problem(f"included file {data['file']} cannot be used: {first.key}: "
+                        f"{first.message} (at {first.location})")
                 problems.extend(exc.diagnostics)
                 return None
             included.append(target)
             if not isinstance(other.data, dict) or "model" not in other.data:
-                problems.append(Diagnostic(where, format_path(path),
-                                           f"included file {data['file']} has no 'model'"))
+                problem(f"included file {data['file']} is not a model file: it has no "
+                        "'model' key")
                 return None
-            for key, location in other.locations.items():
-                if key[:1] == ("model",):
-                    locations[(*path, *key[1:])] = location
+            for key_path, location in other.locations.items():
+                if key_path[:1] == ("model",):
+                    locations[(*path, *key_path[1:])] = location
+            for key_path, text in other.texts.items():
+                if key_path[:1] == ("model",):
+                    texts[(*path, *key_path[1:])] = text
             return _resolve_includes(other, other.data["model"], path, locations,
-                                     [*stack, target], problems, included)
+                                     [*stack, target], problems, included, texts, ("model",))
         return {k: _resolve_includes(document, v, (*path, k), locations, stack, problems,
-                                     included) for k, v in data.items()}
+                                     included, texts, (*local, k)) for k, v in data.items()}
     if isinstance(data, list):
-        return [_resolve_includes(document, v, (*path, i), locations, stack, problems, included)
+        return [_resolve_includes(document, v, (*path, i), locations, stack, problems, included,
+                                  texts, (*local, i))
                 for i, v in enumerate(data)]
     return data
 
@@ -126,8 +155,45 @@ def _entry_fields(data: Any, path: KeyPath) -> list[str] | None:
     return None
 
 
-def _message(error: dict[str, Any], data: Any, path: KeyPath) -> str:
+def _yaml_reading(text: str, value: Any) -> str:
+    if isinstance(value, bool):
+        return f"YAML reads {text} as {str(value).lower()} (a boolean)"
+    if value is None:
+        return f"YAML reads {text or 'an empty value'} as null (no value)"
+    return f"YAML reads {text} as a number"
+
+
+def _message(error: dict[str, Any], data: Any, path: KeyPath,
+             texts: dict[KeyPath, str] | None = None) -> str:
+    message = _plain_message(error, data, path)
+    text = (texts or {}).get(path)
+    if text is not None and not isinstance(error.get("input"), str | dict | list):
+        reading = _yaml_reading(text, error.get("input"))
+        if error["type"] in ("string_type", "string_pattern_mismatch", "literal_error") or \
+                "str" in error["type"]:
+            return f"{message}: {reading}; quote it ('{text}') to mean the text"
+        return f"{message}: {reading}"
+    return message
+
+
+def _plain_message(error: dict[str, Any], data: Any, path: KeyPath) -> str:
     kind, ctx = error["type"], error.get("ctx") or {}
+    if kind == "union_tag_invalid" and path[:2] == ("simulation", "inputs"):
+        from brim_cli.simulation.controllers import CONTROLLERS
+
+        tag = ctx.get("tag")
+        return (f"unknown controller type {tag!r}{suggest(tag, CONTROLLERS)} (controller "
+                f"types: {', '.join(CONTROLLERS)})")
+    if kind == "union_tag_not_found" and path[:2] == ("simulation", "inputs"):
+        from brim_cli.simulation.controllers import CONTROLLERS
+
+        return f"missing key 'type' (controller types: {', '.join(CONTROLLERS)})"
+    if kind in ("union_tag_invalid", "union_tag_not_found") and path[:1] != ("model",):
+        expected = [t.strip(" '") for t in str(ctx.get("expected_tags", "")).split(",")]
+        if kind == "union_tag_not_found":
+            return "missing key 'type'"
+        return (f"unknown type {ctx.get('tag')!r}{suggest(ctx.get('tag'), expected)} "
+                f"(types here: {', '.join(expected)})")
     if kind == "union_tag_invalid":
         tag = ctx.get("tag")
         expected = [t.strip(" '") for t in str(ctx.get("expected_tags", "")).split(",")]
@@ -172,9 +238,10 @@ def load_model_file(path: str | Path) -> LoadedFile:
                                     "'model'")])
     problems: list[Diagnostic] = []
     locations = dict(document.locations)
+    texts = dict(document.texts)
     included: list[Path] = []
     data = _resolve_includes(document, document.data, (), locations, [path.resolve()],
-                             problems, included)
+                             problems, included, texts)
     if problems:
         raise FileError(problems)
     try:
@@ -184,7 +251,7 @@ def load_model_file(path: str | Path) -> LoadedFile:
         seen: set[tuple[KeyPath, str]] = set()
         for error in exc.errors():
             key_path = _data_path(data, tuple(error["loc"]), error["type"] == "missing")
-            message = _message(error, data, key_path)
+            message = _message(error, data, key_path, texts)
             if (key_path, message) in seen:
                 continue
             seen.add((key_path, message))
@@ -193,4 +260,4 @@ def load_model_file(path: str | Path) -> LoadedFile:
             where = locate(locations, key_path, str(path))
             diagnostics.append(Diagnostic(where, format_path(key_path), message))
         raise FileError(diagnostics) from None
-    return LoadedFile(path, data, locations, model, included)
+    return LoadedFile(path, data, locations, model, included, texts)

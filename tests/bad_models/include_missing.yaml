@@ -1,4 +1,4 @@
-# expect: 5:3 model.bicycle cannot read included file no_such_bicycle.yaml
+# expect: 5:13 model.bicycle.file cannot read included file no_such_bicycle.yaml
 schema_version: 1
 model:
   type: BicycleRider
