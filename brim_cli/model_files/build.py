@@ -13,7 +13,7 @@ import contextlib
 import io
 import warnings
 from dataclasses import dataclass, field
-
+from pathlib import Path
 from typing import Any
 
 import sympy as sm
@@ -21,11 +21,12 @@ from sympy.physics.mechanics import Force, System, Torque, TorqueActuator, dynam
 
 from brim_cli.bicycle.grounds import GroundBase
 from brim_cli.core import REGISTRY, BrimBase, ModelBase
-from brim_cli.model_files.expressions import ExpressionError, parse_expression
+from brim_cli.model_files import limits
+from brim_cli.model_files.expressions import ExpressionError, evaluate, parse_expression, names_in
 from brim_cli.model_files.loader import LIST_HINT, LoadedFile, suggest
 from brim_cli.model_files.paths import PathError, resolve_path
 from brim_cli.model_files.schema import option_fields
-from brim_cli.model_files.sources import Diagnostic, FileError, KeyPath
+from brim_cli.model_files.sources import Diagnostic, FileError, KeyPath, read_document
 from brim_cli.parameters import BicycleParameterError, load_bicycle
 
 __all__ = ["BuiltModel", "build_model"]
@@ -198,17 +199,14 @@ def _parameter_values(built: BuiltModel, out: _Collector) -> None:
             except OSError as exc:
                 out.add((*path, "data"), f"cannot read the data folder: {exc}")
         elif "parameter_set" in entry:
-            target = base / entry["parameter_set"]
+            numbers = _read_parameter_set(base, entry["parameter_set"], (*path, "parameter_set"),
+                                          out)
+            if numbers is None:
+                continue
             try:
-                import yaml
-
-                content = yaml.safe_load(target.read_text(encoding="utf-8"))
-                raw = content.get("values", content) if isinstance(content, dict) else None
-                if not isinstance(raw, dict):
-                    raise ValueError("it has no 'values' mapping")
-                numbers = {str(k): float(v) for k, v in raw.items()}
-                values.update(root.get_param_values(_ParameterSet(target.stem, numbers)))
-            except (OSError, ValueError, TypeError, KeyError, yaml.YAMLError,
+                values.update(root.get_param_values(
+                    _ParameterSet(Path(entry["parameter_set"]).stem, numbers)))
+            except (ValueError, TypeError, KeyError, ZeroDivisionError,
                     BicycleParameterError) as exc:
                 out.add((*path, "parameter_set"),
                         f"cannot use parameter set {entry['parameter_set']}: {exc}")
@@ -232,9 +230,51 @@ def _parameter_values(built: BuiltModel, out: _Collector) -> None:
                         raise ExpressionError(
                             f"{', '.join(sorted(map(str, missing)))} has no value yet "
                             "(give it in an earlier entry)")
-                    values[symbol] = float(expr.xreplace(values))
+                    values[symbol] = evaluate(expr.xreplace(values))
                 except (ExpressionError, TypeError) as exc:
                     out.add(key_path, str(exc))
+
+
+def _read_parameter_set(base: Path, name: str, path: KeyPath, out: _Collector
+                        ) -> dict[str, float] | None:
+    """The numbers of a bicycleparameters YAML parameter set, each checked where it is."""
+    target = base / name
+    if Path(name).suffix.lower() not in (".yml", ".yaml"):
+        out.add(path, f"cannot use parameter set {name}: a parameter set is a YAML file "
+                "(.yml or .yaml)")
+        return None
+    try:
+        document = read_document(target)
+    except OSError as exc:
+        out.add(path, f"cannot read parameter set {name}: {exc.strerror or exc}")
+        return None
+    except FileError as exc:
+        first = exc.diagnostics[0]
+        out.add(path, f"parameter set {name} cannot be used: {first.key}: {first.message} "
+                f"(at {first.location})")
+        out.problems.extend(exc.diagnostics)
+        return None
+    content = document.data
+    inner: KeyPath = ("values",) if isinstance(content, dict) and "values" in content else ()
+    raw = content.get("values") if inner else content
+    if not isinstance(raw, dict) or not raw:
+        out.add(path, f"cannot use parameter set {name}: it has no 'values' mapping of "
+                "names to numbers")
+        return None
+    numbers: dict[str, float] = {}
+    bad: list[Diagnostic] = []
+    for key, value in raw.items():
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            bad.append(document.diagnostic((*inner, key), f"{key} must be a number, not "
+                                           f"{value!r}"[:200]))
+        else:
+            numbers[str(key)] = float(value)
+    if bad:
+        out.add(path, f"parameter set {name} cannot be used: {bad[0].key}: {bad[0].message} "
+                f"(at {bad[0].location})")
+        out.problems.extend(bad)
+        return None
+    return numbers
 
 
 def build_model(loaded: LoadedFile, *, with_parameters: bool = True) -> BuiltModel:
@@ -287,13 +327,14 @@ def build_model(loaded: LoadedFile, *, with_parameters: bool = True) -> BuiltMod
     extra = _apply_loads(loaded, root, system, components, out)
     _apply_split(loaded, system, out)
     vectors = _check_simulation(loaded, root, system, components, extra, out)
+    _check_sweep(loaded, out)
     out.check()
     built = BuiltModel(loaded, root, system, components, paths, {}, gravity_symbol, extra,
                        vectors)
     if gravity_symbol is not None and loaded.data.get("gravity", {}) is not None:
         value = (loaded.data.get("gravity") or {}).get("value", 9.81)
         if value is not None:
-            built.values[gravity_symbol] = float(value)
+            built.values[gravity_symbol] = float(value)  # finite: see schema.FiniteFloat
     if with_parameters:
         with contextlib.redirect_stdout(io.StringIO()):
             _parameter_values(built, out)
@@ -307,6 +348,13 @@ def _apply_gravity(loaded: LoadedFile, root: ModelBase, system: System,
         return None
     entry = loaded.data.get("gravity") or {}
     symbol = sm.Symbol(entry.get("symbol", "g"))
+    known = _known_symbols(root)
+    if str(symbol) in known:
+        other = known[str(symbol)]
+        what = "an input" if _is_input(other) else "a symbol"
+        out.add(("gravity", "symbol") if "symbol" in entry else ("gravity",),
+                f"{symbol} is already {what} of the model ({root.get_description(other) or ''}"
+                f"); give gravity its own symbol, e.g. gravity: {{symbol: g_gravity}}")
     if entry.get("direction"):
         try:
             down = resolve_path(entry["direction"], components, "vector")
@@ -382,6 +430,9 @@ def _check_simulation(loaded: LoadedFile, root: ModelBase, system: System,
     the inputs of the equations of motion.)"""
     settings = loaded.data.get("simulation") or {}
     states = {_name(s) for s in [*system.q, *system.u]}
+    if settings:
+        _check_output_rows(settings, out)
+        _check_controllers(settings, root, system, extra, out)
     for name in settings.get("initial_conditions") or {}:
         if name != "forward_speed" and name not in states:
             out.add(("simulation", "initial_conditions", name),
@@ -411,6 +462,115 @@ def _check_simulation(loaded: LoadedFile, root: ModelBase, system: System,
     return vectors
 
 
+def _check_output_rows(settings: dict[str, Any], out: _Collector) -> None:
+    duration, step = settings.get("duration"), settings.get("output_step", 0.01)
+    if not (isinstance(duration, int | float) and isinstance(step, int | float)) or \
+            step <= 0 or duration <= 0:
+        return  # the schema has reported it
+    rows = duration / step + 1
+    limit = limits.max_output_rows()
+    if rows > limit:
+        out.add(("simulation", "output_step") if "output_step" in settings else
+                ("simulation", "duration"),
+                f"duration {duration:g} s / output_step {step:g} s gives {rows:.4g} output "
+                f"rows, more than the limit of {limit} (raise output_step, or set "
+                f"BRIM_MAX_OUTPUT_ROWS to a larger number)")
+
+
+def _controller_reads(entry: dict[str, Any]) -> tuple[KeyPath, set[str]] | None:
+    """The signals a controller reads and the key that names them."""
+    if entry.get("type") == "expression" and isinstance(entry.get("expression"), str):
+        return ("expression",), names_in(entry["expression"]) - {"t"}
+    if entry.get("type") in ("proportional", "pid"):
+        return ("signal",), {v for k, v in entry.items() if k in ("signal", "rate")
+                             and isinstance(v, str)}
+    return None
+
+
+def _check_controllers(settings: dict[str, Any], root: ModelBase, system: System,
+                       extra: list[sm.Basic], out: _Collector) -> None:
+    """Controller expressions are safe and finite, and no input reads itself."""
+    inputs = settings.get("inputs") or {}
+    known = _known_symbols(root, extra)
+    reads: dict[str, set[str]] = {}
+    for name, entry in inputs.items():
+        path = ("simulation", "inputs", name)
+        if not isinstance(entry, dict):
+            continue
+        if entry.get("type") == "expression":
+            try:
+                parse_expression(entry.get("expression"),
+                                 lambda n: known.get(n) or sm.Symbol(n))
+            except ExpressionError as exc:
+                out.add((*path, "expression"), str(exc))
+                continue
+        found = _controller_reads(entry)
+        if found is None:
+            continue
+        key, names = found
+        if name in names:
+            out.add((*path, key), f"the controller of {name!r} reads {name!r} itself: an "
+                    "input is computed from coordinates, speeds, time and other inputs, "
+                    "not from itself")
+            continue
+        reads[name] = names & set(inputs)
+    # loops through other inputs: a -> b -> a
+    reported: set[str] = set()
+    for start in reads:
+        chain, current = [start], start
+        while True:
+            following = sorted(reads.get(current, ()))
+            if not following:
+                break
+            current = following[0]
+            if current in chain:
+                loop = chain[chain.index(current):]
+                if not reported & set(loop):
+                    reported |= set(loop)
+                    out.add(("simulation", "inputs", loop[0]),
+                            "the inputs depend on each other in a loop: "
+                            f"{' -> '.join([*loop, current])}")
+                break
+            chain.append(current)
+
+
+def _check_sweep(loaded: LoadedFile, out: _Collector) -> None:
+    """The size of a sweep and the safety of its expressions (the rest is checked by
+    'brim sweep' against the equations)."""
+    sweep = loaded.data.get("sweep")
+    if not isinstance(sweep, dict):
+        return
+    points = 1
+    for name, axis in (sweep.get("grid") or {}).items():
+        if isinstance(axis, dict):
+            points *= int(axis.get("count", 1))
+        elif isinstance(axis, list):
+            if not axis:
+                out.add(("sweep", "grid", name), "an empty list of values")
+            points *= max(len(axis), 1)
+    random = sweep.get("random")
+    if isinstance(random, dict):
+        points *= int(random.get("count", 1))
+    limit = limits.max_sweep_points()
+    if points > limit:
+        out.add(("sweep", "grid") if sweep.get("grid") else ("sweep", "random"),
+                f"the sweep has {points:.4g} points, more than the limit of {limit} (fewer "
+                "values, or set BRIM_MAX_SWEEP_POINTS to a larger number)")
+    for name, text in (sweep.get("set") or {}).items():
+        try:
+            parse_expression(text, sm.Symbol)
+        except ExpressionError as exc:
+            out.add(("sweep", "set", name), str(exc))
+    speeds = sweep.get("speeds")
+    if isinstance(speeds, str):
+        from brim_cli.dynamics.stability import parse_speeds
+
+        try:
+            parse_speeds(speeds)
+        except ValueError as exc:
+            out.add(("sweep", "speeds"), str(exc))
+
+
 def _apply_split(loaded: LoadedFile, system: System, out: _Collector) -> None:
     split = loaded.data.get("split")
     if not split:
@@ -424,7 +584,13 @@ def _apply_split(loaded: LoadedFile, system: System, out: _Collector) -> None:
             continue
         names = {_name(s): s for s in states}
         chosen = []
+        first: dict[str, int] = {}
         for i, name in enumerate(split[kind]):
+            if name in first:
+                out.add(("split", kind, i), f"{name!r} is listed twice (also at "
+                        f"{kind}[{first[name]}])")
+                continue
+            first[name] = i
             if name not in names:
                 out.add(("split", kind, i), f"{name!r} is not a "
                         f"{'coordinate' if kind[0] == 'q' else 'speed'} of the model"

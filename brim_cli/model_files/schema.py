@@ -18,19 +18,21 @@ from functools import cache
 from typing import Annotated, Any, Literal, Union
 
 from pydantic import (
-    BaseModel, ConfigDict, Discriminator, Field, StrictFloat, StrictInt, StrictStr, Tag,
-    create_model)
+    BaseModel, ConfigDict, Discriminator, Field, StrictBool, StrictInt, StrictStr, Tag,
+    create_model, model_validator)
 
 import brim_cli  # noqa: F401  (registers every component)
 from brim_cli.core import REGISTRY, ConnectionBase, LoadGroupBase, ModelBase
 
-__all__ = ["SCHEMA_VERSION", "ModelFile", "entry_model", "json_schema", "json_schema_text",
+__all__ = ["SCHEMA_VERSION", "FiniteFloat", "ModelFile", "entry_model", "json_schema", "json_schema_text",
            "model_file_class", "option_fields"]
 
 SCHEMA_VERSION = 1
+FiniteFloat = Annotated[float, Field(strict=True, allow_inf_nan=False)]
+"""A finite number: an integer or a float, not a boolean, not text, not nan or inf."""
 Identifier = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$",
                                   description="A Python identifier; it prefixes the symbols.")]
-Expression = Annotated[StrictInt | StrictFloat | StrictStr, Field(
+Expression = Annotated[StrictInt | FiniteFloat | StrictStr, Field(
     description="A number or an expression of numbers, symbol names, + - * / ** and "
                 "elementary functions (sin, cos, sqrt, ...).")]
 DottedPath = Annotated[str, Field(
@@ -62,7 +64,8 @@ def option_fields(cls: type) -> dict[str, tuple[Any, Any]]:
         if parameter.kind in (parameter.VAR_POSITIONAL, parameter.VAR_KEYWORD):
             continue
         annotation = hints.get(parameter.name, Any)
-        kind = {bool: bool, str: str, int: int, float: float}.get(annotation, Any)
+        kind = {bool: StrictBool, str: StrictStr, int: StrictInt,
+                float: FiniteFloat}.get(annotation, Any)
         default = None if parameter.default is parameter.empty else parameter.default
         fields[parameter.name] = (kind | None if kind is not Any else Any,
                                   Field(default=default, description=f"Option of {cls.__name__}."))
@@ -126,7 +129,7 @@ class Gravity(Strict):
     """Uniform gravity; by default along the ground's downward normal."""
 
     symbol: Identifier = "g"
-    value: float | None = Field(default=9.81, description="Value of the gravity symbol.")
+    value: FiniteFloat | None = Field(default=9.81, description="Value of the gravity symbol.")
     direction: DottedPath | None = Field(
         default=None, description="Unit vector of the downward direction, when the model has "
         "no ground (e.g. a stationary bicycle).")
@@ -174,7 +177,7 @@ class BundledParameters(Strict):
     rider: str | None = None
     data: str | None = Field(default=None, description="A BicycleParameters data folder "
                              "(relative to this file); default the bundled data.")
-    include_rider: bool = Field(default=False, description="Lump the rider into the rear "
+    include_rider: StrictBool = Field(default=False, description="Lump the rider into the rear "
                                 "frame (bicycleparameters' own model).")
 
 
@@ -214,17 +217,17 @@ class SolverSettings(Strict):
     """How to integrate."""
 
     method: Literal["DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA"] = "DOP853"
-    rtol: float = Field(default=1e-8, gt=0)
-    atol: float = Field(default=1e-8, gt=0)
-    projection: bool = Field(default=True, description="Project onto the constraints at every "
+    rtol: FiniteFloat = Field(default=1e-8, gt=0)
+    atol: FiniteFloat = Field(default=1e-8, gt=0)
+    projection: StrictBool = Field(default=True, description="Project onto the constraints at every "
                              "output time (keeps the residuals at 1e-12).")
-    max_step: float | None = Field(default=None, gt=0)
+    max_step: FiniteFloat | None = Field(default=None, gt=0)
 
 
 class FallSettings(Strict):
     """Stop when the bicycle falls: its roll angle beyond a limit."""
 
-    roll_limit: float = Field(default=1.0, gt=0, description="Roll angle limit in rad.")
+    roll_limit: FiniteFloat = Field(default=1.0, gt=0, description="Roll angle limit in rad.")
 
 
 class VectorEntry(Strict):
@@ -233,23 +236,32 @@ class VectorEntry(Strict):
     point: DottedPath
     direction: DottedPath
     magnitude: Expression = 1
-    scale: float = 1.0
-    name: str | None = None
-    color: str = "tab:red"
+    scale: FiniteFloat = 1.0
+    name: StrictStr | None = None
+    color: StrictStr = "tab:red"
 
 
 class AnimationSettings(Strict):
     """The 3D animation of the simulation."""
 
-    enabled: bool = True
-    fps: float = Field(default=25.0, gt=0, le=100)
+    enabled: StrictBool = True
+    fps: FiniteFloat = Field(default=25.0, gt=0, le=100)
     vectors: list[VectorEntry] = Field(default_factory=list)
+
+
+@cache
+def _strict(model: type[BaseModel]) -> type[BaseModel]:
+    """``model`` with strict types and finite numbers (a controller's parameters)."""
+    return type(model.__name__, (model,), {
+        "__module__": model.__module__, "__qualname__": model.__qualname__,
+        "__doc__": model.__doc__,
+        "model_config": ConfigDict(strict=True, allow_inf_nan=False)})
 
 
 def _controller_union() -> Any:
     from brim_cli.simulation.controllers import CONTROLLERS
 
-    models = [cls.Parameters for cls in CONTROLLERS.values()]
+    models = [_strict(cls.Parameters) for cls in CONTROLLERS.values()]
     return Annotated[Union[tuple(models)], Field(discriminator="type")]  # noqa: UP007
 
 
@@ -259,10 +271,11 @@ def simulation_class() -> type[BaseModel]:
     return create_model(
         "Simulation", __base__=Strict,
         __doc__="How to simulate the model with 'brim simulate'.",
-        duration=(float, Field(gt=0, description="Simulated time in s.")),
-        output_step=(float, Field(default=0.01, gt=0, description="Time between outputs, s.")),
+        duration=(FiniteFloat, Field(gt=0, description="Simulated time in s.")),
+        output_step=(FiniteFloat, Field(default=0.01, gt=0,
+                                        description="Time between outputs, s.")),
         solver=(SolverSettings, Field(default_factory=SolverSettings)),
-        initial_conditions=(dict[str, float], Field(
+        initial_conditions=(dict[str, FiniteFloat], Field(
             default_factory=dict, description="Coordinates and speeds by name (guesses for the "
             "dependent ones); 'forward_speed' (m/s) sets the upright motion at that speed.")),
         inputs=(dict[str, _controller_union()], Field(
@@ -275,18 +288,26 @@ def simulation_class() -> type[BaseModel]:
 class SweepRange(Strict):
     """Evenly spaced values from ``start`` to ``stop`` (both included)."""
 
-    start: float
-    stop: float
-    count: int = Field(ge=1, le=100_000)
+    start: FiniteFloat
+    stop: FiniteFloat
+    count: StrictInt = Field(ge=1, le=100_000)
 
 
 class RandomSamples(Strict):
     """Seeded samples, uniform in each range; combined with every grid point."""
 
-    count: int = Field(ge=1, le=100_000)
-    seed: int = 0
-    ranges: dict[str, tuple[float, float]] = Field(
-        description="Swept name -> [low, high].")
+    count: StrictInt = Field(ge=1, le=100_000)
+    seed: StrictInt = Field(default=0, ge=0)
+    ranges: dict[str, tuple[FiniteFloat, FiniteFloat]] = Field(
+        description="Swept name -> [low, high] (low <= high).")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> RandomSamples:
+        for name, (low, high) in self.ranges.items():
+            if low > high:
+                raise ValueError(f"the range of {name!r} is reversed: [{low}, {high}]; "
+                                 "write [low, high]")
+        return self
 
 
 class SweepSettings(Strict):
@@ -300,15 +321,15 @@ class SweepSettings(Strict):
     compute: Literal["eigenvalues", "simulation"] = Field(
         description="Per point: eigenvalues and critical speeds, or a simulation with "
         "summary metrics.")
-    speeds: str | list[float] | None = Field(
+    speeds: StrictStr | list[FiniteFloat] | None = Field(
         default=None, description="For eigenvalues: start:stop:step (m/s) or a list.")
-    grid: dict[str, SweepRange | list[float]] = Field(
+    grid: dict[str, SweepRange | list[FiniteFloat]] = Field(
         default_factory=dict, description="Swept name -> values; every combination.")
     random: RandomSamples | None = None
     set: dict[str, Expression] = Field(
         default_factory=dict, description="Parameter -> expression of the swept names and "
         "the other parameters, evaluated in order at each point.")
-    save_trajectories: bool = Field(default=False, description="Simulations: write each "
+    save_trajectories: StrictBool = Field(default=False, description="Simulations: write each "
                                     "point's trajectory CSV too.")
 
 
@@ -319,7 +340,7 @@ def model_file_class(for_schema: bool = False) -> type[BaseModel]:
         "ModelFile" if not for_schema else "BrimModelFile", __base__=Strict,
         schema_version=(Literal[SCHEMA_VERSION], Field(
             description="Version of the model-file format.")),
-        description=(str | None, None),
+        description=(StrictStr | None, None),
         model=(_root_union(for_schema), Field(description="The root component of the model.")),
         gravity=(Gravity | None, Field(default_factory=Gravity)),
         loads=(list[Annotated[Union[ForceLoad, TorqueLoad],  # noqa: UP007
