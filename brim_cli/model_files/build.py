@@ -509,7 +509,7 @@ def _check_controllers(settings: dict[str, Any], root: ModelBase, system: System
             continue
         key, names = found
         if name in names:
-            out.add((*path, key), f"the controller of {name!r} reads {name!r} itself: an "
+            out.add((*path, *key), f"the controller of {name!r} reads {name!r} itself: an "
                     "input is computed from coordinates, speeds, time and other inputs, "
                     "not from itself")
             continue
@@ -551,6 +551,11 @@ def _check_sweep(loaded: LoadedFile, out: _Collector) -> None:
     random = sweep.get("random")
     if isinstance(random, dict):
         points *= int(random.get("count", 1))
+        for name, (low, high) in (random.get("ranges") or {}).items():
+            if low > high:
+                out.add(("sweep", "random", "ranges", name),
+                        f"the range of {name!r} is reversed: [{low}, {high}]; write "
+                        f"[{high}, {low}] (low, high)")
     limit = limits.max_sweep_points()
     if points > limit:
         out.add(("sweep", "grid") if sweep.get("grid") else ("sweep", "random"),

@@ -220,6 +220,8 @@ def evaluate(expr: sm.Basic | float) -> float:
     def value(node: sm.Basic) -> float:
         if isinstance(node, int | float):
             return float(node)
+        if node in (sm.zoo, sm.oo, -sm.oo, sm.nan):
+            raise ExpressionError("the value is not finite (a division by zero?)")
         if node.is_Number:
             if node in (sm.zoo, sm.oo, -sm.oo, sm.nan):
                 raise ExpressionError("the expression is not finite")

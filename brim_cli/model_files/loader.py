@@ -118,6 +118,9 @@ def _resolve_includes(document: Document, data: Any, path: KeyPath, locations: d
     return data
 
 
+_GONE = object()
+
+
 def _data_path(data: Any, loc: tuple[Any, ...], missing: bool = False) -> KeyPath:
     """The key path of a pydantic error location, without union tags."""
     path: list[Any] = []
@@ -133,9 +136,10 @@ def _data_path(data: Any, loc: tuple[Any, ...], missing: bool = False) -> KeyPat
         elif isinstance(current, list) and isinstance(part, int) and part < len(current):
             path.append(part)
             current = current[part]
-        else:
+        elif current is _GONE or (isinstance(current, list) and isinstance(part, int)):
             path.append(part)
-            current = None
+            current = _GONE
+        # else: below a scalar or a list, a name is a member of a union (int, str ...)
     return tuple(path)
 
 
@@ -157,6 +161,8 @@ def _entry_fields(data: Any, path: KeyPath) -> list[str] | None:
 
 def _yaml_reading(text: str, value: Any) -> str:
     if isinstance(value, bool):
+        if text.lower() == str(value).lower():
+            return f"YAML reads {text} as a boolean"
         return f"YAML reads {text} as {str(value).lower()} (a boolean)"
     if value is None:
         return f"YAML reads {text or 'an empty value'} as null (no value)"
@@ -167,7 +173,13 @@ def _message(error: dict[str, Any], data: Any, path: KeyPath,
              texts: dict[KeyPath, str] | None = None) -> str:
     message = _plain_message(error, data, path)
     text = (texts or {}).get(path)
-    if text is not None and not isinstance(error.get("input"), str | dict | list):
+    value = error.get("input")
+    if error["type"] in ("float_type", "int_type", "float_parsing", "int_parsing") and \
+            isinstance(value, str):
+        return f"expected a number, not the text {value[:40]!r}"
+    type_error = error["type"].endswith("_type") or error["type"] in (
+        "string_pattern_mismatch", "literal_error", "union_tag_invalid")
+    if text is not None and type_error and not isinstance(value, str | dict | list):
         reading = _yaml_reading(text, error.get("input"))
         if error["type"] in ("string_type", "string_pattern_mismatch", "literal_error") or \
                 "str" in error["type"]:
@@ -217,7 +229,15 @@ def _plain_message(error: dict[str, Any], data: Any, path: KeyPath) -> str:
                 "underscores, not starting with a digit")
     if kind == "literal_error" and path == ("schema_version",):
         return f"schema_version must be {SCHEMA_VERSION}, not {error.get('input')!r}"
+    if kind == "value_error":
+        return error["msg"].removeprefix("Value error, ")
     return error["msg"]
+
+
+_EXPECTED = {"int_type": "an integer", "float_type": "a number", "finite_number": "a number",
+             "string_type": "text", "bool_type": "true or false", "list_type": "a list",
+             "dict_type": "a mapping", "model_type": "a mapping", "model_attributes_type":
+             "a mapping", "tuple_type": "a list"}
 
 
 def load_model_file(path: str | Path) -> LoadedFile:
@@ -249,9 +269,23 @@ def load_model_file(path: str | Path) -> LoadedFile:
     except ValidationError as exc:
         diagnostics = []
         seen: set[tuple[KeyPath, str]] = set()
-        for error in exc.errors():
-            key_path = _data_path(data, tuple(error["loc"]), error["type"] == "missing")
+        errors = exc.errors()
+        paths = [_data_path(data, tuple(e["loc"]), e["type"] == "missing") for e in errors]
+        expected: dict[KeyPath, list[str]] = {}
+        for error, key_path in zip(errors, paths):
+            if len(error["loc"]) > len(key_path) and error["type"] in _EXPECTED:
+                expected.setdefault(key_path, []).append(_EXPECTED[error["type"]])
+        for error, key_path in zip(errors, paths):
             message = _message(error, data, key_path, texts)
+            kinds = list(dict.fromkeys(expected.get(key_path, [])))
+            if len(kinds) > 1:  # a value that fits none of a union's members
+                value = error.get("input")
+                if {"an integer", "a number", "text"} <= set(kinds):
+                    kinds = ["a number or an expression"]
+                shown = texts.get(key_path, repr(value))
+                message = f"expected {' or '.join(kinds)}, not {shown}"[:300]
+                if key_path in texts:
+                    message += f" ({_yaml_reading(texts[key_path], value)})"
             if (key_path, message) in seen:
                 continue
             seen.add((key_path, message))

@@ -19,7 +19,7 @@ from typing import Annotated, Any, Literal, Union
 
 from pydantic import (
     BaseModel, ConfigDict, Discriminator, Field, StrictBool, StrictInt, StrictStr, Tag,
-    create_model, model_validator)
+    create_model)
 
 import brim_cli  # noqa: F401  (registers every component)
 from brim_cli.core import REGISTRY, ConnectionBase, LoadGroupBase, ModelBase
@@ -300,14 +300,6 @@ class RandomSamples(Strict):
     seed: StrictInt = Field(default=0, ge=0)
     ranges: dict[str, tuple[FiniteFloat, FiniteFloat]] = Field(
         description="Swept name -> [low, high] (low <= high).")
-
-    @model_validator(mode="after")
-    def _ordered(self) -> RandomSamples:
-        for name, (low, high) in self.ranges.items():
-            if low > high:
-                raise ValueError(f"the range of {name!r} is reversed: [{low}, {high}]; "
-                                 "write [low, high]")
-        return self
 
 
 class SweepSettings(Strict):

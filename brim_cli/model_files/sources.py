@@ -156,6 +156,13 @@ class _Loader(yaml.SafeLoader):
                 if tag != "tag:yaml.org,2002:timestamp"]
         for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()}
 
+    for _first in "-+0123456789.":
+        # YAML 1.2 reads 1e-3 as a number (YAML 1.1 only with a dot, 1.0e-3), as people do
+        yaml_implicit_resolvers.setdefault(_first, []).append((
+            "tag:yaml.org,2002:float",
+            re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$")))
+    del _first
+
     def __init__(self, text: str) -> None:
         super().__init__(text)
         self.depth = 0
@@ -185,10 +192,10 @@ class _Loader(yaml.SafeLoader):
             self.depth -= 1
 
 
-def _scalar_problem(value: Any, text: str) -> str | None:
+def _scalar_problem(value: Any, text: str, language: str = "YAML") -> str | None:
     if isinstance(value, float) and not math.isfinite(value):
-        return (f"{text!r} is not a finite number (YAML reads it as {value}); numbers in a "
-                "model file must be finite")
+        return (f"{text!r} is not a finite number ({language} reads it as {value}); numbers "
+                "in a model file must be finite")
     if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 1000:
         return "integer too large (more than 300 digits)"
     return None
@@ -367,7 +374,7 @@ def _check_values(document: Document) -> None:
             for i, item in enumerate(value):
                 walk(item, (*path, i))
         elif isinstance(value, int | float):
-            problem = _scalar_problem(value, str(value))
+            problem = _scalar_problem(value, str(value), "TOML")
             if problem:
                 problems.append(document.diagnostic(path, problem))
         elif not isinstance(value, str):
@@ -491,11 +498,11 @@ def read_document(path: str | Path) -> Document:
     path = Path(path)
     name = str(path)
     suffix = path.suffix.lower()
+    text = read_text(path)  # first: a folder or FIFO is named as such, whatever its name
     if suffix not in _SUFFIXES:
         raise FileError([Diagnostic(Location(name), "(file)",
                                     "unknown file type: model files end in .yaml, .yml or "
                                     ".toml")])
-    text = read_text(path)
     try:
         if suffix == ".toml":
             return _read_toml(name, text)

@@ -1,0 +1,21 @@
+# expect: 18:3 sweep.grid the sweep has 1e+15 points, more than the limit of 100000 (fewer values, or set
+schema_version: 1
+model:
+  type: RollingDisc
+  name: disc
+  ground: {type: FlatGround, name: ground}
+  wheel: {type: KnifeEdgeWheel, name: wheel}
+  tire: {type: InContactTire, name: tire}
+parameters:
+  - values:
+      wheel_mass: 1.23
+      wheel_r: 0.45
+      wheel_ixx: wheel_mass * wheel_r**2 / 4
+      wheel_iyy: wheel_mass * wheel_r**2 / 2
+sweep:
+  compute: eigenvalues
+  speeds: 0:10:1
+  grid:
+    wheel_mass: {start: 1, stop: 2, count: 100000}
+    wheel_r: {start: 1, stop: 2, count: 100000}
+    wheel_ixx: {start: 1, stop: 2, count: 100000}

@@ -1,0 +1,3 @@
+# expect: 1:1 (file) a model file is a mapping with 'schema_version' and 'model'
+- schema_version: 1
+- model: {}

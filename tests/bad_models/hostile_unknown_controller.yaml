@@ -1,0 +1,19 @@
+# expect: 19:15 simulation.inputs.steer_T.type unknown controller type 'pd'; did you mean 'pid'? (controller types: constant,
+schema_version: 1
+model:
+  type: WhippleBicycle
+  name: bicycle
+  ground: {type: FlatGround, name: ground}
+  rear_frame: {type: RigidRearFrame, name: rear_frame}
+  front_frame: {type: RigidFrontFrame, name: front_frame}
+  rear_wheel: {type: KnifeEdgeWheel, name: rear_wheel}
+  front_wheel: {type: KnifeEdgeWheel, name: front_wheel}
+  rear_tire: {type: NonHolonomicTire, name: rear_tire}
+  front_tire: {type: NonHolonomicTire, name: front_tire}
+  load_groups:
+    - {type: SteerTorque, name: steer}
+simulation:
+  duration: 1.0
+  initial_conditions: {forward_speed: 5.0}
+  inputs:
+    steer_T: {type: pd, signal: bicycle_q4}

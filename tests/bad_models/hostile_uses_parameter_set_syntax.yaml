@@ -1,0 +1,10 @@
+# expect: 10:5 parameters[0].parameter_set parameter set hostile_parameter_set_syntax.yml cannot be used: (file): YAML syntax error:
+schema_version: 1
+model:
+  type: RollingDisc
+  name: disc
+  ground: {type: FlatGround, name: ground}
+  wheel: {type: KnifeEdgeWheel, name: wheel}
+  tire: {type: InContactTire, name: tire}
+parameters:
+  - parameter_set: hostile_parameter_set_syntax.yml
