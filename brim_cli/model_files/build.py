@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import contextlib
 import io
+import os
+import stat
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -491,6 +493,7 @@ def _check_controllers(settings: dict[str, Any], root: ModelBase, system: System
                        extra: list[sm.Basic], out: _Collector) -> None:
     """Controller expressions are safe and finite, and no input reads itself."""
     inputs = settings.get("inputs") or {}
+    base = out.loaded.path.parent
     known = _known_symbols(root, extra)
     reads: dict[str, set[str]] = {}
     for name, entry in inputs.items():
@@ -504,6 +507,8 @@ def _check_controllers(settings: dict[str, Any], root: ModelBase, system: System
             except ExpressionError as exc:
                 out.add((*path, "expression"), str(exc))
                 continue
+        if entry.get("type") == "time_series" and isinstance(entry.get("file"), str):
+            _check_series_file(base, entry["file"], (*path, "file"), out)
         found = _controller_reads(entry)
         if found is None:
             continue
@@ -532,6 +537,18 @@ def _check_controllers(settings: dict[str, Any], root: ModelBase, system: System
                             f"{' -> '.join([*loop, current])}")
                 break
             chain.append(current)
+
+
+def _check_series_file(base: Path, name: str, path: KeyPath, out: _Collector) -> None:
+    """A time series is an ordinary file (reading a FIFO or device would never end)."""
+    try:
+        info = os.stat(base / name)
+    except OSError as exc:
+        out.add(path, f"cannot read time series {name}: {exc.strerror or exc}")
+        return
+    if not stat.S_ISREG(info.st_mode):
+        out.add(path, f"time series {name} is not a regular file (a folder, FIFO, device or "
+                "socket)")
 
 
 def _check_sweep(loaded: LoadedFile, out: _Collector) -> None:
@@ -572,8 +589,11 @@ def _check_sweep(loaded: LoadedFile, out: _Collector) -> None:
 
         try:
             parse_speeds(speeds)
-        except ValueError as exc:
-            out.add(("sweep", "speeds"), str(exc))
+        except (ValueError, OverflowError) as exc:
+            out.add(("sweep", "speeds"), str(exc) if isinstance(exc, ValueError) else
+                    f"{speeds!r} gives too many speeds (at most 100000)")
+    elif isinstance(speeds, list) and not speeds:
+        out.add(("sweep", "speeds"), "an empty list of speeds")
 
 
 def _apply_split(loaded: LoadedFile, system: System, out: _Collector) -> None:

@@ -22,6 +22,8 @@ from brim_cli.model_files.sources import (
 
 __all__ = ["LoadedFile", "load_model_file", "suggest"]
 
+MAX_DIAGNOSTICS = 200
+"""Validation problems reported for one file (the rest are counted)."""
 LIST_HINT = "('brim list-components' lists the components and their slots)"
 
 
@@ -257,6 +259,11 @@ def load_model_file(path: str | Path) -> LoadedFile:
                                     "a model file is a mapping with 'schema_version' and "
                                     "'model'")])
     problems: list[Diagnostic] = []
+    version = document.data.get("schema_version")
+    if isinstance(version, bool | float):
+        problems.append(document.diagnostic(("schema_version",), (
+            f"schema_version must be {SCHEMA_VERSION}, not "
+            f"{document.texts.get(('schema_version',), repr(version))}")))
     locations = dict(document.locations)
     texts = dict(document.texts)
     included: list[Path] = []
@@ -270,12 +277,13 @@ def load_model_file(path: str | Path) -> LoadedFile:
         diagnostics = []
         seen: set[tuple[KeyPath, str]] = set()
         errors = exc.errors()
-        paths = [_data_path(data, tuple(e["loc"]), e["type"] == "missing") for e in errors]
+        shown = errors[:MAX_DIAGNOSTICS]
+        paths = [_data_path(data, tuple(e["loc"]), e["type"] == "missing") for e in shown]
         expected: dict[KeyPath, list[str]] = {}
-        for error, key_path in zip(errors, paths):
+        for error, key_path in zip(shown, paths):
             if len(error["loc"]) > len(key_path) and error["type"] in _EXPECTED:
                 expected.setdefault(key_path, []).append(_EXPECTED[error["type"]])
-        for error, key_path in zip(errors, paths):
+        for error, key_path in zip(shown, paths):
             message = _message(error, data, key_path, texts)
             kinds = list(dict.fromkeys(expected.get(key_path, [])))
             if len(kinds) > 1:  # a value that fits none of a union's members
@@ -293,5 +301,9 @@ def load_model_file(path: str | Path) -> LoadedFile:
                 key_path = (*key_path, "type")
             where = locate(locations, key_path, str(path))
             diagnostics.append(Diagnostic(where, format_path(key_path), message))
+        if len(errors) > len(shown):
+            diagnostics.append(Diagnostic(Location(str(path)), "(file)", (
+                f"{len(errors) - len(shown)} more problems not shown (the first "
+                f"{MAX_DIAGNOSTICS} are)")))
         raise FileError(diagnostics) from None
     return LoadedFile(path, data, locations, model, included, texts)

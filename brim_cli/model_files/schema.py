@@ -30,7 +30,7 @@ __all__ = ["SCHEMA_VERSION", "FiniteFloat", "ModelFile", "entry_model", "json_sc
 SCHEMA_VERSION = 1
 FiniteFloat = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 """A finite number: an integer or a float, not a boolean, not text, not nan or inf."""
-Identifier = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$",
+Identifier = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$", max_length=100,
                                   description="A Python identifier; it prefixes the symbols.")]
 Expression = Annotated[StrictInt | FiniteFloat | StrictStr, Field(
     description="A number or an expression of numbers, symbol names, + - * / ** and "

@@ -144,8 +144,8 @@ class _Alias:
     anchor: str
 
 
-class _Loader(yaml.SafeLoader):
-    """PyYAML's safe loader with limits on nesting and aliases.
+class _Limits(yaml.composer.Composer):
+    """PyYAML's composer with limits on nesting and aliases, and the safe resolver.
 
     Aliases are kept as `_Alias` wrappers so that problems inside an aliased value are
     reported at the alias, and dates stay text (no implicit timestamps).
@@ -163,8 +163,7 @@ class _Loader(yaml.SafeLoader):
             re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$")))
     del _first
 
-    def __init__(self, text: str) -> None:
-        super().__init__(text)
+    def _start_counting(self) -> None:
         self.depth = 0
         self.aliases = 0
         self.nodes = 0
@@ -192,6 +191,29 @@ class _Loader(yaml.SafeLoader):
             self.depth -= 1
 
 
+class _PythonLoader(_Limits, yaml.SafeLoader):
+    def __init__(self, text: str) -> None:
+        yaml.SafeLoader.__init__(self, text)
+        self._start_counting()
+
+
+try:
+    from yaml._yaml import CParser
+except ImportError:  # pragma: no cover - PyYAML without libyaml
+    _Loader: Any = _PythonLoader
+else:
+    class _Loader(_Limits, yaml.constructor.SafeConstructor, yaml.resolver.Resolver,
+                  CParser):
+        """libyaml's scanner and parser (ten times faster) with the composer above."""
+
+        def __init__(self, text: str) -> None:
+            CParser.__init__(self, text)
+            yaml.constructor.SafeConstructor.__init__(self)
+            yaml.resolver.Resolver.__init__(self)
+            yaml.composer.Composer.__init__(self)
+            self._start_counting()
+
+
 def _scalar_problem(value: Any, text: str, language: str = "YAML") -> str | None:
     if isinstance(value, float) and not math.isfinite(value):
         return (f"{text!r} is not a finite number ({language} reads it as {value}); numbers "
@@ -201,8 +223,25 @@ def _scalar_problem(value: Any, text: str, language: str = "YAML") -> str | None
     return None
 
 
+def _text_problem(text: str) -> str | None:
+    """Text must be printable: no control characters (they can rewrite a terminal) or
+    lone surrogates (they cannot be written out)."""
+    for char in text:
+        if (char < " " and char not in "\t\n\r") or char == "\x7f" or \
+                "\ud800" <= char <= "\udfff":
+            return (f"the text contains the character {char!r}, which is not printable "
+                    "(a control character or a lone surrogate)")
+    return None
+
+
 def _read_yaml(name: str, text: str) -> Document:
-    loader = _Loader(text)
+    try:
+        loader = _Loader(text)  # the reader checks the characters at once
+    except yaml.reader.ReaderError as exc:
+        character = chr(exc.character) if isinstance(exc.character, int) else exc.character
+        raise FileError([Diagnostic(_offset_location(name, text, exc.position), "(file)",
+                                    f"character {character!r} is not allowed in a YAML "
+                                    "file")]) from None
     try:
         try:
             root = loader.get_single_node()
@@ -210,13 +249,21 @@ def _read_yaml(name: str, text: str) -> Document:
             raise FileError([Diagnostic(_mark(name, exc.mark), "(file)", exc.message)]) \
                 from None
         except yaml.MarkedYAMLError as exc:
-            where = _mark(name, exc.problem_mark or exc.context_mark)
+            mark = exc.problem_mark or exc.context_mark
+            where = _mark(name, mark)
+            problem = exc.problem or str(exc)
+            lines = text.splitlines()
+            if mark is not None and mark.line < len(lines) and \
+                    lines[mark.line][mark.column:mark.column + 1] == "\t":
+                problem += " (a tab: YAML indents with spaces)"
             raise FileError([Diagnostic(where, "(file)",
-                                        f"YAML syntax error: {exc.problem or exc}")]) from None
+                                        f"YAML syntax error: {problem}")]) from None
         except yaml.reader.ReaderError as exc:
+            character = chr(exc.character) if isinstance(exc.character, int) else \
+                exc.character
             raise FileError([Diagnostic(_offset_location(name, text, exc.position), "(file)",
-                                        f"character {exc.character!r} is not allowed in a "
-                                        "YAML file")]) from None
+                                        f"character {character!r} is not allowed in a YAML "
+                                        "file")]) from None
         except yaml.YAMLError as exc:
             raise FileError([Diagnostic(Location(name), "(file)", f"YAML error: {exc}")]) from None
         document = Document(Path(name), None)
@@ -289,12 +336,17 @@ def _read_yaml(name: str, text: str) -> Document:
                 problems.append(Diagnostic(at, format_path(path),
                                            f"number too large: {node.value[:40]!r}..."))
                 return None
-            if not isinstance(value, str):
+            if isinstance(value, str):
+                problem = _text_problem(value)
+                if problem:
+                    problems.append(Diagnostic(at, format_path(path), problem))
+                    return None
+            else:
                 problem = _scalar_problem(value, node.value)
                 if problem:
                     problems.append(Diagnostic(at, format_path(path), problem))
                     return None
-                if node.style is None:
+                if not node.style:  # plain (libyaml says '', PyYAML None)
                     document.texts[path] = node.value
             return value
 
@@ -377,7 +429,11 @@ def _check_values(document: Document) -> None:
             problem = _scalar_problem(value, str(value), "TOML")
             if problem:
                 problems.append(document.diagnostic(path, problem))
-        elif not isinstance(value, str):
+        elif isinstance(value, str):
+            problem = _text_problem(value)
+            if problem:
+                problems.append(document.diagnostic(path, problem))
+        else:
             problems.append(document.diagnostic(
                 path, f"a {type(value).__name__} value is not allowed here; write it as text "
                 "in quotes"))

@@ -1,3 +1,3 @@
-# expect: 4:1 (file) YAML syntax error: expected ',' or ']', but got '<stream end>'
+# expect: 4:1 (file) YAML syntax error: did not find expected ',' or ']'
 values:
   rw: [0.3
