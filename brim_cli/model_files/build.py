@@ -196,8 +196,12 @@ def _parameter_values(built: BuiltModel, out: _Collector) -> None:
                 values.update(root.get_param_values(
                     bicycle, include_rider=bool(entry.get("include_rider", False))))
             except BicycleParameterError as exc:
-                out.add((*path, "rider") if "rider" in str(exc) and "rider" in entry
-                        else (*path, "bicycle"), str(exc))
+                key = "bicycle"
+                if "rider" in str(exc) and "rider" in entry:
+                    key = "rider"
+                elif data and str(data) in str(exc):
+                    key = "data"
+                out.add((*path, key), str(exc))
             except OSError as exc:
                 out.add((*path, "data"), f"cannot read the data folder: {exc}")
         elif "parameter_set" in entry:

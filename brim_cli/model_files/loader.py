@@ -181,6 +181,8 @@ def _message(error: dict[str, Any], data: Any, path: KeyPath,
         return f"expected a number, not the text {value[:40]!r}"
     type_error = error["type"].endswith("_type") or error["type"] in (
         "string_pattern_mismatch", "literal_error", "union_tag_invalid")
+    if value is None and "(null)" in message:
+        return message
     if text is not None and type_error and not isinstance(value, str | dict | list):
         reading = _yaml_reading(text, error.get("input"))
         if error["type"] in ("string_type", "string_pattern_mismatch", "literal_error") or \
@@ -188,6 +190,20 @@ def _message(error: dict[str, Any], data: Any, path: KeyPath,
             return f"{message}: {reading}; quote it ('{text}') to mean the text"
         return f"{message}: {reading}"
     return message
+
+
+def _describe_input(value: Any) -> str:
+    if value is None:
+        return "nothing (null)"
+    if isinstance(value, bool):
+        return str(value).lower()
+    if isinstance(value, str):
+        return f"the text {value[:40]!r}"
+    if isinstance(value, list):
+        return "a list"
+    if isinstance(value, dict):
+        return "a mapping"
+    return repr(value)[:40]
 
 
 def _plain_message(error: dict[str, Any], data: Any, path: KeyPath) -> str:
@@ -231,6 +247,11 @@ def _plain_message(error: dict[str, Any], data: Any, path: KeyPath) -> str:
                 "underscores, not starting with a digit")
     if kind == "literal_error" and path == ("schema_version",):
         return f"schema_version must be {SCHEMA_VERSION}, not {error.get('input')!r}"
+    if kind in ("model_type", "dict_type", "model_attributes_type", "list_type",
+                "tuple_type"):
+        what = "a mapping (key: value)" if kind != "list_type" and kind != "tuple_type" \
+            else "a list"
+        return f"expected {what}, not {_describe_input(error.get('input'))}"
     if kind == "value_error":
         return error["msg"].removeprefix("Value error, ")
     return error["msg"]

@@ -252,6 +252,12 @@ def _read_yaml(name: str, text: str) -> Document:
             mark = exc.problem_mark or exc.context_mark
             where = _mark(name, mark)
             problem = exc.problem or str(exc)
+            context = (exc.context or "").strip()
+            if context.startswith("found duplicate anchor") and exc.context_mark is not None:
+                problem = (f"{context.split(';')[0]} (first at line "
+                           f"{exc.context_mark.line + 1}): give each anchor its own name")
+            elif context and context != problem and not context.startswith("while "):
+                problem = f"{problem} ({context})"
             lines = text.splitlines()
             if mark is not None and mark.line < len(lines) and \
                     lines[mark.line][mark.column:mark.column + 1] == "\t":

@@ -1,0 +1,9 @@
+# expect: 9:1 (file) unknown key '' (allowed keys: schema_version, description, model, gravity, loads,
+schema_version: 1
+model:
+  type: RollingDisc
+  name: disc
+  ground: {type: FlatGround, name: ground}
+  wheel: {type: KnifeEdgeWheel, name: wheel}
+  tire: {type: InContactTire, name: tire}
+'': 1
