@@ -16,7 +16,8 @@ environment variable       default                     what it limits
 =========================  ==========================  ==========================
 
 The structural limits (nesting depth, YAML aliases and the values they expand to,
-include depth, expression size and the magnitude of constant powers) are fixed: no real
+include depth, entries of a list or mapping, expression size and the magnitude of
+constant powers) are fixed: no real
 model comes near them.
 """
 
@@ -24,7 +25,7 @@ from __future__ import annotations
 
 import os
 
-__all__ = ["MAX_ALIASES", "MAX_DEPTH", "MAX_INCLUDE_DEPTH", "MAX_VALUES", "max_file_size",
+__all__ = ["MAX_ALIASES", "MAX_DEPTH", "MAX_INCLUDE_DEPTH", "MAX_ITEMS", "MAX_VALUES", "max_file_size",
            "max_output_rows", "max_sweep_points"]
 
 MAX_DEPTH = 64
@@ -35,6 +36,9 @@ MAX_VALUES = 200_000
 """Values (mappings, lists and scalars) in one file, aliases expanded."""
 MAX_INCLUDE_DEPTH = 16
 """Includes within includes."""
+MAX_ITEMS = 500
+"""Entries of one list or mapping of the schema (loads, parameter entries, inputs, grid
+names ...): building the model is quadratic in some of them."""
 
 
 def _setting(name: str, default: int) -> int:

@@ -22,6 +22,7 @@ from pydantic import (
     create_model)
 
 import brim_cli  # noqa: F401  (registers every component)
+from brim_cli.model_files.limits import MAX_ITEMS
 from brim_cli.core import REGISTRY, ConnectionBase, LoadGroupBase, ModelBase
 
 __all__ = ["SCHEMA_VERSION", "FiniteFloat", "ModelFile", "entry_model", "json_schema", "json_schema_text",
@@ -92,7 +93,7 @@ def entry_model(cls: type, for_schema: bool = False) -> type[BaseModel]:
         "type": (Literal[cls.__name__], Field(description=doc[0] if doc else cls.__name__)),
         "name": (Identifier, ...),
         "symbols": (dict[str, Expression], Field(
-            default_factory=dict,
+            default_factory=dict, max_length=MAX_ITEMS,
             description="Replace symbols after define_objects, e.g. {r: Rr} or {yaw: 0}.")),
     }
     fields.update(option_fields(cls))
@@ -106,7 +107,7 @@ def entry_model(cls: type, for_schema: bool = False) -> type[BaseModel]:
         groups = [entry_model(lg, for_schema) for lg in REGISTRY.load_groups_for(cls)]
         if groups:
             fields["load_groups"] = (list[_union(groups, False)], Field(  # type: ignore
-                default_factory=list, description="Load groups attached to this component."))
+                default_factory=list, max_length=MAX_ITEMS, description="Load groups attached to this component."))
     if issubclass(cls, ModelBase):  # a connection's model slots are filled by its parent
         for key, slot in cls.slots().items():
             candidates = [entry_model(c, for_schema) for c in REGISTRY.candidates(slot)]
@@ -166,8 +167,8 @@ class TorqueActuatorEntry(Strict):
 class Split(Strict):
     """Which coordinates and speeds are dependent (the rest are independent)."""
 
-    q_dependent: list[Identifier] = Field(default_factory=list)
-    u_dependent: list[Identifier] = Field(default_factory=list)
+    q_dependent: list[Identifier] = Field(default_factory=list, max_length=MAX_ITEMS)
+    u_dependent: list[Identifier] = Field(default_factory=list, max_length=MAX_ITEMS)
 
 
 class BundledParameters(Strict):
@@ -190,7 +191,7 @@ class ParameterSetFile(Strict):
 class ExplicitValues(Strict):
     """Values of symbols by name; expressions may use other symbols."""
 
-    values: dict[str, Expression]
+    values: dict[str, Expression] = Field(max_length=MAX_ITEMS)
 
 
 def _parameter_kind(value: Any) -> str | None:
@@ -246,7 +247,7 @@ class AnimationSettings(Strict):
 
     enabled: StrictBool = True
     fps: FiniteFloat = Field(default=25.0, gt=0, le=100)
-    vectors: list[VectorEntry] = Field(default_factory=list)
+    vectors: list[VectorEntry] = Field(default_factory=list, max_length=MAX_ITEMS)
 
 
 @cache
@@ -276,10 +277,10 @@ def simulation_class() -> type[BaseModel]:
                                         description="Time between outputs, s.")),
         solver=(SolverSettings, Field(default_factory=SolverSettings)),
         initial_conditions=(dict[str, FiniteFloat], Field(
-            default_factory=dict, description="Coordinates and speeds by name (guesses for the "
+            default_factory=dict, max_length=MAX_ITEMS, description="Coordinates and speeds by name (guesses for the "
             "dependent ones); 'forward_speed' (m/s) sets the upright motion at that speed.")),
         inputs=(dict[str, _controller_union()], Field(
-            default_factory=dict, description="A controller for each input, by input name.")),
+            default_factory=dict, max_length=MAX_ITEMS, description="A controller for each input, by input name.")),
         fall=(FallSettings | None, Field(default_factory=FallSettings)),
         animation=(AnimationSettings, Field(default_factory=AnimationSettings)),
     )
@@ -299,6 +300,7 @@ class RandomSamples(Strict):
     count: StrictInt = Field(ge=1, le=100_000)
     seed: StrictInt = Field(default=0, ge=0)
     ranges: dict[str, tuple[FiniteFloat, FiniteFloat]] = Field(
+        max_length=MAX_ITEMS,
         description="Swept name -> [low, high] (low <= high).")
 
 
@@ -316,9 +318,11 @@ class SweepSettings(Strict):
     speeds: StrictStr | list[FiniteFloat] | None = Field(
         default=None, description="For eigenvalues: start:stop:step (m/s) or a list.")
     grid: dict[str, SweepRange | list[FiniteFloat]] = Field(
+        max_length=MAX_ITEMS,
         default_factory=dict, description="Swept name -> values; every combination.")
     random: RandomSamples | None = None
     set: dict[str, Expression] = Field(
+        max_length=MAX_ITEMS,
         default_factory=dict, description="Parameter -> expression of the swept names and "
         "the other parameters, evaluated in order at each point.")
     save_trajectories: StrictBool = Field(default=False, description="Simulations: write each "
@@ -336,10 +340,13 @@ def model_file_class(for_schema: bool = False) -> type[BaseModel]:
         model=(_root_union(for_schema), Field(description="The root component of the model.")),
         gravity=(Gravity | None, Field(default_factory=Gravity)),
         loads=(list[Annotated[Union[ForceLoad, TorqueLoad],  # noqa: UP007
-                              Field(discriminator="type")]], Field(default_factory=list)),
-        actuators=(list[TorqueActuatorEntry], Field(default_factory=list)),
+                              Field(discriminator="type")]], Field(
+            default_factory=list, max_length=MAX_ITEMS)),
+        actuators=(list[TorqueActuatorEntry], Field(default_factory=list,
+                                                     max_length=MAX_ITEMS)),
         split=(Split | None, None),
-        parameters=(list[ParameterEntry], Field(default_factory=list, description=(
+        parameters=(list[ParameterEntry], Field(default_factory=list, max_length=MAX_ITEMS,
+                                                description=(
             "Parameter sources; later entries override earlier ones."))),
         simulation=(simulation_class() | None, None),
         sweep=(SweepSettings | None, None),
