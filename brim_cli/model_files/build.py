@@ -565,6 +565,10 @@ def _check_sweep(loaded: LoadedFile, out: _Collector) -> None:
     for name, axis in (sweep.get("grid") or {}).items():
         if isinstance(axis, dict):
             points *= int(axis.get("count", 1))
+            if axis.get("start", 0) > axis.get("stop", 0):
+                out.add(("sweep", "grid", name, "start"),
+                        f"the range of {name!r} is reversed: start {axis['start']} > stop "
+                        f"{axis['stop']}; write start <= stop")
         elif isinstance(axis, list):
             if not axis:
                 out.add(("sweep", "grid", name), "an empty list of values")

@@ -252,9 +252,11 @@ def _plain_message(error: dict[str, Any], data: Any, path: KeyPath) -> str:
         what = "a mapping (key: value)" if kind != "list_type" and kind != "tuple_type" \
             else "a list"
         return f"expected {what}, not {_describe_input(error.get('input'))}"
-    if kind == "too_long":
+    if kind == "too_long" and ctx.get("max_length") == limits.MAX_ITEMS:
         return (f"{ctx.get('actual_length')} entries, more than the limit of "
                 f"{ctx.get('max_length')} for one list or mapping of a model file")
+    if kind == "too_long":
+        return f"expected at most {ctx.get('max_length')} entries, not {ctx.get('actual_length')}"
     if kind == "value_error":
         return error["msg"].removeprefix("Value error, ")
     return error["msg"]

@@ -117,8 +117,6 @@ _STANDARD_TAGS = {
 }
 _MERGE_TAG = "tag:yaml.org,2002:merge"
 _NUMBER_TAGS = {"tag:yaml.org,2002:int", "tag:yaml.org,2002:float"}
-_MEANING = {bool: "a boolean", type(None): "null (no value)", int: "a number",
-            float: "a number"}
 
 
 def _mark(name: str, mark: Any) -> Location:

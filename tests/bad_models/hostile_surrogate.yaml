@@ -1,4 +1,4 @@
-# expect: 9:17 (file) YAML syntax error: found invalid Unicode character escape code (while parsing a quoted
+# expect: 9:17 (file) YAML syntax error: found invalid Unicode character escape code
 schema_version: 1
 model:
   type: RollingDisc

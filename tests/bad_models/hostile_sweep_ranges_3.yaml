@@ -1,4 +1,4 @@
-# expect: 9:76 sweep.random.ranges.a Tuple should have at most 2 items after validation, not 3
+# expect: 9:76 sweep.random.ranges.a expected at most 2 entries, not 3
 schema_version: 1
 model:
   type: RollingDisc

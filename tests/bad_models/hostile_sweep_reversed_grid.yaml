@@ -1,0 +1,19 @@
+# expect: 19:18 sweep.grid.wheel_mass.start the range of 'wheel_mass' is reversed: start 2 > stop 1; write start <= stop
+schema_version: 1
+model:
+  type: RollingDisc
+  name: disc
+  ground: {type: FlatGround, name: ground}
+  wheel: {type: KnifeEdgeWheel, name: wheel}
+  tire: {type: InContactTire, name: tire}
+parameters:
+  - values:
+      wheel_mass: 1.23
+      wheel_r: 0.45
+      wheel_ixx: wheel_mass * wheel_r**2 / 4
+      wheel_iyy: wheel_mass * wheel_r**2 / 2
+sweep:
+  compute: eigenvalues
+  speeds: 0:10:1
+  grid:
+    wheel_mass: {start: 2, stop: 1, count: 10}
