@@ -8,19 +8,22 @@ mapped back onto the file's keys (the tags of discriminated unions removed).
 from __future__ import annotations
 
 import difflib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
 from brim_cli.core import REGISTRY
+from brim_cli.model_files import limits
 from brim_cli.model_files.schema import SCHEMA_VERSION, entry_model, model_file_class
 from brim_cli.model_files.sources import (
     Diagnostic, Document, FileError, KeyPath, Location, format_path, locate, read_document)
 
 __all__ = ["LoadedFile", "load_model_file", "suggest"]
 
+MAX_DIAGNOSTICS = 200
+"""Validation problems reported for one file (the rest are counted)."""
 LIST_HINT = "('brim list-components' lists the components and their slots)"
 
 
@@ -39,6 +42,8 @@ class LoadedFile:
     locations: dict[KeyPath, Location]
     model: BaseModel
     included: list[Path]
+    texts: dict[KeyPath, str] = field(default_factory=dict)
+    """Source text of plain YAML scalars that are not strings, by key path."""
 
     def locate(self, path: KeyPath) -> Location:
         """Location of a key path (or its longest located prefix)."""
@@ -50,43 +55,72 @@ class LoadedFile:
 
 
 def _resolve_includes(document: Document, data: Any, path: KeyPath, locations: dict,
-                      stack: list[Path], problems: list[Diagnostic], included: list[Path]
-                      ) -> Any:
-    """Replace ``{file: other}`` entries under ``model`` by the other file's model."""
+                      stack: list[Path], problems: list[Diagnostic], included: list[Path],
+                      texts: dict, local: KeyPath | None = None) -> Any:
+    """Replace ``{file: other}`` entries under ``model`` by the other file's model.
+
+    ``path`` is the key path in the merged data, ``local`` the same place in
+    ``document`` (they differ inside an included file): problems with an include are
+    reported at its ``file:`` key in the file that includes.
+    """
+    local = path if local is None else local
     if isinstance(data, dict):
         if set(data) == {"file"} and path[:1] == ("model",) and len(path) > 1:
-            target = (Path(document.path).parent / str(data["file"])).resolve()
-            where = document.locate(path)
+            where = document.locate((*local, "file"))
+            key = format_path((*path, "file"))
+
+            def problem(message: str) -> None:
+                problems.append(Diagnostic(where, key, message))
+
+            if not isinstance(data["file"], str) or not data["file"].strip():
+                problem("an include names a model file: {file: other.yaml}")
+                return None
+            if len(stack) > limits.MAX_INCLUDE_DEPTH:
+                problem(f"includes nested more than {limits.MAX_INCLUDE_DEPTH} deep")
+                return None
+            try:
+                target = (Path(document.path).parent / data["file"]).resolve()
+            except (OSError, RuntimeError, ValueError) as exc:  # e.g. a symlink loop
+                problem(f"cannot use included file {data['file']}: {exc}")
+                return None
             if target in stack:
-                problems.append(Diagnostic(where, format_path(path),
-                                           f"include cycle through {data['file']}"))
+                chain = " -> ".join(p.name for p in [*stack[stack.index(target):], target])
+                problem(f"include cycle: {chain}")
                 return None
             try:
                 other = read_document(target)
             except OSError as exc:
-                problems.append(Diagnostic(where, format_path(path),
-                                           f"cannot read included file {data['file']}: "
-                                           f"{exc.strerror or exc}"))
+                problem(f"cannot read included file {data['file']}: {exc.strerror or exc}")
                 return None
             except FileError as exc:
+                first = exc.diagnostics[0]
+                problem(f"included file {data['file']} cannot be used: {first.key}: "
+                        f"{first.message} (at {first.location})")
                 problems.extend(exc.diagnostics)
                 return None
             included.append(target)
             if not isinstance(other.data, dict) or "model" not in other.data:
-                problems.append(Diagnostic(where, format_path(path),
-                                           f"included file {data['file']} has no 'model'"))
+                problem(f"included file {data['file']} is not a model file: it has no "
+                        "'model' key")
                 return None
-            for key, location in other.locations.items():
-                if key[:1] == ("model",):
-                    locations[(*path, *key[1:])] = location
+            for key_path, location in other.locations.items():
+                if key_path[:1] == ("model",):
+                    locations[(*path, *key_path[1:])] = location
+            for key_path, text in other.texts.items():
+                if key_path[:1] == ("model",):
+                    texts[(*path, *key_path[1:])] = text
             return _resolve_includes(other, other.data["model"], path, locations,
-                                     [*stack, target], problems, included)
+                                     [*stack, target], problems, included, texts, ("model",))
         return {k: _resolve_includes(document, v, (*path, k), locations, stack, problems,
-                                     included) for k, v in data.items()}
+                                     included, texts, (*local, k)) for k, v in data.items()}
     if isinstance(data, list):
-        return [_resolve_includes(document, v, (*path, i), locations, stack, problems, included)
+        return [_resolve_includes(document, v, (*path, i), locations, stack, problems, included,
+                                  texts, (*local, i))
                 for i, v in enumerate(data)]
     return data
+
+
+_GONE = object()
 
 
 def _data_path(data: Any, loc: tuple[Any, ...], missing: bool = False) -> KeyPath:
@@ -104,9 +138,10 @@ def _data_path(data: Any, loc: tuple[Any, ...], missing: bool = False) -> KeyPat
         elif isinstance(current, list) and isinstance(part, int) and part < len(current):
             path.append(part)
             current = current[part]
-        else:
+        elif current is _GONE or (isinstance(current, list) and isinstance(part, int)):
             path.append(part)
-            current = None
+            current = _GONE
+        # else: below a scalar or a list, a name is a member of a union (int, str ...)
     return tuple(path)
 
 
@@ -126,8 +161,69 @@ def _entry_fields(data: Any, path: KeyPath) -> list[str] | None:
     return None
 
 
-def _message(error: dict[str, Any], data: Any, path: KeyPath) -> str:
+def _yaml_reading(text: str, value: Any) -> str:
+    if isinstance(value, bool):
+        if text.lower() == str(value).lower():
+            return f"YAML reads {text} as a boolean"
+        return f"YAML reads {text} as {str(value).lower()} (a boolean)"
+    if value is None:
+        return f"YAML reads {text or 'an empty value'} as null (no value)"
+    return f"YAML reads {text} as a number"
+
+
+def _message(error: dict[str, Any], data: Any, path: KeyPath,
+             texts: dict[KeyPath, str] | None = None) -> str:
+    message = _plain_message(error, data, path)
+    text = (texts or {}).get(path)
+    value = error.get("input")
+    if error["type"] in ("float_type", "int_type", "float_parsing", "int_parsing") and \
+            isinstance(value, str):
+        return f"expected a number, not the text {value[:40]!r}"
+    type_error = error["type"].endswith("_type") or error["type"] in (
+        "string_pattern_mismatch", "literal_error", "union_tag_invalid")
+    if value is None and "(null)" in message:
+        return message
+    if text is not None and type_error and not isinstance(value, str | dict | list):
+        reading = _yaml_reading(text, error.get("input"))
+        if error["type"] in ("string_type", "string_pattern_mismatch", "literal_error") or \
+                "str" in error["type"]:
+            return f"{message}: {reading}; quote it ('{text}') to mean the text"
+        return f"{message}: {reading}"
+    return message
+
+
+def _describe_input(value: Any) -> str:
+    if value is None:
+        return "nothing (null)"
+    if isinstance(value, bool):
+        return str(value).lower()
+    if isinstance(value, str):
+        return f"the text {value[:40]!r}"
+    if isinstance(value, list):
+        return "a list"
+    if isinstance(value, dict):
+        return "a mapping"
+    return repr(value)[:40]
+
+
+def _plain_message(error: dict[str, Any], data: Any, path: KeyPath) -> str:
     kind, ctx = error["type"], error.get("ctx") or {}
+    if kind == "union_tag_invalid" and path[:2] == ("simulation", "inputs"):
+        from brim_cli.simulation.controllers import CONTROLLERS
+
+        tag = ctx.get("tag")
+        return (f"unknown controller type {tag!r}{suggest(tag, CONTROLLERS)} (controller "
+                f"types: {', '.join(CONTROLLERS)})")
+    if kind == "union_tag_not_found" and path[:2] == ("simulation", "inputs"):
+        from brim_cli.simulation.controllers import CONTROLLERS
+
+        return f"missing key 'type' (controller types: {', '.join(CONTROLLERS)})"
+    if kind in ("union_tag_invalid", "union_tag_not_found") and path[:1] != ("model",):
+        expected = [t.strip(" '") for t in str(ctx.get("expected_tags", "")).split(",")]
+        if kind == "union_tag_not_found":
+            return "missing key 'type'"
+        return (f"unknown type {ctx.get('tag')!r}{suggest(ctx.get('tag'), expected)} "
+                f"(types here: {', '.join(expected)})")
     if kind == "union_tag_invalid":
         tag = ctx.get("tag")
         expected = [t.strip(" '") for t in str(ctx.get("expected_tags", "")).split(",")]
@@ -151,7 +247,25 @@ def _message(error: dict[str, Any], data: Any, path: KeyPath) -> str:
                 "underscores, not starting with a digit")
     if kind == "literal_error" and path == ("schema_version",):
         return f"schema_version must be {SCHEMA_VERSION}, not {error.get('input')!r}"
+    if kind in ("model_type", "dict_type", "model_attributes_type", "list_type",
+                "tuple_type"):
+        what = "a mapping (key: value)" if kind != "list_type" and kind != "tuple_type" \
+            else "a list"
+        return f"expected {what}, not {_describe_input(error.get('input'))}"
+    if kind == "too_long" and ctx.get("max_length") == limits.MAX_ITEMS:
+        return (f"{ctx.get('actual_length')} entries, more than the limit of "
+                f"{ctx.get('max_length')} for one list or mapping of a model file")
+    if kind == "too_long":
+        return f"expected at most {ctx.get('max_length')} entries, not {ctx.get('actual_length')}"
+    if kind == "value_error":
+        return error["msg"].removeprefix("Value error, ")
     return error["msg"]
+
+
+_EXPECTED = {"int_type": "an integer", "float_type": "a number", "finite_number": "a number",
+             "string_type": "text", "bool_type": "true or false", "list_type": "a list",
+             "dict_type": "a mapping", "model_type": "a mapping", "model_attributes_type":
+             "a mapping", "tuple_type": "a list"}
 
 
 def load_model_file(path: str | Path) -> LoadedFile:
@@ -171,10 +285,16 @@ def load_model_file(path: str | Path) -> LoadedFile:
                                     "a model file is a mapping with 'schema_version' and "
                                     "'model'")])
     problems: list[Diagnostic] = []
+    version = document.data.get("schema_version")
+    if isinstance(version, bool | float):
+        problems.append(document.diagnostic(("schema_version",), (
+            f"schema_version must be {SCHEMA_VERSION}, not "
+            f"{document.texts.get(('schema_version',), repr(version))}")))
     locations = dict(document.locations)
+    texts = dict(document.texts)
     included: list[Path] = []
     data = _resolve_includes(document, document.data, (), locations, [path.resolve()],
-                             problems, included)
+                             problems, included, texts)
     if problems:
         raise FileError(problems)
     try:
@@ -182,9 +302,24 @@ def load_model_file(path: str | Path) -> LoadedFile:
     except ValidationError as exc:
         diagnostics = []
         seen: set[tuple[KeyPath, str]] = set()
-        for error in exc.errors():
-            key_path = _data_path(data, tuple(error["loc"]), error["type"] == "missing")
-            message = _message(error, data, key_path)
+        errors = exc.errors()
+        shown = errors[:MAX_DIAGNOSTICS]
+        paths = [_data_path(data, tuple(e["loc"]), e["type"] == "missing") for e in shown]
+        expected: dict[KeyPath, list[str]] = {}
+        for error, key_path in zip(shown, paths):
+            if len(error["loc"]) > len(key_path) and error["type"] in _EXPECTED:
+                expected.setdefault(key_path, []).append(_EXPECTED[error["type"]])
+        for error, key_path in zip(shown, paths):
+            message = _message(error, data, key_path, texts)
+            kinds = list(dict.fromkeys(expected.get(key_path, [])))
+            if len(kinds) > 1:  # a value that fits none of a union's members
+                value = error.get("input")
+                if {"an integer", "a number", "text"} <= set(kinds):
+                    kinds = ["a number or an expression"]
+                shown = texts.get(key_path, repr(value))
+                message = f"expected {' or '.join(kinds)}, not {shown}"[:300]
+                if key_path in texts:
+                    message += f" ({_yaml_reading(texts[key_path], value)})"
             if (key_path, message) in seen:
                 continue
             seen.add((key_path, message))
@@ -192,5 +327,9 @@ def load_model_file(path: str | Path) -> LoadedFile:
                 key_path = (*key_path, "type")
             where = locate(locations, key_path, str(path))
             diagnostics.append(Diagnostic(where, format_path(key_path), message))
+        if len(errors) > len(shown):
+            diagnostics.append(Diagnostic(Location(str(path)), "(file)", (
+                f"{len(errors) - len(shown)} more problems not shown (the first "
+                f"{MAX_DIAGNOSTICS} are)")))
         raise FileError(diagnostics) from None
-    return LoadedFile(path, data, locations, model, included)
+    return LoadedFile(path, data, locations, model, included, texts)
