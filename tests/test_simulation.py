@@ -267,15 +267,15 @@ def test_a_run_that_cannot_start_writes_nothing(tmp_path, capsys):
     assert not out.exists()
 
 
-def test_a_failing_solver_exits_2_and_marks_the_trajectory(tmp_path, capsys):
+def test_a_failing_solver_exits_2_and_writes_nothing(tmp_path, capsys):
     path = _write_model(tmp_path, "benchmark_whipple.yaml", lambda s: s.replace(
         "steer_T: {type: constant, value: 0}",
         "steer_T: {type: expression, expression: 'log(1 - t)'}"))
     out = tmp_path / "out"
     assert main(["simulate", str(path), "-o", str(out), "--no-animation"]) == 2
-    assert "the solver failed" in capsys.readouterr().err
-    metadata = json.loads((out / "metadata.json").read_text())
-    assert metadata["status"] == "failed" and metadata["t_end"] < 1.0
+    err = capsys.readouterr().err
+    assert "the solver failed" in err and "nothing was written" in err
+    assert not out.exists() and not any(p.name.startswith(".") for p in tmp_path.iterdir())
 
 
 def test_simulate_writes_every_output(tmp_path, capsys):
@@ -331,7 +331,7 @@ def test_outputs_are_written_atomically(tmp_path, monkeypatch):
     monkeypatch.setattr(run_module, "_csv_text", broken)
     out = tmp_path / "out"
     assert main(["simulate", str(MODELS / "rolling_disc.yaml"), "-o", str(out)]) == 1
-    assert list(out.iterdir()) == []  # not even the scratch folder is left
+    assert not out.exists() and list(tmp_path.iterdir()) == []  # nor the scratch folder
 
 
 def test_a_failing_plot_keeps_the_simulation(tmp_path, monkeypatch, capsys):

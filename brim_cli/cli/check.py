@@ -9,7 +9,8 @@ from typing import Annotated
 
 import typer
 
-from brim_cli.cli.main import UsageError, _handle_errors, _write_outputs, app
+from brim_cli.cli.common import UsageError, app, check_input_file, write_outputs
+from brim_cli.cli.common import handle_errors as _handle_errors
 
 __all__ = ["check"]
 
@@ -30,10 +31,13 @@ def check(
     the check evaluates the current equations at the stored states and prints
     every quantity that differs, with the expected value, the new value and the
     tolerance. Exit code 0 when every file matches, 1 when some differ, lack a
-    golden file or are invalid, 2 when no model file is found.
+    golden file, have an unusable one (not JSON, the wrong shape, a folder) or
+    are invalid, 2 when no model file is found or a file cannot be read or
+    written.
     """
     from brim_cli.model_files import FileError, build_model, load_model_file
-    from brim_cli.model_files.check import compare, fingerprint, golden_path, model_files
+    from brim_cli.model_files.check import (
+        GoldenFileError, compare, fingerprint, golden_path, model_files, read_golden)
     from brim_cli.model_files.derive import derive
 
     files = model_files(paths or ["models"])
@@ -45,6 +49,7 @@ def check(
         start = time.perf_counter()
         golden = golden_path(path)
         entry: dict = {"file": str(path), "golden": str(golden)}
+        check_input_file(str(path))
         try:
             derived = derive(build_model(load_model_file(path)))
         except FileError as exc:
@@ -60,14 +65,17 @@ def check(
             raise UsageError(f"{path}: cannot read: {exc.strerror or exc}") from None
         if update:
             text = json.dumps(fingerprint(derived), indent=1, sort_keys=True) + "\n"
-            _write_outputs(str(golden.parent), {golden.name: text})
+            if golden.is_dir():
+                raise UsageError(f"cannot write the golden file {golden}: a folder of that "
+                                 "name is there; remove it")
+            write_outputs(str(golden.parent), {golden.name: text}, inside=True)
             entry["status"] = "updated"
             if not as_json:
                 print(f"{path}: wrote {golden} ({time.perf_counter() - start:.1f} s)")
             report.append(entry)
             continue
         try:
-            stored = json.loads(golden.read_text(encoding="utf-8"))
+            stored = read_golden(golden)
         except FileNotFoundError:
             failed += 1
             entry["status"] = "no golden file"
@@ -76,9 +84,28 @@ def check(
                       f"brim check --update {path}")
             report.append(entry)
             continue
-        except (OSError, ValueError) as exc:
-            raise UsageError(f"{golden}: cannot read: {exc}") from None
-        differences = compare(stored, derived)
+        except GoldenFileError as exc:
+            failed += 1
+            entry.update(status="unusable golden file", error=str(exc))
+            if not as_json:
+                print(f"{path}: the golden file {golden} is unusable: {exc}; make it again "
+                      f"with: brim check --update {path}")
+            report.append(entry)
+            continue
+        except OSError as exc:
+            raise UsageError(f"{golden}: cannot read the golden file: "
+                             f"{exc.strerror or exc}") from None
+        try:
+            differences = compare(stored, derived)
+        except (KeyError, TypeError, ValueError, AttributeError, IndexError) as exc:
+            failed += 1
+            entry.update(status="unusable golden file", error=f"{type(exc).__name__}: {exc}")
+            if not as_json:
+                print(f"{path}: the golden file {golden} is unusable: it is not a golden file "
+                      f"of brim check ({type(exc).__name__}: {exc}); make it again with: "
+                      f"brim check --update {path}")
+            report.append(entry)
+            continue
         entry.update(status="differs" if differences else "ok",
                      differences=[{"quantity": d.quantity, "expected": d.expected,
                                    "got": d.got, "tolerance": d.tolerance}
@@ -88,7 +115,7 @@ def check(
             failed += 1
         if as_json:
             continue
-        made = stored.get("made_by", {})
+        made = stored.get("made_by") if isinstance(stored.get("made_by"), dict) else {}
         if differences:
             print(f"{path}: {len(differences)} difference(s) from {golden} (made by "
                   f"brim_cli {made.get('brim_cli', '?')}, sympy {made.get('sympy', '?')})")

@@ -18,9 +18,9 @@ from typing import Annotated, Any
 
 import typer
 
-from brim_cli.cli.main import (
-    Findings, UsageError, _check_output_folder, _handle_errors, _load_and_build, _progress,
-    _write_outputs, app, parse_speeds)
+from brim_cli.cli.common import (
+    Findings, UsageError, app, check_input_file, check_output_folder, finite, handle_errors, load_and_build,
+    parse_speeds, progress, write_outputs)
 
 __all__ = ["eig", "linearize"]
 
@@ -42,10 +42,10 @@ def _bundled_whipple(bicycle: str, rider: str | None, data: str | None) -> tuple
     system = bike.to_system()
     g = sm.Symbol("g")
     system.apply_uniform_gravity(-g * bike.ground.get_normal())
-    _progress(f"defined the Whipple bicycle ({time.perf_counter() - start:.1f} s)")
+    progress(f"defined the Whipple bicycle ({time.perf_counter() - start:.1f} s)")
     start = time.perf_counter()
     numeric = form_eoms(system).compile()
-    _progress(f"formed and compiled its equations of motion "
+    progress(f"formed and compiled its equations of motion "
               f"({time.perf_counter() - start:.1f} s)")
     values = bike.get_param_values(parameters, include_rider=True)
     values[g] = 9.81
@@ -56,8 +56,8 @@ def _file_model(file: str) -> tuple:
     """A model file's model, numeric equations (from the cache when there), values, g."""
     from brim_cli.model_files.derive import derive
 
-    built = _load_and_build(file)
-    derived = derive(built, progress=_progress)
+    built = load_and_build(file)
+    derived = derive(built, progress=progress)
     missing = sorted(str(s) for s in derived.numeric.parameters if s not in built.values)
     if missing:
         print(built.file.diagnostic(("parameters",), f"no value for {', '.join(missing)}; "
@@ -101,13 +101,19 @@ def _inputs(numeric: Any, given: list[str] | None) -> dict:
         if name not in by_name:
             raise UsageError(f"--input {text!r}: {name!r} is not an input of the model"
                              f"{suggest(name, by_name)} (inputs: {', '.join(by_name) or 'none'})")
+        if by_name[name] in values:
+            raise UsageError(f"--input {text!r}: {name!r} is given twice")
         try:
-            values[by_name[name]] = float(number)
+            value = float(number)
         except ValueError:
             raise UsageError(f"--input {text!r}: {number.strip()!r} is not a number") from None
+        if not math.isfinite(value):
+            raise UsageError(f"--input {text!r}: the value of {name!r} must be a finite "
+                             f"number, not {number.strip()}")
+        values[by_name[name]] = value
     zero = [n for n, r in by_name.items() if r not in values]
     if zero:
-        _progress(f"inputs held at 0: {', '.join(zero)} (set them with --input NAME=VALUE)")
+        progress(f"inputs held at 0: {', '.join(zero)} (set them with --input NAME=VALUE)")
     return values
 
 
@@ -138,7 +144,7 @@ def _figure_png(draw: Any) -> bytes:
 
 
 @app.command("eig")
-@_handle_errors
+@handle_errors
 def eig(
     file: Annotated[str | None, typer.Argument(
         help="Model file; without it, the Whipple bicycle with --bicycle/--rider.")] = None,
@@ -152,6 +158,8 @@ def eig(
     output: Annotated[str | None, typer.Option(
         "--output", "-o", help="Folder for <name>_eigenvalues.csv and the plot "
         "<name>_eigenvalues.png.")] = None,
+    max_speeds: Annotated[int, typer.Option(
+        "--max-speeds", help="Refuse --speeds that give more speeds than this.")] = 100_000,
     given_inputs: Annotated[list[str] | None, typer.Option(
         "--input", help="NAME=VALUE: hold an input at a value (default 0); repeatable.")]
     = None,
@@ -172,9 +180,13 @@ def eig(
     if file is not None and (rider is not None or data is not None):
         raise UsageError("--rider and --data are for the bundled Whipple bicycle; a model "
                          "file names its parameters itself")
-    speed_list = parse_speeds(speeds)
+    if max_speeds < 1:
+        raise UsageError(f"--max-speeds must be 1 or more, not {max_speeds}")
+    speed_list = parse_speeds(speeds, limit=max_speeds)
+    if file is not None:
+        check_input_file(file)
     if output is not None:
-        _check_output_folder(output)
+        check_output_folder(output, inputs=tuple(p for p in (file, data) if p))
     model, numeric, values, _, where = _linear_model(file, bicycle, rider, data)
     inputs = _inputs(numeric, given_inputs)
     start = time.perf_counter()
@@ -182,15 +194,15 @@ def eig(
         sweep = eigenvalue_sweep(numeric, model, values, speed_list, inputs=inputs)
     except (ValueError, RuntimeError) as exc:
         raise UsageError(f"cannot linearize {where}: {exc}") from None
-    _progress(f"linearized at {len(speed_list)} speed(s) "
+    progress(f"linearized at {len(speed_list)} speed(s) "
               f"({time.perf_counter() - start:.1f} s)")
     if output is not None:
         stem = Path(file).stem if file else bicycle + (f"_{rider}" if rider else "")
-        written = _write_outputs(output, {
+        written = write_outputs(output, {
             f"{stem}_eigenvalues.csv": sweep.csv_text(),
             f"{stem}_eigenvalues.png": _figure_png(lambda ax: sweep.plot(ax, where))})
         for path in written:
-            _progress(f"wrote {path}")
+            progress(f"wrote {path}")
     if as_json:
         print(json.dumps({"model": where, "file": file, "bicycle": None if file else bicycle,
                           "rider": None if file else rider, **sweep.to_json()}))
@@ -217,7 +229,7 @@ def eig(
 
 
 @app.command("linearize")
-@_handle_errors
+@handle_errors
 def linearize(
     file: Annotated[str, typer.Argument(help="Model file with a forward speed.")],
     speed: Annotated[float, typer.Option("--speed", help="Forward speed, m/s.")],
@@ -242,8 +254,7 @@ def linearize(
 
     if as_json and as_csv:
         raise UsageError("choose one of --json and --csv")
-    if not math.isfinite(speed):
-        raise UsageError("--speed must be a finite number of m/s")
+    finite(speed, "--speed", unit="m/s")
     model, numeric, values, gravity, where = _linear_model(file)
     inputs = _inputs(numeric, given_inputs)
     try:

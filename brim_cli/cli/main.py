@@ -1,8 +1,9 @@
-"""The ``brim`` command line.
+"""The ``brim`` command line: the app, its model-file commands, and `main`.
 
 Results go to stdout, progress and errors to stderr. Exit codes: 0 success,
-1 findings, 2 usage, configuration or I/O error. A traceback only with
-``--debug``.
+1 findings, 2 usage, configuration or I/O error, or a run that cannot start;
+130 interrupted. A traceback only with ``--debug``. The shared helpers are in
+`brim_cli.cli.common`; the other commands in `check`, `linear` and `sweep`.
 """
 
 from __future__ import annotations
@@ -14,105 +15,15 @@ from typing import Annotated, Any
 
 import typer
 
+from brim_cli.cli.common import (  # noqa: F401  (parse_speeds re-exported)
+    Findings, SimulationStopped, StagedOutputs, UsageError, app, check_input_file,
+    check_output_folder, finite, handle_errors, load_and_build, parse_speeds, progress,
+    write_outputs)
+
 __all__ = ["app", "main"]
 
-app = typer.Typer(
-    name="brim", help="Symbolic bicycle-rider models: equations of motion, stability.",
-    no_args_is_help=True, add_completion=False, pretty_exceptions_show_locals=False)
-
-_STATE = {"debug": False}
-
-
-class UsageError(Exception):
-    """Bad arguments or input data (exit code 2)."""
-
-
-def _handle_errors(command: Any) -> Any:
-    """Turn errors into a message and an exit code (a traceback only with --debug)."""
-    import functools
-
-    @functools.wraps(command)
-    def wrapper(*args: Any, **kwargs: Any) -> Any:
-        try:
-            return command(*args, **kwargs)
-        except UsageError as exc:
-            if _STATE["debug"]:
-                raise
-            print(f"brim {command.__name__.replace('_', '-')}: error: {exc}", file=sys.stderr)
-            raise typer.Exit(2) from None
-        except Findings as exc:
-            print(f"brim {command.__name__.replace('_', '-')}: {exc}", file=sys.stderr)
-            raise typer.Exit(1) from None
-        except SimulationStopped as exc:
-            print(f"brim {command.__name__.replace('_', '-')}: {exc}", file=sys.stderr)
-            raise typer.Exit(exc.code) from None
-        except (typer.Exit, typer.Abort):
-            raise
-        except KeyboardInterrupt:
-            print("brim: interrupted", file=sys.stderr)
-            raise typer.Exit(130) from None
-        except BrokenPipeError:
-            # The reader went away (brim ... | head): stop quietly, as a shell tool does.
-            import os
-
-            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-            raise typer.Exit(141) from None
-        except Exception as exc:
-            if _STATE["debug"]:
-                raise
-            print(f"brim {command.__name__.replace('_', '-')}: internal error: "
-                  f"{type(exc).__name__}: {exc} (for the traceback run: brim --debug "
-                  f"{command.__name__.replace('_', '-')} ...)",
-                  file=sys.stderr)
-            raise typer.Exit(1) from None
-
-    return wrapper
-
-
-def _progress(message: str) -> None:
-    print(message, file=sys.stderr, flush=True)
-
-
-@app.callback()
-def _options(debug: Annotated[bool, typer.Option(
-        "--debug", help="Show tracebacks of errors.")] = False) -> None:
-    _STATE["debug"] = debug
-
-
-def parse_speeds(text: str) -> list[float]:
-    """Speeds from ``start:stop:step`` (stop included) or a comma-separated list."""
-    from brim_cli.dynamics.stability import parse_speeds as parse
-
-    try:
-        return parse(text)
-    except ValueError as exc:
-        raise UsageError(f"--speeds {exc}") from None
-
-
-class Findings(Exception):
-    """The input is invalid (exit code 1); the diagnostics were printed."""
-
-
-def _load_and_build(path: str, with_parameters: bool = True):
-    from brim_cli.model_files import FileError, build_model, load_model_file
-
-    try:
-        loaded = load_model_file(path)
-        return build_model(loaded, with_parameters=with_parameters)
-    except FileNotFoundError:
-        raise UsageError(f"{path}: no such file") from None
-    except IsADirectoryError:
-        raise UsageError(f"{path}: is a folder, not a model file") from None
-    except OSError as exc:
-        raise UsageError(f"{path}: cannot read: {exc.strerror or exc}") from None
-    except FileError as exc:
-        for diagnostic in exc.diagnostics:
-            print(diagnostic)
-        raise Findings(f"{path}: {len(exc.diagnostics)} problem(s)") from None
-
-
 @app.command("validate")
-@_handle_errors
+@handle_errors
 def validate(
     files: Annotated[list[str], typer.Argument(help="Model files (.yaml, .yml, .toml).")],
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
@@ -126,6 +37,14 @@ def validate(
 
     report, invalid, unreadable = [], 0, 0
     for path in files:
+        try:
+            check_input_file(path)
+        except UsageError as exc:
+            unreadable += 1
+            report.append({"file": path, "valid": False, "error": str(exc), "diagnostics": []})
+            if not as_json:
+                print(f"brim validate: error: {exc}", file=sys.stderr)
+            continue
         try:
             build_model(load_model_file(path))
             report.append({"file": path, "valid": True, "diagnostics": []})
@@ -180,58 +99,8 @@ def _summary(derived) -> dict[str, Any]:
     }
 
 
-def _check_output_folder(folder: str) -> None:
-    """Fail before slow work if ``folder`` cannot hold the outputs."""
-    import os
-    from pathlib import Path
-
-    path = Path(folder)
-    if path.exists() and not path.is_dir():
-        raise UsageError(f"the output folder {folder} is a file; give a folder")
-    existing = next((p for p in [path, *path.parents] if p.exists()), Path("."))
-    if not existing.is_dir() or not os.access(existing, os.W_OK | os.X_OK):
-        raise UsageError(f"cannot write in {existing}; choose another output folder")
-
-
-def _write_outputs(folder: str, files: dict[str, str | bytes]) -> list[str]:
-    import os
-    import tempfile
-    from pathlib import Path
-
-    target = Path(folder)
-    try:
-        target.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f"cannot create the output folder {folder}: {exc.strerror or exc}") \
-            from None
-    written = []
-    umask = os.umask(0)
-    os.umask(umask)
-    for name, text in files.items():
-        try:
-            handle, temporary = tempfile.mkstemp(dir=target, prefix=f".{name}.")
-        except OSError as exc:
-            raise UsageError(f"cannot write in {target}: {exc.strerror or exc}") from None
-        try:
-            if isinstance(text, bytes):
-                with os.fdopen(handle, "wb") as stream:
-                    stream.write(text)
-            else:
-                with os.fdopen(handle, "w", encoding="utf-8") as stream:
-                    stream.write(text)
-            os.chmod(temporary, 0o666 & ~umask)
-            os.replace(temporary, target / name)
-        except OSError as exc:
-            raise UsageError(f"cannot write {target / name}: {exc.strerror or exc}") from None
-        finally:
-            if os.path.exists(temporary):
-                os.unlink(temporary)
-        written.append(str(target / name))
-    return written
-
-
 @app.command("derive")
-@_handle_errors
+@handle_errors
 def derive(
     file: Annotated[str, typer.Argument(help="Model file.")],
     output: Annotated[str | None, typer.Option(
@@ -247,23 +116,24 @@ def derive(
 
     from pathlib import Path
 
+    check_input_file(file)
     if output is not None:
-        _check_output_folder(output)
+        check_output_folder(output, inputs=(file,))
     start = time.perf_counter()
-    _progress(f"building {file}")
-    built = _load_and_build(file)
-    _progress(f"defined {type(built.root).__name__} {built.root.name!r} "
+    progress(f"building {file}")
+    built = load_and_build(file)
+    progress(f"defined {type(built.root).__name__} {built.root.name!r} "
               f"({time.perf_counter() - start:.1f} s)")
-    derived = derive_model(built, use_cache=not no_cache, progress=_progress)
+    derived = derive_model(built, use_cache=not no_cache, progress=progress)
     summary = _summary(derived)
     if output is not None:
         stem = Path(file).stem
         files = {f"{stem}_eoms.py": python_module(derived),
                  **{f"{stem}_{name}": text for name, text in derived.exports.items()},
                  f"{stem}_summary.json": json.dumps(summary, indent=2) + "\n"}
-        summary["written"] = _write_outputs(output, files)
+        summary["written"] = write_outputs(output, files)
         for path in summary["written"]:
-            _progress(f"wrote {path}")
+            progress(f"wrote {path}")
     if as_json:
         print(json.dumps(summary, indent=2))
         return
@@ -293,21 +163,15 @@ def derive(
     print(f"  generated code: {summary['operations']} operations ({source})")
 
 
-class SimulationStopped(Exception):
-    """The simulation stopped early (exit code 1 for a fall, 2 for a solver failure)."""
-
-    def __init__(self, message: str, code: int) -> None:
-        super().__init__(message)
-        self.code = code
-
-
 @app.command("simulate")
-@_handle_errors
+@handle_errors
 def simulate(
     file: Annotated[str, typer.Argument(help="Model file with a 'simulation' section.")],
     output: Annotated[str, typer.Option("--output", "-o", help="Folder for the results.")],
     duration: Annotated[float | None, typer.Option(help="Override the simulated time, s.")]
     = None,
+    max_rows: Annotated[int, typer.Option(
+        "--max-rows", help="Refuse runs with more output times than this.")] = 1_000_000,
     no_cache: Annotated[bool, typer.Option("--no-cache", help="Derive the equations again.")]
     = False,
     no_animation: Annotated[bool, typer.Option("--no-animation", help="Skip the 3D "
@@ -318,24 +182,31 @@ def simulate(
 ) -> None:
     """Simulate a model file: trajectory.csv, metadata.json, plots and an animation.
 
-    Exit codes: 0 complete; 1 stopped by an event (the bicycle fell) or an invalid
-    file; 2 the solver failed (the partial trajectory is written, marked
-    incomplete) or the run cannot start (nothing is written); 3 complete, but the
-    plots or the animation could not be made (the rest is written).
+    The outputs are made beside the output folder and moved into it only when
+    the run has produced them, so a run that fails leaves earlier results
+    there untouched. Exit codes: 0 complete; 1 stopped by an event (the
+    bicycle fell: the trajectory up to then is written, marked incomplete) or
+    an invalid file; 2 the run cannot start or the solver failed (nothing is
+    written); 3 complete, but the plots or the animation could not be made
+    (the rest is written); 130 interrupted (nothing is written).
     """
     from brim_cli.model_files import FileError
     from brim_cli.model_files.derive import derive as derive_model
     from brim_cli.simulation import InitializationError
     from brim_cli.simulation.run import OutputError, prepare, write_results
 
-    if duration is not None and not duration > 0:
-        raise UsageError("--duration must be positive")
-    _check_output_folder(output)
+    finite(duration, "--duration", positive=True, unit="s")
+    if max_rows < 1:
+        raise UsageError(f"--max-rows must be 1 or more, not {max_rows}")
+    check_input_file(file)
+    check_output_folder(output, inputs=(file,))
     start = time.perf_counter()
-    built = _load_and_build(file)
-    derived = derive_model(built, use_cache=not no_cache, progress=_progress)
+    built = load_and_build(file)
+    derived = derive_model(built, use_cache=not no_cache, progress=progress)
+    unchanged = f"nothing was written to {output}"
     try:
         run = prepare(derived)
+        times = run.times(duration, max_rows)
     except FileError as exc:
         for diagnostic in exc.diagnostics:
             print(diagnostic)
@@ -343,34 +214,43 @@ def simulate(
     except InitializationError as exc:
         raise SimulationStopped(f"the initial conditions cannot satisfy the constraints: "
                                 f"{exc} Nothing was written.", 2) from None
+    except ValueError as exc:
+        raise UsageError(f"{file}: the simulation cannot start: {exc}; {unchanged}") \
+            from None
     settings = run.settings
-    end = float(run.times(duration)[-1])
-    _progress(f"simulating {end:g} s ({time.perf_counter() - start:.1f} s to set up)")
+    end = float(times[-1])
+    progress(f"simulating {end:g} s ({time.perf_counter() - start:.1f} s to set up)")
     from rich.console import Console
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     with Progress(TextColumn("simulated"), BarColumn(), TextColumn("{task.fields[t]:7.3f} s"),
                   TimeElapsedColumn(), console=Console(stderr=True), transient=True) as bar:
         task = bar.add_task("t", total=end, t=0.0)
-        result = run.solve(duration, progress=lambda t: bar.update(task, completed=t, t=t))
+        result = run.solve(duration, progress=lambda t: bar.update(task, completed=t, t=t),
+                           max_rows=max_rows)
     settings["duration"] = end
-    _progress(f"{result.status}: t = {result.t[-1]:.3f} s of {end:g} s, "
-              f"{result.evaluations} evaluations in {result.wall_time:.1f} s, largest "
-              f"constraint residual {result.max_residual:.1e}")
-    try:
-        written, failure = write_results(output, run, result, animation=not no_animation,
-                                         plots=not no_plots, progress=_progress), None
-    except OutputError as exc:
-        written, failure = exc.written, exc
-    for path in written:
-        _progress(f"wrote {path}")
-    if as_json:
-        from pathlib import Path
-
-        print((Path(output) / "metadata.json").read_text())
+    progress(f"{result.status}: t = {result.t[-1]:.3f} s of {end:g} s, "
+             f"{result.evaluations} evaluations in {result.wall_time:.1f} s, largest "
+             f"constraint residual {result.max_residual:.1e}")
     if result.status == "failed":
-        raise SimulationStopped(f"the solver failed: {result.message}; the partial trajectory "
-                                "is written, marked incomplete in metadata.json", 2)
+        raise SimulationStopped(f"the solver failed: {result.message}; {unchanged} (earlier "
+                                "results there are unchanged)", 2)
+    with StagedOutputs(output) as outputs:
+        try:
+            made, failure = write_results(outputs.scratch, run, result,
+                                          animation=not no_animation, plots=not no_plots,
+                                          progress=progress), None
+        except OutputError as exc:
+            made, failure = exc.written, exc
+        except OSError as exc:
+            raise UsageError(f"cannot make the outputs beside {output}: "
+                             f"{exc.strerror or exc}; {unchanged}") from None
+        metadata = (outputs.scratch / "metadata.json").read_text(encoding="utf-8")
+        written = outputs.commit(made)
+    for path in written:
+        progress(f"wrote {path}")
+    if as_json:
+        print(metadata, end="")
     if not result.complete:
         raise SimulationStopped(f"stopped early: {result.message} (the bicycle fell); the "
                                 "trajectory up to then is written, marked in metadata.json", 1)
@@ -419,7 +299,7 @@ def _symbol_rows(built) -> list[dict[str, Any]]:
 
 
 @app.command("describe-symbols")
-@_handle_errors
+@handle_errors
 def describe_symbols(
     file: Annotated[str, typer.Argument(help="Model file.")],
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
@@ -428,7 +308,7 @@ def describe_symbols(
     """Every symbol of a model: kind, component, description and value."""
     if as_json and as_csv:
         raise UsageError("choose one of --json and --csv")
-    built = _load_and_build(file)
+    built = load_and_build(file)
     rows = _symbol_rows(built)
     missing = [r["symbol"] for r in rows if r["missing"]]
     if missing:
@@ -454,7 +334,7 @@ def describe_symbols(
 
 
 @app.command("schema")
-@_handle_errors
+@handle_errors
 def schema(
     output: Annotated[str | None, typer.Option("--output", "-o", help="Write to this file.")]
     = None,
@@ -468,8 +348,11 @@ def schema(
 
     text = json_schema_text()
     if check is not None:
+        check_input_file(check, "schema file")
         try:
             current = Path(check).read_text(encoding="utf-8")
+        except UnicodeDecodeError:
+            current = None
         except OSError as exc:
             raise UsageError(f"cannot read {check}: {exc.strerror or exc}") from None
         if current != text:
@@ -479,7 +362,11 @@ def schema(
             raise typer.Exit(1)
         return
     if output is not None:
-        _write_outputs(str(Path(output).parent or "."), {Path(output).name: text})
+        target = Path(output)
+        if not target.name or target.is_dir():
+            raise UsageError(f"--output {output} is a folder; give the schema's file name")
+        check_output_folder(str(target.parent), option="--output")
+        write_outputs(str(target.parent), {target.name: text}, inside=True)
         return
     sys.stdout.write(text)
 
@@ -489,7 +376,7 @@ app.add_typer(cache_app, name="cache")
 
 
 @cache_app.command("clear")
-@_handle_errors
+@handle_errors
 def cache_clear() -> None:
     """Remove every cached derivation."""
     from brim_cli.model_files.derive import cache_dir, clear_cache
@@ -499,7 +386,7 @@ def cache_clear() -> None:
 
 
 @cache_app.command("info")
-@_handle_errors
+@handle_errors
 def cache_info() -> None:
     """Where the cache is and how much it holds."""
     from brim_cli.model_files.derive import cache_dir
@@ -512,7 +399,7 @@ def cache_info() -> None:
 
 
 @app.command("list-components")
-@_handle_errors
+@handle_errors
 def list_components(
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
 ) -> None:
@@ -554,8 +441,8 @@ def list_components(
                       f"{symbol['description']}")
 
 
-# The linear-analysis and regression commands live in their own modules and register
-# on `app`.
+# The linear-analysis, regression and sweep commands live in their own modules; they
+# import only `brim_cli.cli.common`, and importing them registers them on `app`.
 from brim_cli.cli import check as _check  # noqa: E402,F401
 from brim_cli.cli import linear as _linear  # noqa: E402,F401
 from brim_cli.cli import sweep as _sweep  # noqa: E402,F401

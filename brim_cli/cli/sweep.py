@@ -10,9 +10,9 @@ from typing import Annotated
 
 import typer
 
-from brim_cli.cli.main import (
-    Findings, UsageError, _check_output_folder, _handle_errors, _load_and_build, _progress,
-    _write_outputs, app)
+from brim_cli.cli.common import (
+    Findings, UsageError, app, check_input_file, check_output_folder, handle_errors,
+    load_and_build, progress, write_outputs)
 
 __all__ = ["plot_sweep", "sweep"]
 
@@ -20,12 +20,34 @@ __all__ = ["plot_sweep", "sweep"]
 def _plots(folder: str) -> list[str]:
     from brim_cli.sweeps.plots import sweep_figures
 
-    figures = sweep_figures(folder)
-    return _write_outputs(folder, figures) if figures else []
+    try:
+        figures = sweep_figures(folder)
+    except (OSError, ValueError, KeyError, TypeError, IndexError, AttributeError) as exc:
+        raise UsageError(f"cannot draw the sweep in {folder}: its sweep.json or points/ are "
+                         f"not those of 'brim sweep' ({type(exc).__name__}: {exc}); run the "
+                         "sweep again into a new folder") from None
+    return write_outputs(folder, figures, inside=True) if figures else []
+
+
+def _check_scheduler_address(address: str) -> None:
+    """Refuse a --scheduler that is no address before any work (it would only time out)."""
+    from urllib.parse import urlsplit
+
+    text = address if "://" in address else f"tcp://{address}"
+    try:
+        parts = urlsplit(text)
+        port = parts.port
+    except ValueError as exc:
+        raise UsageError(f"--scheduler {address!r} is not an address: {exc} (e.g. "
+                         "tcp://10.0.0.5:8786)") from None
+    if parts.scheme not in ("tcp", "tls", "ws", "wss", "inproc", "ucx") or not parts.hostname \
+            or port is None:
+        raise UsageError(f"--scheduler {address!r} is not an address such as "
+                         "tcp://10.0.0.5:8786 (a protocol, a host and a port)")
 
 
 @app.command("sweep")
-@_handle_errors
+@handle_errors
 def sweep(
     file: Annotated[str, typer.Argument(help="Model file with a 'sweep' section.")],
     output: Annotated[str, typer.Option("--output", "-o", help="Folder for the results.")],
@@ -34,6 +56,10 @@ def sweep(
     scheduler: Annotated[str | None, typer.Option(
         help="Address of a Dask scheduler (e.g. tcp://10.0.0.5:8786) to run the points on "
         "its workers instead.")] = None,
+    scheduler_timeout: Annotated[float, typer.Option(
+        "--scheduler-timeout", help="Seconds to wait for the Dask scheduler.")] = 10.0,
+    max_points: Annotated[int, typer.Option(
+        "--max-points", help="Refuse sweeps with more points than this.")] = 100_000,
     retry_failed: Annotated[bool, typer.Option(
         "--retry-failed", help="Compute the points that failed before again.")] = False,
     no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the pictures.")] = False,
@@ -56,16 +82,32 @@ def sweep(
     from brim_cli.sweeps import (
         SweepError, manifest_for, payload_for, plan_sweep, run_sweep)
 
+    import math
+    import os
+
+    cpus = os.cpu_count() or 1
     if workers is not None and workers < 0:
-        raise UsageError("--workers must be 0 or more")
+        raise UsageError(f"--workers must be 0 or more, not {workers}")
+    if workers is not None and workers > 4 * cpus:
+        raise UsageError(f"--workers {workers} is more than 4 per CPU (this machine has "
+                         f"{cpus}); at most {4 * cpus}, or run on a Dask cluster "
+                         "(--scheduler)")
     if workers is not None and scheduler is not None:
         raise UsageError("give --workers or --scheduler, not both")
-    _check_output_folder(output)
+    if not (math.isfinite(scheduler_timeout) and 0 < scheduler_timeout <= 3600):
+        raise UsageError(f"--scheduler-timeout must be a number of seconds between 0 and "
+                         f"3600, not {scheduler_timeout}")
+    if max_points < 1:
+        raise UsageError(f"--max-points must be 1 or more, not {max_points}")
+    if scheduler is not None:
+        _check_scheduler_address(scheduler)
+    check_input_file(file)
+    check_output_folder(output, inputs=(file,))
     start = time.perf_counter()
-    built = _load_and_build(file)
-    derived = derive(built, progress=_progress)
+    built = load_and_build(file)
+    derived = derive(built, progress=progress)
     try:
-        plan = plan_sweep(built, derived.numeric)
+        plan = plan_sweep(built, derived.numeric, max_points=max_points)
         payload = payload_for(derived, plan)
     except FileError as exc:
         for diagnostic in exc.diagnostics:
@@ -75,7 +117,7 @@ def sweep(
         raise UsageError(f"{exc}; an eigenvalue sweep varies the forward speed") from None
     where = f"the Dask cluster at {scheduler}" if scheduler else (
         "this process" if workers == 0 else f"{workers or 'one per CPU'} local worker(s)")
-    _progress(f"{len(plan.points)} point(s) of {plan.compute} over "
+    progress(f"{len(plan.points)} point(s) of {plan.compute} over "
               f"{', '.join(plan.variables)} on {where} "
               f"({time.perf_counter() - start:.1f} s to set up)")
     from rich.console import Console
@@ -95,12 +137,13 @@ def sweep(
         try:
             outcome = run_sweep(plan, payload, output, manifest_for(derived, plan),
                                 workers=workers, scheduler=scheduler,
-                                retry_failed=retry_failed, on_point=advance)
+                                retry_failed=retry_failed, on_point=advance,
+                                scheduler_timeout=scheduler_timeout)
         except SweepError as exc:
             raise UsageError(str(exc)) from None
     written = [] if no_plots or outcome.interrupted else _plots(output)
     for path in written:
-        _progress(f"wrote {path}")
+        progress(f"wrote {path}")
     counts = {"points": outcome.total, "done_before": outcome.skipped,
               "computed": outcome.computed, "failed": outcome.failed,
               "interrupted": outcome.interrupted,
@@ -121,11 +164,13 @@ def sweep(
 
 
 @app.command("plot-sweep")
-@_handle_errors
+@handle_errors
 def plot_sweep(
     folder: Annotated[str, typer.Argument(help="Output folder of 'brim sweep'.")],
 ) -> None:
     """Draw the pictures of a sweep again from its output folder."""
+    if not Path(folder).is_dir():
+        raise UsageError(f"{folder} is not a folder; give the output folder of 'brim sweep'")
     if not (Path(folder) / "sweep.json").is_file():
         raise UsageError(f"{folder} is not the output folder of 'brim sweep' (no sweep.json)")
     written = _plots(folder)

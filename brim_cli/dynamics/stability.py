@@ -38,35 +38,66 @@ _OSCILLATORY = 1e-9  # |imaginary part| above which an eigenvalue is oscillatory
 _ZERO_GROWTH = 1e-9  # |real part| below which a mode neither grows nor decays
 
 
-def parse_speeds(text: str) -> list[float]:
+MAX_SPEEDS = 100_000  # speeds of one sweep unless a caller allows more
+
+
+def parse_speeds(text: str, limit: int = MAX_SPEEDS) -> list[float]:
     """Speeds from ``start:stop:step`` (stop included) or a comma-separated list.
+
+    Every speed is finite; a range has ``start <= stop`` and ``step > 0`` and
+    at most ``limit`` speeds (a list too).
 
     Raises
     ------
     ValueError
         Saying what is wrong with ``text``.
+
+    Examples
+    --------
+    >>> parse_speeds("0:1:0.5")
+    [0.0, 0.5, 1.0]
+    >>> parse_speeds("1, 2.5")
+    [1.0, 2.5]
     """
-    try:
-        if ":" in text:
-            parts = [float(p) for p in text.split(":")]
-            if len(parts) != 3:
-                raise ValueError
-        else:
-            parts = []
-            values = [float(p) for p in text.split(",") if p.strip()]
-    except ValueError:
-        raise ValueError(f"{text!r}: expected start:stop:step (e.g. 0:10:0.5) or a list "
-                         "such as 1,2.5,4") from None
-    if parts:
-        start, stop, step = parts
-        if not all(math.isfinite(v) for v in parts) or step <= 0 or stop < start:
-            raise ValueError(f"{text!r}: need start <= stop and step > 0")
-        count = int(math.floor((stop - start) / step + 1e-9)) + 1
-        if count > 100_000:
-            raise ValueError(f"{text!r} gives {count} speeds; at most 100000")
+    text = str(text)
+    usage = "expected start:stop:step (e.g. 0:10:0.5) or a list such as 1,2.5,4"
+    if ":" in text:
+        pieces = text.split(":")
+        if len(pieces) != 3:
+            raise ValueError(f"{text!r}: {usage}")
+        try:
+            start, stop, step = (float(p) for p in pieces)
+        except ValueError:
+            raise ValueError(f"{text!r}: {usage}") from None
+        if not all(math.isfinite(v) for v in (start, stop, step)):
+            raise ValueError(f"{text!r}: start, stop and step must be finite numbers")
+        if stop < start:
+            raise ValueError(f"{text!r}: need start <= stop (the range is reversed)")
+        if not step > 0:
+            raise ValueError(f"{text!r}: need step > 0")
+        span = (stop - start) / step
+        if span + 1 > limit:
+            raise ValueError(f"{text!r} gives {int(span) + 1:.3g} speeds; at most {limit} "
+                             "(use a larger step)")
+        count = int(math.floor(span + 1e-9)) + 1
         return [start + i * step for i in range(count)]
-    if not values or not all(math.isfinite(v) for v in values):
-        raise ValueError(f"{text!r}: no finite speeds")
+    pieces = text.split(",")
+    if not text.strip():
+        raise ValueError(f"{text!r}: no speeds; {usage}")
+    if len(pieces) > limit:
+        raise ValueError(f"{text!r} gives {len(pieces)} speeds; at most {limit}")
+    values = []
+    for position, piece in enumerate(pieces, 1):
+        if not piece.strip():
+            raise ValueError(f"{text!r}: speed {position} is empty (two commas in a row?)")
+        try:
+            value = float(piece)
+        except ValueError:
+            raise ValueError(f"{text!r}: speed {position}, {piece.strip()!r}, is not a "
+                             f"number; {usage}") from None
+        if not math.isfinite(value):
+            raise ValueError(f"{text!r}: speed {position}, {piece.strip()!r}, is not finite")
+        values.append(value)
     return values
 
 

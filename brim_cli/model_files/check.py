@@ -40,8 +40,8 @@ from brim_cli.dynamics.stability import (
     NoForwardSpeedError, eigenvalue_sweep, forward_speed_symbol, symbol_name)
 from brim_cli.model_files.derive import Derived
 
-__all__ = ["CHECK_FORMAT", "Difference", "compare", "fingerprint", "golden_path",
-           "model_files"]
+__all__ = ["CHECK_FORMAT", "Difference", "GoldenFileError", "compare", "fingerprint",
+           "golden_path", "model_files", "read_golden"]
 
 CHECK_FORMAT = 1
 SEED = 1955
@@ -278,6 +278,117 @@ def _compare_eigenvalues(expected: Any, got: Any, out: list[Difference]) -> None
 
 def _complex(value: complex) -> str:
     return f"{value.real:.10g}{value.imag:+.10g}i" if value.imag else f"{value.real:.10g}"
+
+
+class GoldenFileError(ValueError):
+    """A golden file that is not one: not a regular file, not JSON, the wrong shape."""
+
+
+def _reject_constant(name: str) -> float:
+    raise ValueError(f"{name} is not a number a golden file holds")
+
+
+def _shape_problem(data: Any) -> str | None:
+    """What is wrong with the shape of a golden file's data, or None."""
+    import math
+
+    def numbers(mapping: Any, where: str) -> str | None:
+        if not isinstance(mapping, dict):
+            return f"{where} is not a mapping"
+        for key, value in mapping.items():
+            if isinstance(value, bool) or not isinstance(value, int | float) or \
+                    not math.isfinite(value):
+                return f"{where}.{key} is not a finite number"
+        return None
+
+    if not isinstance(data, dict):
+        return f"it holds a {type(data).__name__}, not a mapping"
+    if data.get("format") != CHECK_FORMAT:
+        return None  # compare() reports the format, with the advice to refresh
+    for key in ("structure", "parameter_values", "samples"):
+        if key not in data:
+            return f"it has no {key!r}"
+    if not isinstance(data["structure"], dict):
+        return "'structure' is not a mapping"
+    problem = numbers(data["parameter_values"], "parameter_values")
+    if problem:
+        return problem
+    if not isinstance(data["samples"], list):
+        return "'samples' is not a list"
+    for k, sample in enumerate(data["samples"]):
+        where = f"samples[{k}]"
+        if not isinstance(sample, dict):
+            return f"{where} is not a mapping"
+        if "error" in sample:
+            continue
+        for key in ("parameters", "state", "inputs", "xdot"):
+            problem = numbers(sample.get(key), f"{where}.{key}")
+            if problem:
+                return problem
+        residual = sample.get("residual")
+        if isinstance(residual, bool) or not isinstance(residual, int | float) or \
+                not math.isfinite(residual):
+            return f"{where}.residual is not a finite number"
+    eigenvalues = data.get("eigenvalues")
+    if eigenvalues is not None:
+        if not isinstance(eigenvalues, dict):
+            return "'eigenvalues' is not a mapping"
+        if "error" not in eigenvalues:
+            speeds, rows = eigenvalues.get("speeds"), eigenvalues.get("values")
+            if not isinstance(speeds, list) or not isinstance(rows, list) or \
+                    len(speeds) != len(rows):
+                return "'eigenvalues' needs lists 'speeds' and 'values' of one length"
+            for speed, row in zip(speeds, rows):
+                if isinstance(speed, bool) or not isinstance(speed, int | float) or \
+                        not isinstance(row, list):
+                    return "'eigenvalues' has a speed or a row of the wrong kind"
+                for pair in row:
+                    if not (isinstance(pair, list) and len(pair) == 2 and all(
+                            isinstance(v, int | float) and not isinstance(v, bool)
+                            and math.isfinite(v) for v in pair)):
+                        return f"an eigenvalue at {speed} m/s is not [real, imaginary]"
+    return None
+
+
+def read_golden(path: str | Path) -> dict[str, Any]:
+    """The data of a golden file, checked for shape.
+
+    Raises
+    ------
+    FileNotFoundError
+        When there is no golden file.
+    GoldenFileError
+        When the path is not a regular file, or not JSON of a golden file's
+        shape (including NaN or infinite numbers); the message says why.
+    PermissionError, OSError
+        When it cannot be read.
+    """
+    import os
+    import stat
+
+    path = Path(path)
+    mode = os.stat(path).st_mode  # FileNotFoundError when there is none
+    if stat.S_ISDIR(mode):
+        raise GoldenFileError("it is a folder, not a file")
+    if not stat.S_ISREG(mode):
+        raise GoldenFileError("it is not a regular file (a pipe or a device)")
+    if os.path.getsize(path) > 200_000_000:
+        raise GoldenFileError("it is larger than 200 MB")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise GoldenFileError(f"it is not UTF-8 text ({exc.reason} at byte {exc.start})") \
+            from None
+    try:
+        data = json.loads(text, parse_constant=_reject_constant)
+    except RecursionError:
+        raise GoldenFileError("it is not valid JSON: nested too deeply") from None
+    except ValueError as exc:
+        raise GoldenFileError(f"it is not valid JSON: {exc}") from None
+    problem = _shape_problem(data)
+    if problem:
+        raise GoldenFileError(f"it is not a golden file of brim check: {problem}")
+    return data
 
 
 def compare(golden: dict[str, Any], derived: Derived) -> list[Difference]:

@@ -71,6 +71,7 @@ class SignalContext:
         self.input_names = [_name(r) for r in numeric.inputs]
         self.functions: dict[str, Callable[[float, np.ndarray], float]] = {}
         self._evaluating: list[str] = []
+        self.binding: str | None = None  # the input whose controller is being bound
 
     def names(self) -> list[str]:
         """Every readable signal name."""
@@ -82,6 +83,12 @@ class SignalContext:
             index = self.state_index[name]
             return lambda t, x: float(x[index])
         if name in self.input_names:
+            if name == self.binding:
+                raise ControllerError(
+                    f"the controller of {name!r} reads {name!r} itself: an input cannot be "
+                    "computed from its own value (read a coordinate, a speed or another "
+                    "input instead)")
+
             def read(t: float, x: np.ndarray) -> float:
                 if name in self._evaluating:
                     raise ControllerError(f"the inputs depend on each other in a loop: "
@@ -390,22 +397,54 @@ class TimeSeries(Controller):
     def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
         p = self.parameters
         path = context.base_dir / p.file
+        import os
+        import stat
+
         try:
-            with open(path, newline="", encoding="utf-8") as stream:
-                rows = list(csv.DictReader(stream))
+            mode = os.stat(path).st_mode
         except OSError as exc:
-            raise ControllerError(f"cannot read {p.file}: {exc.strerror or exc}") from None
-        if not rows or p.time_column not in rows[0] or p.column not in rows[0]:
-            columns = ", ".join(rows[0]) if rows else "none"
-            raise ControllerError(f"{p.file} needs the columns {p.time_column!r} and "
-                                  f"{p.column!r} (it has: {columns})")
+            raise ControllerError(f"cannot read {path}: {exc.strerror or exc}") from None
+        if not stat.S_ISREG(mode):
+            raise ControllerError(f"{path} is not a regular file (a folder, a pipe or a "
+                                  "device); give a CSV file")
+        if os.path.getsize(path) > 500_000_000:
+            raise ControllerError(f"{path} is larger than 500 MB")
         try:
-            times = np.array([float(r[p.time_column]) for r in rows])
-            values = np.array([float(r[p.column]) for r in rows])
-        except ValueError as exc:
-            raise ControllerError(f"{p.file}: not a number: {exc}") from None
-        if np.any(np.diff(times) <= 0):
-            raise ControllerError(f"{p.file}: the times must increase")
+            with open(path, newline="", encoding="utf-8-sig") as stream:
+                reader = csv.reader(stream)
+                header = next(reader, None)
+                rows = list(reader)
+        except (OSError, UnicodeDecodeError, csv.Error) as exc:
+            raise ControllerError(f"cannot read {path}: {getattr(exc, 'strerror', None) or exc}"
+                                  ) from None
+        header = [h.strip() for h in header or []]
+        if not rows or p.time_column not in header or p.column not in header:
+            columns = ", ".join(header) if header else "none"
+            raise ControllerError(f"{path} needs the columns {p.time_column!r} and "
+                                  f"{p.column!r} and at least one row (it has: {columns})")
+        columns = {name: header.index(name) for name in (p.time_column, p.column)}
+        read: dict[str, list[float]] = {name: [] for name in columns}
+        for line, row in enumerate(rows, 2):
+            for name, index in columns.items():
+                where = f"{path}:{line}:{index + 1} (column {name!r})"
+                if index >= len(row):
+                    raise ControllerError(f"{where}: the row has no value there")
+                try:
+                    value = float(row[index])
+                except ValueError:
+                    raise ControllerError(f"{where}: {row[index]!r} is not a number") from None
+                if not math.isfinite(value):
+                    raise ControllerError(f"{where}: {row[index].strip()!r} is not a finite "
+                                          "number")
+                read[name].append(value)
+        times = np.array(read[p.time_column])
+        values = np.array(read[p.column])
+        backwards = np.flatnonzero(np.diff(times) <= 0)
+        if len(backwards):
+            line = int(backwards[0]) + 3
+            raise ControllerError(f"{path}:{line}:{columns[p.time_column] + 1}: the times must "
+                                  f"increase ({times[backwards[0] + 1]:g} after "
+                                  f"{times[backwards[0]]:g})")
         return lambda t, x: float(np.interp(t, times, values))
 
 
@@ -427,9 +466,12 @@ def bind_inputs(controllers: Mapping[str, Controller], context: SignalContext
                               f"{', '.join(context.input_names) or 'none'})")
     for name, controller in controllers.items():
         controller.input_name = name  # type: ignore[attr-defined]
+        context.binding = name
         try:
             context.functions[name] = controller.bind(context)
         except ControllerError as exc:
             exc.input_name = name
             raise
+        finally:
+            context.binding = None
     return dict(context.functions)

@@ -1,9 +1,9 @@
 """Running the ``simulation:`` section of a model file and writing its results.
 
 `prepare` sets up a `Simulator` from a derived model file (initial conditions
-by name, controllers, the fall event); `write_results` writes
-``trajectory.csv``, ``metadata.json``, PNG plots and the animation into a folder,
-all through a scratch folder so that nothing half-written is left behind.
+by name, controllers, the fall event); `write_results` makes
+``trajectory.csv``, ``metadata.json``, PNG plots and the animation in a scratch
+folder, which ``brim simulate`` moves into place only when all are made.
 """
 
 from __future__ import annotations
@@ -11,10 +11,9 @@ from __future__ import annotations
 import csv
 import io
 import json
-import os
+import math
 import platform
 import shutil
-import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -31,7 +30,9 @@ from brim_cli.simulation.controllers import (
     ControllerError, SignalContext, bind_inputs, controller_from_dict)
 from brim_cli.simulation.simulator import InitializationError, SimulationResult, Simulator
 
-__all__ = ["PreparedRun", "prepare", "write_results"]
+__all__ = ["MAX_ROWS", "PreparedRun", "prepare", "write_results"]
+
+MAX_ROWS = 1_000_000  # output times of one simulation unless asked for more
 
 
 @dataclass
@@ -51,18 +52,39 @@ class PreparedRun:
 
         return SolverSettings(**(self.settings.get("solver") or {})).model_dump()
 
-    def times(self, duration: float | None = None) -> np.ndarray:
-        """Output times: every ``output_step`` up to the duration (the file's by default)."""
+    def times(self, duration: float | None = None, max_rows: int | None = None
+              ) -> np.ndarray:
+        """Output times: every ``output_step`` up to the duration (the file's by default).
+
+        Raises
+        ------
+        ValueError
+            For a duration or output step that is not a positive finite number,
+            or more than ``max_rows`` (default `MAX_ROWS`) output times.
+        """
         end = float(duration if duration is not None else self.settings["duration"])
-        count = max(1, int(round(end / float(self.settings.get("output_step", 0.01)))))
+        step = float(self.settings.get("output_step", 0.01))
+        if not (math.isfinite(end) and end > 0):
+            raise ValueError(f"the duration must be a positive finite number of seconds, "
+                             f"not {end}")
+        if not (math.isfinite(step) and step > 0):
+            raise ValueError(f"simulation.output_step must be a positive finite number of "
+                             f"seconds, not {step}")
+        limit = MAX_ROWS if max_rows is None else max_rows
+        if end / step > limit:
+            raise ValueError(f"{end:g} s every {step:g} s is {end / step:.3g} output rows; at "
+                             f"most {limit} (a larger output_step, a shorter duration, or "
+                             "--max-rows)")
+        count = max(1, int(round(end / step)))
         return np.linspace(0.0, end, count + 1)
 
     def solve(self, duration: float | None = None,
-              progress: Callable[[float], None] | None = None) -> SimulationResult:
+              progress: Callable[[float], None] | None = None,
+              max_rows: int | None = None) -> SimulationResult:
         """Run the simulation with the file's solver settings."""
         solver = self.solver
         return self.simulator.solve(
-            self.times(duration), solver="projection" if solver["projection"] else "solve_ivp",
+            self.times(duration, max_rows), solver="projection" if solver["projection"] else "solve_ivp",
             method=solver["method"], rtol=solver["rtol"], atol=solver["atol"],
             max_step=solver["max_step"] or np.inf, progress=progress)
 
@@ -166,6 +188,15 @@ def simulator_for(numeric: Any, motion: Any, values: dict[sm.Basic, float],
         index = motion.roll
         simulator.events = [("fell", lambda t, x: limit - abs(x[index]))]
     simulator.initialize()
+    # Evaluate every input once at the start: inputs that read each other in a loop
+    # are a problem of the file, found before any integration.
+    for name, function in functions.items():
+        try:
+            function(0.0, simulator.x0)
+        except ControllerError as exc:
+            raise FileError([locate(("simulation", "inputs", name), str(exc))]) from None
+        except (ArithmeticError, ValueError):
+            pass  # reported by the solver, with the time
     return simulator
 
 
@@ -307,86 +338,78 @@ class OutputError(RuntimeError):
 def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult, *,
                   animation: bool = True, plots: bool = True,
                   progress: Callable[[str], None] | None = None) -> list[str]:
-    """Write the results into ``folder`` (created); returns the written paths.
+    """Make the results in ``folder`` (an empty scratch folder); returns the file names.
 
-    Notes on what could not be drawn go to ``progress`` and into metadata.json.
-    Every file appears complete or not at all.
+    ``brim simulate`` gives a scratch folder beside its output folder and moves
+    the files into place only when this returns (`brim_cli.cli.common.StagedOutputs`),
+    so a run that fails leaves earlier results untouched. Notes on what could
+    not be drawn go to ``progress`` and into metadata.json.
 
     Raises
     ------
     OutputError
         When the plots or the animation could not be made; the trajectory, the
-        metadata (with the reason) and the other outputs are written.
+        metadata (with the reason) and the other outputs are made, and
+        ``written`` names them.
     """
     import brim_cli
 
-    target = Path(folder)
-    target.mkdir(parents=True, exist_ok=True)
-    scratch = Path(tempfile.mkdtemp(dir=target, prefix=".partial-"))
+    scratch = Path(folder)
+    scratch.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     notes: list[str] = []
-    try:
-        columns, table = _trajectory_table(run, result)
-        files = {"trajectory.csv": _csv_text(columns, table)}
-        for name, text in files.items():
-            (scratch / name).write_text(text, encoding="utf-8")
-        made = list(files)
-        failures: list[str] = []
+    columns, table = _trajectory_table(run, result)
+    files = {"trajectory.csv": _csv_text(columns, table)}
+    for name, text in files.items():
+        (scratch / name).write_text(text, encoding="utf-8")
+    made = list(files)
+    failures: list[str] = []
 
-        def optional(what: str, make: Callable[[], list[str]]) -> list[str]:
-            # Pictures are worth less than the simulation: a failure to draw keeps the rest.
-            try:
-                return make()
-            except Exception as exc:  # noqa: BLE001 - reported, and the exit code says so
-                failures.append(f"the {what} could not be made: {type(exc).__name__}: {exc}")
-                return []
+    def optional(what: str, make: Callable[[], list[str]]) -> list[str]:
+        # Pictures are worth less than the simulation: a failure to draw keeps the rest.
+        try:
+            return make()
+        except Exception as exc:  # noqa: BLE001 - reported, and the exit code says so
+            failures.append(f"the {what} could not be made: {type(exc).__name__}: {exc}")
+            return []
 
-        if plots:
-            made += optional("plots", lambda: _plots(scratch, columns, table, run))
-        settings = run.settings
-        if animation and settings.get("animation", {}).get("enabled", True):
-            fps = float(settings.get("animation", {}).get("fps", 25.0))
-            made += optional("animation", lambda: _animation(scratch, run, result, fps, notes))
-        notes += failures
-        built = run.derived.built
-        metadata = {
-            "model_file": str(built.file.path), "model": built.root.name,
-            "model_hash": run.derived.key,
-            "versions": {"brim_cli": brim_cli.__version__, "sympy": sm.__version__,
-                         "numpy": np.__version__, "python": platform.python_version()},
-            "status": result.status, "complete": result.complete, "message": result.message,
-            "events": result.events,
-            "t_start": float(result.t[0]), "t_end": float(result.t[-1]),
-            "duration_requested": float(settings["duration"]),
-            "solver": run.solver,
-            "output_step": float(settings.get("output_step", 0.01)),
-            "initial_state": {_name(s): v for s, v in
-                              zip(run.simulator.numeric.state, run.simulator.x0.tolist())},
-            "parameters": {str(k): v for k, v in sorted(built.values.items(), key=str)},
-            "inputs": settings.get("inputs", {}),
-            "rhs_evaluations": result.evaluations, "max_constraint_residual": result.max_residual,
-            "wall_time_s": {"simulation": round(result.wall_time, 3),
-                            "outputs": round(time.perf_counter() - start, 3),
-                            **{k: round(v, 3) for k, v in run.derived.timings.items()}},
-            "derived_from_cache": run.derived.from_cache,
-            "files": made,
-            "notes": notes,
-        }
-        (scratch / "metadata.json").write_text(json.dumps(metadata, indent=2) + "\n",
-                                               encoding="utf-8")
-        made.append("metadata.json")
-        for note in notes:
-            if progress is not None:
-                progress(note)
-        umask = os.umask(0)
-        os.umask(umask)
-        written = []
-        for name in made:
-            os.chmod(scratch / name, 0o666 & ~umask)
-            os.replace(scratch / name, target / name)
-            written.append(str(target / name))
-        if failures:
-            raise OutputError("; ".join(failures), written)
-        return written
-    finally:
-        shutil.rmtree(scratch, ignore_errors=True)
+    if plots:
+        made += optional("plots", lambda: _plots(scratch, columns, table, run))
+    settings = run.settings
+    if animation and settings.get("animation", {}).get("enabled", True):
+        fps = float(settings.get("animation", {}).get("fps", 25.0))
+        made += optional("animation", lambda: _animation(scratch, run, result, fps, notes))
+    notes += failures
+    built = run.derived.built
+    metadata = {
+        "model_file": str(built.file.path), "model": built.root.name,
+        "model_hash": run.derived.key,
+        "versions": {"brim_cli": brim_cli.__version__, "sympy": sm.__version__,
+                     "numpy": np.__version__, "python": platform.python_version()},
+        "status": result.status, "complete": result.complete, "message": result.message,
+        "events": result.events,
+        "t_start": float(result.t[0]), "t_end": float(result.t[-1]),
+        "duration_requested": float(settings["duration"]),
+        "solver": run.solver,
+        "output_step": float(settings.get("output_step", 0.01)),
+        "initial_state": {_name(s): v for s, v in
+                          zip(run.simulator.numeric.state, run.simulator.x0.tolist())},
+        "parameters": {str(k): v for k, v in sorted(built.values.items(), key=str)},
+        "inputs": settings.get("inputs", {}),
+        "rhs_evaluations": result.evaluations, "max_constraint_residual": result.max_residual,
+        "wall_time_s": {"simulation": round(result.wall_time, 3),
+                        "outputs": round(time.perf_counter() - start, 3),
+                        **{k: round(v, 3) for k, v in run.derived.timings.items()}},
+        "derived_from_cache": run.derived.from_cache,
+        "files": [*made, "metadata.json"],
+        "notes": notes,
+    }
+    (scratch / "metadata.json").write_text(json.dumps(metadata, indent=2) + "\n",
+                                           encoding="utf-8")
+    made.append("metadata.json")
+    for note in notes:
+        if progress is not None:
+            progress(note)
+    if failures:
+        raise OutputError("; ".join(failures), made)
+    return made

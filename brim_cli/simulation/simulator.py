@@ -30,6 +30,11 @@ from brim_cli.simulation.controllers import StatefulInput
 __all__ = ["InitializationError", "SimulationResult", "Simulator"]
 
 
+def _label(symbol: sm.Basic) -> str:
+    return symbol.func.__name__ if isinstance(symbol, sm.core.function.AppliedUndef) \
+        else str(symbol)
+
+
 class InitializationError(ValueError):
     """The initial conditions cannot be made to satisfy the constraints."""
 
@@ -146,6 +151,15 @@ class Simulator:
         if unknown:
             raise ValueError("Initial conditions for what is not a coordinate or speed: "
                              f"{', '.join(map(str, unknown))}.")
+        bad = [f"{_label(s)} = {v}" for s, v in self._initial_conditions.items()
+               if not np.isfinite(v)]
+        if bad:
+            raise InitializationError(f"the initial conditions must be finite numbers: "
+                                      f"{', '.join(bad)}.")
+        bad = [f"{_label(s)} = {v}" for s, v in self._constants.items()
+               if s in set(numeric.parameters) and not np.isfinite(v)]
+        if bad:
+            raise ValueError(f"The parameters must be finite numbers: {', '.join(bad)}.")
         self.solve_initial_conditions()
 
     def solve_initial_conditions(self) -> None:
@@ -162,6 +176,10 @@ class Simulator:
                 f"{exc} The guess was {guess}; holonomic constraint {worst} has the largest "
                 f"residual at the guess ({residual[worst]:.3g} before solving)."
                 if len(residual) else str(exc)) from None
+        if not np.all(np.isfinite(x0)):
+            bad = [_label(s) for s, v in zip(numeric.state, x0) if not np.isfinite(v)]
+            raise InitializationError(f"the consistent initial state is not finite in "
+                                      f"{', '.join(bad)}.")
         self._x0 = x0
         self._initial_conditions = dict(zip(numeric.state, x0.tolist()))
 
@@ -174,8 +192,13 @@ class Simulator:
 
     # Evaluation ------------------------------------------------------------------------------
     def _input_values(self, t: float, x: np.ndarray) -> np.ndarray:
-        return np.array([float(self._inputs[r](t, x)) for r in self.numeric.inputs],
-                        dtype=float)
+        values = np.array([float(self._inputs[r](t, x)) for r in self.numeric.inputs],
+                          dtype=float)
+        if not np.all(np.isfinite(values)):
+            bad = [(r, v) for r, v in zip(self.numeric.inputs, values) if not np.isfinite(v)]
+            raise ValueError("the input " + ", ".join(f"{_label(r)} is {v}" for r, v in bad)
+                             + f" at t = {t:.6g} s")
+        return values
 
     def eval_rhs(self, t: float, x: Sequence[float]) -> np.ndarray:
         """State derivative at ``(t, x)`` with the input functions applied."""

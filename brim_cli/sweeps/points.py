@@ -18,6 +18,7 @@ import copy
 import hashlib
 import itertools
 import json
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -30,7 +31,7 @@ from brim_cli.model_files.expressions import ExpressionError, parse_expression
 from brim_cli.model_files.loader import suggest
 from brim_cli.model_files.sources import Diagnostic, FileError
 
-__all__ = ["Point", "SweepPlan", "plan_sweep"]
+__all__ = ["MAX_POINTS", "Point", "SweepPlan", "plan_sweep"]
 
 _SIMULATION_PREFIXES = ("initial_conditions.", "inputs.")
 
@@ -61,20 +62,45 @@ class SweepPlan:
     save_trajectories: bool
 
 
+MAX_POINTS = 100_000  # points of one sweep unless the caller allows more
+
+
+def _finite(value: Any, what: str) -> float:
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{what}: {value!r} is not a number") from None
+    if not math.isfinite(number):
+        raise ValueError(f"{what} must be a finite number, not {value!r}")
+    return number
+
+
+def _count(entry: Any) -> int:
+    return int(entry["count"]) if isinstance(entry, dict) else len(entry)
+
+
 def _values(entry: Any) -> list[float]:
     if isinstance(entry, dict):
-        return np.linspace(entry["start"], entry["stop"], entry["count"]).tolist()
-    return [float(v) for v in entry]
+        start = _finite(entry["start"], "start")
+        stop = _finite(entry["stop"], "stop")
+        count = int(entry["count"])
+        if count < 1:
+            raise ValueError(f"count must be 1 or more, not {count}")
+        return np.linspace(start, stop, count).tolist()
+    return [_finite(v, f"value {i}") for i, v in enumerate(entry, 1)]
 
 
 def _speeds(text: Any) -> list[float]:
     if isinstance(text, list):
-        return [float(v) for v in text]
+        return [_finite(v, f"speed {i}") for i, v in enumerate(text, 1)]
     return parse_speeds(str(text))
 
 
-def plan_sweep(built: BuiltModel, numeric: Any) -> SweepPlan:
-    """The points of a model file's ``sweep:`` section.
+def plan_sweep(built: BuiltModel, numeric: Any, max_points: int = MAX_POINTS) -> SweepPlan:
+    """The points of a model file's ``sweep:`` section (at most ``max_points``).
+
+    Every value of a point is checked to be finite before any point is made,
+    so a sweep with a bad value is refused before anything runs or is written.
 
     Raises
     ------
@@ -110,8 +136,32 @@ def plan_sweep(built: BuiltModel, numeric: Any) -> SweepPlan:
     if built.gravity is not None:
         parameters[symbol_name(built.gravity)] = built.gravity
     set_entries = dict(sweep.get("set") or {})
-    axes: dict[str, list[float]] = {name: _values(v) for name, v in sweep["grid"].items()}
     random = sweep.get("random")
+    total = 1
+    for entry in [*sweep["grid"].values(), *([{"count": random["count"]}] if random else [])]:
+        total *= max(1, _count(entry))
+    if total > max_points:
+        counts = " x ".join(str(_count(v)) for v in [*sweep["grid"].values(),
+                                                      *([{"count": random["count"]}]
+                                                        if random else [])])
+        raise FileError([loaded.diagnostic(
+            ("sweep", "grid") if sweep["grid"] else ("sweep", "random"),
+            f"the sweep has {counts} = {total:.3g} points; at most {max_points} (fewer "
+            "values, or brim sweep --max-points)")])
+    axes: dict[str, list[float]] = {}
+    for name, entry in sweep["grid"].items():
+        try:
+            axes[name] = _values(entry)
+        except ValueError as exc:
+            problem(("grid", name), str(exc))
+    for name, bounds in ((random or {}).get("ranges") or {}).items():
+        try:
+            low, high = (_finite(b, f"the range of {name}") for b in bounds)
+        except (ValueError, TypeError) as exc:
+            problem(("random", "ranges", name), str(exc))
+            continue
+        if low > high:
+            problem(("random", "ranges", name), f"the range [{low:g}, {high:g}] is reversed")
     names = [*axes, *((random or {}).get("ranges") or {})]
     if not names:
         problem(("grid",), "nothing to sweep: give 'grid' or 'random' names")
@@ -155,9 +205,14 @@ def plan_sweep(built: BuiltModel, numeric: Any) -> SweepPlan:
             scope = {**known, **point.variables}
             try:
                 value = float(parse_expression(text, lambda n, s=scope: _number(n, s)))
-            except (ExpressionError, TypeError) as exc:
+            except (ExpressionError, TypeError, ValueError, KeyError) as exc:
                 raise FileError([loaded.diagnostic(("sweep", "set", name), str(exc))]) \
                     from None
+            if not math.isfinite(value):
+                raise FileError([loaded.diagnostic(
+                    ("sweep", "set", name), f"{text!r} is {value} at point {index} "
+                    f"({', '.join(f'{k} = {v:g}' for k, v in point.variables.items())}); "
+                    "a parameter must be finite")])
             known[name] = value
             point.parameters[name] = value
         if compute == "simulation" and simulation:

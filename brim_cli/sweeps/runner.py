@@ -97,31 +97,41 @@ def _write_text(path: Path, text: str) -> None:
             os.unlink(temporary)
 
 
-def _prepare_folder(folder: Path, manifest: dict[str, Any]) -> None:
-    (folder / "points").mkdir(parents=True, exist_ok=True)
+def _check_folder(folder: Path, manifest: dict[str, Any]) -> bool:
+    """Whether ``folder`` holds this sweep already (read only; refuses another sweep)."""
     path = folder / "sweep.json"
-    if path.exists():
-        try:
-            existing = json.loads(path.read_text(encoding="utf-8"))
-        except ValueError:
-            existing = None
-        if existing != manifest:
-            raise SweepError(f"{folder} holds the results of another sweep (or of another "
-                             "version of this model file); give another output folder, or "
-                             "remove that one to start again")
-    else:
-        _write_json(path, manifest)
+    if not path.exists():
+        if folder.is_dir() and any(not p.name.startswith(".") for p in folder.iterdir()):
+            raise SweepError(f"{folder} is not empty and holds no sweep (no sweep.json); give "
+                             "a new or empty output folder")
+        return False
+    try:
+        existing = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        existing = None
+    if existing != manifest:
+        raise SweepError(f"{folder} holds the results of another sweep (or of another "
+                         "version of this model file); give another output folder, or "
+                         "remove that one to start again")
+    return True
+
+
+def _prepare_folder(folder: Path, manifest: dict[str, Any]) -> None:
+    folder.mkdir(parents=True, exist_ok=True)
+    if not (folder / "sweep.json").exists():
+        _write_json(folder / "sweep.json", manifest)
+    (folder / "points").mkdir(exist_ok=True)
 
 
 def read_results(folder: Path) -> dict[str, dict[str, Any]]:
-    """The finished points in a sweep folder, by point id."""
+    """The finished points in a sweep folder, by point id (unreadable files are skipped)."""
     results = {}
     for path in sorted((folder / "points").glob("*.json")):
         try:
             record = json.loads(path.read_text(encoding="utf-8"))
-        except ValueError:  # pragma: no cover - files are written atomically
+            results[record["id"]] = record
+        except (OSError, ValueError, KeyError, TypeError):  # edited or foreign files
             continue
-        results[record["id"]] = record
     return results
 
 
@@ -145,17 +155,22 @@ def _local(payload: SweepPayload, points: list[dict[str, Any]], workers: int
                 future.cancel()
 
 
-def _dask(payload: SweepPayload, points: list[dict[str, Any]], address: str
-          ) -> Iterator[dict[str, Any]]:
+def _dask(payload: SweepPayload, points: list[dict[str, Any]], address: str,
+          timeout: float = 10.0) -> Iterator[dict[str, Any]]:
     try:
         from distributed import Client, as_completed
     except ImportError:
         raise SweepError("--scheduler needs Dask's distributed: pip install "
                          "'brim_cli[dask]'") from None
     try:
-        client = Client(address, timeout="20s")
-    except (OSError, TimeoutError) as exc:
-        raise SweepError(f"cannot reach the Dask scheduler at {address}: {exc}") from None
+        client = Client(address, timeout=f"{timeout}s")
+    except (OSError, TimeoutError, ValueError, TypeError) as exc:
+        raise SweepError(f"cannot reach the Dask scheduler at {address} within {timeout:g} s "
+                         f"({type(exc).__name__}: {exc}); check --scheduler, or raise "
+                         "--scheduler-timeout") from None
+    except Exception as exc:  # noqa: BLE001 - distributed raises its own kinds here
+        raise SweepError(f"cannot use the Dask scheduler at {address}: "
+                         f"{type(exc).__name__}: {exc}") from None
     try:
         # The model goes to every worker once; the tasks refer to that copy.
         shared = client.scatter(payload, broadcast=True, hash=False)
@@ -172,34 +187,46 @@ def _dask(payload: SweepPayload, points: list[dict[str, Any]], address: str
 def run_sweep(plan: SweepPlan, payload: SweepPayload, folder: str | Path,
               manifest: dict[str, Any], *, workers: int | None = None,
               scheduler: str | None = None, retry_failed: bool = False,
-              on_point: Callable[[dict[str, Any], int, int], None] | None = None
-              ) -> SweepOutcome:
+              on_point: Callable[[dict[str, Any], int, int], None] | None = None,
+              scheduler_timeout: float = 10.0) -> SweepOutcome:
     """Compute the points not yet done in ``folder``; write each as it finishes.
 
     ``workers``: local worker processes (default: the number of CPUs; 0 runs in
     this process); ``scheduler``: the address of a Dask scheduler instead.
-    ``on_point(outcome, done, total)`` is called after each point.
+    ``on_point(outcome, done, total)`` is called after each point. Nothing is
+    written before the first point is done: a sweep that cannot start (another
+    sweep in the folder, an unreachable scheduler) leaves the folder as it was.
+
+    Raises
+    ------
+    SweepError
+        When the folder holds another sweep or the scheduler cannot be reached.
     """
     folder = Path(folder)
-    _prepare_folder(folder, manifest)
-    done = read_results(folder)
+    resumed = _check_folder(folder, manifest)
+    done = read_results(folder) if resumed else {}
     todo = [p for p in plan.points
             if p.id not in done or (retry_failed and done[p.id]["status"] == "failed")]
     skipped = len(plan.points) - len(todo)
     records = {p.id: {"index": p.index, "id": p.id, "variables": p.variables,
                       "parameters": p.parameters, "simulation": p.simulation}
                for p in todo}
-    if plan.save_trajectories:
-        (folder / "trajectories").mkdir(exist_ok=True)
     outcome = SweepOutcome(len(plan.points), skipped, 0, 0)
     if not todo:
         summary_csv(plan, folder)
         return outcome
     count = (os.cpu_count() or 1) if workers is None else workers
-    stream = (_dask(payload, list(records.values()), scheduler) if scheduler else
-              _local(payload, list(records.values()), count))
+    count = min(count, len(todo))
+    stream = (_dask(payload, list(records.values()), scheduler, scheduler_timeout)
+              if scheduler else _local(payload, list(records.values()), count))
+    prepared = False
     try:
         for result in stream:
+            if not prepared:  # the sweep has started: now the folder is made
+                _prepare_folder(folder, manifest)
+                if plan.save_trajectories:
+                    (folder / "trajectories").mkdir(exist_ok=True)
+                prepared = True
             record = records[result["id"]]
             trajectory = result.pop("trajectory_csv", None)
             if trajectory is not None:
@@ -213,7 +240,8 @@ def run_sweep(plan: SweepPlan, payload: SweepPayload, folder: str | Path,
     except KeyboardInterrupt:
         outcome.interrupted = True
     finally:
-        summary_csv(plan, folder)
+        if prepared or resumed:
+            summary_csv(plan, folder)
     return outcome
 
 

@@ -1,0 +1,368 @@
+"""What every ``brim`` command shares: the typer app, errors and exit codes, outputs.
+
+The command modules (`main`, `check`, `linear`, `sweep`) import from here and
+register on `app`; nothing here imports a command module, so there is no import
+circle.
+
+Exit codes: 0 success, 1 findings (an invalid model, a regression mismatch, a
+fallen bicycle), 2 usage, configuration or I/O error, or a run that cannot start
+or whose solver fails, 130 interrupted (Ctrl-C), 141 the reader of stdout went
+away.
+
+Outputs. A command writes the outputs of a run into a fresh scratch folder beside
+the output folder (`StagedOutputs`) and moves them into place, one atomic rename
+per file, only once the run has produced all of them; a run that fails or is
+interrupted before then leaves an earlier folder's files untouched, and the
+scratch folder is removed.
+"""
+
+from __future__ import annotations
+
+import errno
+import functools
+import math
+import os
+import shutil
+import stat
+import sys
+import tempfile
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+__all__ = ["Findings", "SimulationStopped", "StagedOutputs", "UsageError", "app",
+           "check_input_file", "check_output_folder", "finite", "handle_errors",
+           "load_and_build", "parse_speeds", "progress", "write_outputs"]
+
+app = typer.Typer(
+    name="brim", help="Symbolic bicycle-rider models: equations of motion, stability.",
+    no_args_is_help=True, add_completion=False, pretty_exceptions_show_locals=False)
+
+STATE = {"debug": False}
+
+
+@app.callback()
+def _options(debug: Annotated[bool, typer.Option(
+        "--debug", help="Show tracebacks of errors.")] = False) -> None:
+    STATE["debug"] = debug
+
+
+class UsageError(Exception):
+    """Bad arguments or input data, or a run that cannot start (exit code 2)."""
+
+
+class Findings(Exception):
+    """The input is invalid (exit code 1); the diagnostics were printed."""
+
+
+class SimulationStopped(Exception):
+    """The simulation stopped early (exit code 1 for a fall, 2 for a solver failure)."""
+
+    def __init__(self, message: str, code: int) -> None:
+        super().__init__(message)
+        self.code = code
+
+
+def _quiet_stdout() -> None:
+    # The reader went away (brim ... | head): later writes and the flush at exit go nowhere.
+    try:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    except (OSError, ValueError):  # pragma: no cover - stdout without a descriptor
+        pass
+
+
+def handle_errors(command: Any) -> Any:
+    """Turn errors into a message and an exit code (a traceback only with --debug)."""
+
+    @functools.wraps(command)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        name = command.__name__.replace("_", "-")
+        try:
+            return command(*args, **kwargs)
+        except UsageError as exc:
+            if STATE["debug"]:
+                raise
+            print(f"brim {name}: error: {exc}", file=sys.stderr)
+            raise typer.Exit(2) from None
+        except Findings as exc:
+            print(f"brim {name}: {exc}", file=sys.stderr)
+            raise typer.Exit(1) from None
+        except SimulationStopped as exc:
+            print(f"brim {name}: {exc}", file=sys.stderr)
+            raise typer.Exit(exc.code) from None
+        except (typer.Exit, typer.Abort):
+            raise
+        except KeyboardInterrupt:
+            print(f"brim {name}: interrupted; no output of this run was written",
+                  file=sys.stderr)
+            raise typer.Exit(130) from None
+        except BrokenPipeError:
+            _quiet_stdout()
+            raise typer.Exit(141) from None
+        except RecursionError:
+            if STATE["debug"]:
+                raise
+            print(f"brim {name}: error: the input is nested too deeply to process",
+                  file=sys.stderr)
+            raise typer.Exit(2) from None
+        except MemoryError:
+            print(f"brim {name}: error: out of memory; the input asks for too much",
+                  file=sys.stderr)
+            raise typer.Exit(2) from None
+        except Exception as exc:
+            if STATE["debug"]:
+                raise
+            print(f"brim {name}: internal error: {type(exc).__name__}: {exc} (for the "
+                  f"traceback run: brim --debug {name} ...)", file=sys.stderr)
+            raise typer.Exit(1) from None
+
+    return wrapper
+
+
+def progress(message: str) -> None:
+    """A progress line on stderr."""
+    try:
+        print(message, file=sys.stderr, flush=True)
+    except BrokenPipeError:  # pragma: no cover - stderr closed; progress is not essential
+        pass
+
+
+# Numbers from the command line ---------------------------------------------------------
+def finite(value: float | None, option: str, *, positive: bool = False,
+           minimum: float | None = None, unit: str = "") -> float | None:
+    """``value`` if it is a finite number (and positive, or at least ``minimum``)."""
+    if value is None:
+        return None
+    suffix = f" {unit}" if unit else ""
+    if not math.isfinite(value):
+        raise UsageError(f"{option} must be a finite number{suffix}, not {value}")
+    if positive and not value > 0:
+        raise UsageError(f"{option} must be positive{suffix}, not {value:g}")
+    if minimum is not None and value < minimum:
+        raise UsageError(f"{option} must be at least {minimum:g}{suffix}, not {value:g}")
+    return value
+
+
+def parse_speeds(text: str, option: str = "--speeds", limit: int | None = None
+                 ) -> list[float]:
+    """Speeds from ``start:stop:step`` (stop included) or a comma-separated list."""
+    from brim_cli.dynamics.stability import MAX_SPEEDS
+    from brim_cli.dynamics.stability import parse_speeds as parse
+
+    try:
+        return parse(text, limit=MAX_SPEEDS if limit is None else limit)
+    except ValueError as exc:
+        raise UsageError(f"{option} {exc}") from None
+
+
+# Files ---------------------------------------------------------------------------------
+def check_input_file(path: str, what: str = "model file") -> None:
+    """Refuse, before reading, a path that is not a regular file (a folder, a FIFO)."""
+    try:
+        mode = os.stat(path).st_mode
+    except FileNotFoundError:
+        raise UsageError(f"{path}: no such file") from None
+    except OSError as exc:
+        raise UsageError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    if stat.S_ISDIR(mode):
+        raise UsageError(f"{path}: is a folder, not a {what}")
+    if not stat.S_ISREG(mode):
+        raise UsageError(f"{path}: is not a regular file (a pipe or a device); give a {what}")
+
+
+def load_and_build(path: str, with_parameters: bool = True):
+    """Load and build a model file; problems as `UsageError` (unreadable) or `Findings`."""
+    from brim_cli.model_files import FileError, build_model, load_model_file
+
+    check_input_file(path)
+    try:
+        loaded = load_model_file(path)
+        return build_model(loaded, with_parameters=with_parameters)
+    except FileNotFoundError:
+        raise UsageError(f"{path}: no such file") from None
+    except IsADirectoryError:
+        raise UsageError(f"{path}: is a folder, not a model file") from None
+    except OSError as exc:
+        raise UsageError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    except FileError as exc:
+        for diagnostic in exc.diagnostics:
+            print(diagnostic)
+        raise Findings(f"{path}: {len(exc.diagnostics)} problem(s)") from None
+
+
+def _nearest_existing(path: Path) -> Path:
+    return next((p for p in [path, *path.parents] if p.exists()), Path("."))
+
+
+def check_output_folder(folder: str, *, option: str = "--output",
+                        inputs: tuple[str, ...] = ()) -> None:
+    """Fail before slow work if ``folder`` cannot hold the outputs.
+
+    ``inputs`` are the files the command reads; an output folder that is one of
+    them (or a file under one) is refused.
+    """
+    if not folder or "\0" in folder:
+        raise UsageError(f"{option}: give a folder name")
+    path = Path(folder)
+    for given in inputs:
+        try:
+            if path.exists() and Path(given).exists() and path.samefile(given):
+                raise UsageError(f"{option} {folder} is the input file {given}; give a folder "
+                                 "for the outputs")
+        except OSError:
+            pass
+    try:
+        is_dir = path.is_dir()
+        exists = path.exists() or path.is_symlink()
+    except OSError as exc:
+        raise UsageError(f"{option} {folder}: {exc.strerror or exc}") from None
+    if exists and not is_dir:
+        kind = "a file" if path.is_file() else "not a folder (a device, a pipe or a " \
+                                               "broken link)"
+        raise UsageError(f"the output folder {folder} is {kind}; give a folder "
+                         f"({option})")
+    existing = _nearest_existing(path)
+    if not existing.is_dir():
+        raise UsageError(f"the output folder {folder} is under {existing}, which is a file, "
+                         f"not a folder ({option})")
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise UsageError(f"cannot write in {existing}; choose another output folder "
+                         f"({option})")
+
+
+def _file_mode() -> int:
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask
+
+
+class StagedOutputs:
+    """The outputs of one run: made in a scratch folder, moved into place at `commit`.
+
+    The scratch folder is beside the output folder (in its parent, or in the
+    nearest folder that exists), so a run that fails never creates or touches
+    the output folder; only where that is not writable is it a hidden folder
+    inside the output folder. `commit` creates the output folder and moves each
+    file in with one rename (atomic per file). Leaving the ``with`` block
+    removes the scratch folder and whatever was not committed.
+
+    Examples
+    --------
+    >>> with StagedOutputs("results") as outputs:  # doctest: +SKIP
+    ...     outputs.add("trajectory.csv", text)
+    ...     written = outputs.commit()
+    """
+
+    def __init__(self, folder: str | Path, option: str = "--output", *,
+                 inside: bool = False) -> None:
+        self.target = Path(folder)
+        self.option = option
+        self.inside = inside  # scratch inside an existing folder (single files beside others)
+        self._scratch: Path | None = None
+        self._names: list[str] = []
+
+    @property
+    def scratch(self) -> Path:
+        """The scratch folder (made on first use)."""
+        if self._scratch is None:
+            beside = _nearest_existing(self.target.parent if not self.target.exists()
+                                       else self.target.resolve().parent)
+            places = [beside, self.target] if self.target.is_dir() else [beside]
+            if self.inside:
+                places.reverse()
+            for place in places:
+                if os.access(place, os.W_OK | os.X_OK):
+                    try:
+                        self._scratch = Path(tempfile.mkdtemp(
+                            dir=place, prefix=f".{self.target.name or 'brim'}.partial-"))
+                        break
+                    except OSError:
+                        continue
+            else:
+                raise UsageError(f"cannot write beside or in the output folder "
+                                 f"{self.target} ({self.option})")
+        return self._scratch
+
+    def path(self, name: str) -> Path:
+        """Where to make the file ``name`` (registered for `commit`)."""
+        if name not in self._names:
+            self._names.append(name)
+        return self.scratch / name
+
+    def add(self, name: str, content: str | bytes) -> None:
+        """Write one output (text or bytes) into the scratch folder."""
+        path = self.path(name)
+        try:
+            if isinstance(content, bytes):
+                path.write_bytes(content)
+            else:
+                path.write_text(content, encoding="utf-8")
+        except OSError as exc:
+            raise UsageError(f"cannot write the outputs ({name}) beside {self.target}: "
+                             f"{exc.strerror or exc}; nothing was written to "
+                             f"{self.target}") from None
+
+    def forget(self, name: str) -> None:
+        """Do not commit ``name`` (an output that could not be made)."""
+        if name in self._names:
+            self._names.remove(name)
+
+    def commit(self, names: list[str] | None = None) -> list[str]:
+        """Move the outputs (those made, or ``names``) into the output folder."""
+        try:
+            self.target.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise UsageError(f"cannot create the output folder {self.target}: "
+                             f"{exc.strerror or exc} ({self.option})") from None
+        mode = _file_mode()
+        written = []
+        for name in self._names if names is None else names:
+            source, destination = self.scratch / name, self.target / name
+            if not source.exists():
+                continue
+            try:
+                os.chmod(source, mode)
+                if destination.is_dir() and not destination.is_symlink():
+                    raise IsADirectoryError(errno.EISDIR, "a folder of that name is there")
+                try:
+                    os.replace(source, destination)
+                except OSError as exc:
+                    if exc.errno != errno.EXDEV:
+                        raise
+                    handle, temporary = tempfile.mkstemp(dir=self.target, prefix=f".{name}.")
+                    os.close(handle)
+                    try:
+                        shutil.copyfile(source, temporary)
+                        os.chmod(temporary, mode)
+                        os.replace(temporary, destination)
+                    finally:
+                        if os.path.exists(temporary):
+                            os.unlink(temporary)
+            except OSError as exc:
+                raise UsageError(f"cannot write {destination}: {exc.strerror or exc}"
+                                 + (f" (written before it: {', '.join(written)})"
+                                    if written else "")) from None
+            written.append(str(destination))
+        return written
+
+    def discard(self) -> None:
+        """Remove the scratch folder and what it holds."""
+        if self._scratch is not None:
+            shutil.rmtree(self._scratch, ignore_errors=True)
+            self._scratch = None
+
+    def __enter__(self) -> StagedOutputs:
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.discard()
+
+
+def write_outputs(folder: str, files: dict[str, str | bytes], option: str = "--output",
+                  *, inside: bool = False) -> list[str]:
+    """Write ``files`` (name -> content) into ``folder``: all made first, then moved in."""
+    with StagedOutputs(folder, option, inside=inside) as outputs:
+        for name, content in files.items():
+            outputs.add(name, content)
+        return outputs.commit()
