@@ -131,16 +131,19 @@ def progress(message: str) -> None:
 # Numbers from the command line ---------------------------------------------------------
 def finite(value: float | None, option: str, *, positive: bool = False,
            minimum: float | None = None, unit: str = "") -> float | None:
-    """``value`` if it is a finite number (and positive, or at least ``minimum``)."""
+    """``value`` if it is a finite number (and positive, or at least ``minimum``).
+
+    ``unit`` says what the number counts ("seconds", "m/s") in the message.
+    """
     if value is None:
         return None
-    suffix = f" {unit}" if unit else ""
+    of = f" of {unit}" if unit else ""
     if not math.isfinite(value):
-        raise UsageError(f"{option} must be a finite number{suffix}, not {value}")
+        raise UsageError(f"{option} must be a finite number{of}, not {value}")
     if positive and not value > 0:
-        raise UsageError(f"{option} must be positive{suffix}, not {value:g}")
+        raise UsageError(f"{option} must be a positive number{of}, not {value:g}")
     if minimum is not None and value < minimum:
-        raise UsageError(f"{option} must be at least {minimum:g}{suffix}, not {value:g}")
+        raise UsageError(f"{option} must be at least {minimum:g}{of}, not {value:g}")
     return value
 
 

@@ -195,7 +195,7 @@ def simulate(
     from brim_cli.simulation import InitializationError
     from brim_cli.simulation.run import OutputError, prepare, write_results
 
-    finite(duration, "--duration", positive=True, unit="s")
+    finite(duration, "--duration", positive=True, unit="seconds")
     if max_rows < 1:
         raise UsageError(f"--max-rows must be 1 or more, not {max_rows}")
     check_input_file(file)

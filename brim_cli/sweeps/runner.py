@@ -155,6 +155,33 @@ def _local(payload: SweepPayload, points: list[dict[str, Any]], workers: int
                 future.cancel()
 
 
+def _connect(client_class: Any, address: str, timeout: float) -> Any:
+    """A Dask client, or TimeoutError after ``timeout`` (+ 2) s whatever the other end does.
+
+    distributed's own timeout covers the connection, not a peer that accepts it and
+    never answers; the client is therefore made in a daemon thread that is given
+    up (and dies with the process) when it does not return in time.
+    """
+    import threading
+
+    outcome: dict[str, Any] = {}
+
+    def connect() -> None:
+        try:
+            outcome["client"] = client_class(address, timeout=f"{timeout}s")
+        except BaseException as exc:  # noqa: BLE001 - handed to the caller
+            outcome["error"] = exc
+
+    thread = threading.Thread(target=connect, name="brim-dask-connect", daemon=True)
+    thread.start()
+    thread.join(timeout + 2.0)
+    if thread.is_alive():
+        raise TimeoutError(f"no answer after {timeout:g} s")
+    if "error" in outcome:
+        raise outcome["error"]
+    return outcome["client"]
+
+
 def _dask(payload: SweepPayload, points: list[dict[str, Any]], address: str,
           timeout: float = 10.0) -> Iterator[dict[str, Any]]:
     try:
@@ -163,14 +190,17 @@ def _dask(payload: SweepPayload, points: list[dict[str, Any]], address: str,
         raise SweepError("--scheduler needs Dask's distributed: pip install "
                          "'brim_cli[dask]'") from None
     try:
-        client = Client(address, timeout=f"{timeout}s")
+        client = _connect(Client, address, timeout)
     except (OSError, TimeoutError, ValueError, TypeError) as exc:
         raise SweepError(f"cannot reach the Dask scheduler at {address} within {timeout:g} s "
                          f"({type(exc).__name__}: {exc}); check --scheduler, or raise "
                          "--scheduler-timeout") from None
     except Exception as exc:  # noqa: BLE001 - distributed raises its own kinds here
-        raise SweepError(f"cannot use the Dask scheduler at {address}: "
-                         f"{type(exc).__name__}: {exc}") from None
+        reason = str(exc)
+        reason = reason if len(reason) < 200 else reason[:200] + "..."
+        raise SweepError(f"what answers at {address} is not a Dask scheduler, or it refused "
+                         f"the connection ({type(exc).__name__}: {reason}); check "
+                         "--scheduler") from None
     try:
         # The model goes to every worker once; the tasks refer to that copy.
         shared = client.scatter(payload, broadcast=True, hash=False)
@@ -240,7 +270,7 @@ def run_sweep(plan: SweepPlan, payload: SweepPayload, folder: str | Path,
     except KeyboardInterrupt:
         outcome.interrupted = True
     finally:
-        if prepared or resumed:
+        if prepared:  # something was computed now; a run that never started changes nothing
             summary_csv(plan, folder)
     return outcome
 
