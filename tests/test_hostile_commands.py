@@ -523,3 +523,34 @@ def test_ctrl_c_during_a_simulation_writes_nothing(tmp_path, earlier):
 def test_schema_output_that_is_a_folder(capsys, tmp_path):
     refused(capsys, ["schema", "--output", str(tmp_path)], 2, "is a folder")
     refused(capsys, ["schema", "--check", str(tmp_path)], 2, "is a folder")
+
+
+# Units on the axes ------------------------------------------------------------------------
+def test_units_come_from_what_each_signal_does(benchmark_numeric):
+    from brim_cli.dynamics import parameter_vector
+    from brim_cli.simulation.units import signal_units
+
+    numeric, values, _ = benchmark_numeric
+    units = signal_units(numeric, parameter_vector(numeric, values))
+    assert units["bicycle_q1"] == "m" and units["bicycle_u1"] == "m/s"  # contact point
+    assert units["bicycle_q4"] == "rad" and units["bicycle_u4"] == "rad/s"  # roll
+    assert units["bicycle_q6"] == "rad" and units["bicycle_u6"] == "rad/s"  # rear wheel
+    assert units["steer_T"] == "N m"
+    assert units["kinetic_energy"] == "J" and units["t"] == "s"
+
+
+def test_simulation_plots_label_units(tmp_path, monkeypatch):
+    import matplotlib.axes
+
+    labels = []
+    original = matplotlib.axes.Axes.set_ylabel
+
+    def record(self, text, *args, **kwargs):
+        labels.append(text)
+        return original(self, text, *args, **kwargs)
+
+    monkeypatch.setattr(matplotlib.axes.Axes, "set_ylabel", record)
+    assert main(["simulate", str(DISC), "-o", str(tmp_path / "out"), "--no-animation",
+                 "--duration", "0.1"]) == 0
+    assert "[rad]" in labels and "[m]" in labels and "[rad/s]" in labels
+    assert "[m/s]" in labels

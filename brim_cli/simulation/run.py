@@ -234,7 +234,10 @@ def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun
     matplotlib.use("Agg", force=True)
     import matplotlib.pyplot as plt
 
+    from brim_cli.simulation.units import UNKNOWN, signal_units
+
     numeric = run.simulator.numeric
+    units = signal_units(numeric, run.simulator._p)
     groups = {"coordinates.png": [_name(s) for s in numeric.q],
               "speeds.png": [_name(s) for s in numeric.u],
               "inputs.png": [_name(r) for r in numeric.inputs]}
@@ -252,6 +255,7 @@ def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun
         for ax, name in zip(axes.flat, names):
             ax.plot(t, table[columns.index(name)], lw=1.2)
             ax.set_title(name, fontsize=8)
+            ax.set_ylabel(f"[{units.get(name) or UNKNOWN}]", fontsize=7)
             ax.tick_params(labelsize=7)
             ax.grid(alpha=0.3)
         for ax in axes.flat[len(names):]:

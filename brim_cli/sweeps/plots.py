@@ -5,6 +5,10 @@
 * eigenvalues over two or more: the weave and capsize speeds over the first two;
 * simulations over one swept name: the metrics against it, falls marked;
 * simulations over two or more: the largest roll angle over the first two.
+
+Every axis carries its unit: metrics have theirs, swept names the one ``sweep.json``
+records (`brim_cli.simulation.units`: coordinates, speeds, durations); a parameter's
+axis says that its unit is not known (parameters carry no units).
 """
 
 from __future__ import annotations
@@ -18,7 +22,10 @@ import numpy as np
 
 from brim_cli.sweeps.runner import read_results
 
-__all__ = ["sweep_figures"]
+__all__ = ["METRIC_UNITS", "sweep_figures"]
+
+METRIC_UNITS = {"weave_speed": "m/s", "capsize_speed": "m/s", "stable_from": "m/s",
+                "stable_to": "m/s", "t_end": "s", "max_roll": "rad", "final_speed": "m/s"}
 
 
 def _png(figure: Any) -> bytes:
@@ -45,6 +52,14 @@ def sweep_figures(folder: str | Path) -> dict[str, bytes]:
     names = manifest["variables"]
     if not done or not names:
         return {}
+    units = manifest.get("units") or {}
+
+    def label(name: str) -> str:
+        return f"{name} [{units.get(name) or 'unit not known'}]"
+
+    def metric_label(metric: str) -> str:
+        return f"{metric.replace('_', ' ')} [{METRIC_UNITS.get(metric, 'unit not known')}]"
+
     first = np.array([r["variables"][names[0]] for r in done])
     title = f"{manifest['model_file']}: {len(done)} point(s)"
     if manifest["compute"] == "eigenvalues":
@@ -64,7 +79,7 @@ def sweep_figures(folder: str | Path) -> dict[str, bytes]:
             speeds = manifest["speeds"]
             ax.set_xlim(min(speeds), max(speeds))
             ax.set_xlabel("forward speed [m/s]")
-            ax.set_ylabel(names[0])
+            ax.set_ylabel(label(names[0]))
             ax.set_title(f"Stable speeds (shaded): {title}")
             ax.grid(alpha=0.3)
             ax.legend(fontsize=8)
@@ -75,9 +90,9 @@ def sweep_figures(folder: str | Path) -> dict[str, bytes]:
             values = np.array([np.nan if r["metrics"][metric] is None else r["metrics"][metric]
                                for r in done])
             shown = ax.scatter(first, second, c=values, cmap="viridis", s=30)
-            figure.colorbar(shown, ax=ax, label=f"{metric.replace('_', ' ')} [m/s]")
-            ax.set_xlabel(names[0])
-            ax.set_ylabel(names[1])
+            figure.colorbar(shown, ax=ax, label=metric_label(metric))
+            ax.set_xlabel(label(names[0]))
+            ax.set_ylabel(label(names[1]))
             ax.set_title(metric.replace("_", " "))
         figure.suptitle(title)
         return {"critical_speeds.png": _png(figure)}
@@ -95,9 +110,9 @@ def sweep_figures(folder: str | Path) -> dict[str, bytes]:
             if np.any(fell):
                 ax.plot(first[fell], values[fell], "x", color="tab:red", ms=7, label="fell")
                 ax.legend(fontsize=8)
-            ax.set_ylabel(metric.replace("_", " "))
+            ax.set_ylabel(metric_label(metric))
             ax.grid(alpha=0.3)
-        axes[-1, 0].set_xlabel(names[0])
+        axes[-1, 0].set_xlabel(label(names[0]))
         axes[0, 0].set_title(title)
         return {"metrics.png": _png(figure)}
     second = np.array([r["variables"][names[1]] for r in done])
@@ -109,7 +124,7 @@ def sweep_figures(folder: str | Path) -> dict[str, bytes]:
     if np.any(fell):
         ax.plot(first[fell], second[fell], "x", color="tab:red", ms=8, label="fell")
         ax.legend(fontsize=8)
-    ax.set_xlabel(names[0])
-    ax.set_ylabel(names[1])
+    ax.set_xlabel(label(names[0]))
+    ax.set_ylabel(label(names[1]))
     ax.set_title(title)
     return {"map.png": _png(figure)}

@@ -41,12 +41,43 @@ def manifest_for(derived: Any, plan: SweepPlan) -> dict[str, Any]:
     """What identifies a sweep's results: a folder holds the results of one manifest."""
     data = derived.built.file.data
     return {"format": 1, "model_file": derived.built.file.path.name,
+            "units": _units(derived, plan.variables),
             "model_hash": derived.key,
             "parameter_values": {str(k): float(v) for k, v in sorted(
                 derived.built.values.items(), key=lambda item: str(item[0]))},
             "sweep": data.get("sweep"), "simulation": data.get("simulation"),
             "compute": plan.compute, "speeds": plan.speeds, "variables": plan.variables,
             "points": len(plan.points)}
+
+
+def _units(derived: Any, names: list[str]) -> dict[str, str | None]:
+    """Units of the swept names, for the axes of the pictures (None: not known)."""
+    units: dict[str, str | None] = {name: None for name in names}
+    try:
+        from brim_cli.dynamics import parameter_vector
+        from brim_cli.simulation.units import signal_units
+
+        numeric = derived.numeric
+        values = {s: derived.built.values.get(s, 0.1) for s in numeric.parameters}
+        known = signal_units(numeric, parameter_vector(numeric, values))
+    except Exception:  # noqa: BLE001 - labels only
+        known = {}
+    for name in names:
+        if name == "duration":
+            units[name] = "s"
+        elif name == "initial_conditions.forward_speed":
+            units[name] = "m/s"
+        elif name.startswith("initial_conditions."):
+            units[name] = known.get(name.partition(".")[2])
+    return units
+
+
+def _same_sweep(existing: Any, manifest: dict[str, Any]) -> bool:
+    # The units are labels of the pictures, not part of what the results are.
+    if not isinstance(existing, dict):
+        return False
+    strip = lambda m: {k: v for k, v in m.items() if k != "units"}  # noqa: E731
+    return strip(existing) == strip(manifest)
 
 
 class SweepError(RuntimeError):
@@ -109,7 +140,7 @@ def _check_folder(folder: Path, manifest: dict[str, Any]) -> bool:
         existing = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError):
         existing = None
-    if existing != manifest:
+    if not _same_sweep(existing, manifest):
         raise SweepError(f"{folder} holds the results of another sweep (or of another "
                          "version of this model file); give another output folder, or "
                          "remove that one to start again")
