@@ -554,3 +554,29 @@ def test_simulation_plots_label_units(tmp_path, monkeypatch):
                  "--duration", "0.1"]) == 0
     assert "[rad]" in labels and "[m]" in labels and "[rad/s]" in labels
     assert "[m/s]" in labels
+
+
+# LaTeX as the field writes it ---------------------------------------------------------------
+def test_latex_export_reads_like_the_field():
+    import sympy as sm
+
+    from brim_cli.dynamics import form_eoms
+    from brim_cli.model_files import build_model, load_model_file
+    from brim_cli.model_files.export import latex_names, symbolic_exports
+
+    built = build_model(load_model_file(WHIPPLE))
+    eoms = form_eoms(built.system)
+    tex = symbolic_exports(eoms)["equations.tex"]
+    body = tex.split(r"\section*{Kinematics}", 1)[1]
+    assert r"\[ \dot{q}_{4} = u_{4} \]" in body
+    assert "bicycle" not in body and "(t)" not in body and r"\left(t \right)" not in body
+    assert "d_{1}" in body and "r^{\\text{rear wheel}}" in body  # two wheels: two r
+    assert r"\verb|bicycle_q4|" in tex  # the legend names the file's symbols
+    names = latex_names([sm.Symbol("bicycle_q1"), sm.Symbol("disc_q1"), sm.Symbol("tire_Fz"),
+                         sm.Symbol("left_shoulder_q_flexion"), sm.Symbol("steer_T")],
+                        ["bicycle", "disc", "tire", "left_shoulder"])
+    assert names["bicycle_q1"] == r"q_{1}^{\text{bicycle}}"
+    assert names["disc_q1"] == r"q_{1}^{\text{disc}}"
+    assert names["tire_Fz"] == "F_{z}" and names["steer_T"] == "T"
+    assert names["left_shoulder_q_flexion"] == r"q_{\text{flexion}}"
+    assert len(set(names.values())) == len(names)

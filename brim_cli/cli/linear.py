@@ -19,8 +19,8 @@ from typing import Annotated, Any
 import typer
 
 from brim_cli.cli.common import (
-    Findings, UsageError, app, check_input_file, check_output_folder, finite, handle_errors, load_and_build,
-    parse_speeds, progress, write_outputs)
+    Findings, UsageError, app, check_input_file, check_output_folder, finite, handle_errors,
+    load_and_build, parse_speeds, progress, write_outputs)
 
 __all__ = ["eig", "linearize"]
 

@@ -13,14 +13,16 @@ from __future__ import annotations
 import inspect
 import json
 import pprint
+import re
 from typing import Any
 
 import sympy as sm
+from sympy.printing.latex import LatexPrinter
 
 from brim_cli.dynamics import runtime
 from brim_cli.dynamics.eoms import EquationsOfMotion
 
-__all__ = ["python_module", "symbolic_exports"]
+__all__ = ["latex_names", "python_module", "symbolic_exports"]
 
 _LATEX_LIMIT = 400  # operations; longer expressions are only in symbolic.json
 
@@ -29,8 +31,120 @@ def _srepr_matrix(matrix: Any) -> list[str]:
     return [sm.srepr(sm.sympify(e)) for e in matrix]
 
 
-def symbolic_exports(eoms: EquationsOfMotion) -> dict[str, str]:
-    """``symbolic.json`` and ``equations.tex`` of symbolic equations."""
+_KEY_LETTERS = {"mass": "m"}
+
+
+def _key_latex(key: str) -> str:
+    """LaTeX of a component's symbol key as the field writes it: q4 -> q_{4}, Fz -> F_{z}."""
+    if key in _KEY_LETTERS:
+        return _KEY_LETTERS[key]
+    if re.fullmatch(r"[A-Za-z]\d+", key):  # q4, u7, d1
+        return f"{key[0]}_{{{key[1:]}}}"
+    if re.fullmatch(r"[A-Za-z]", key):  # T, k, g
+        return key
+    if re.fullmatch(r"[A-Z][a-z]{1,3}|[a-z][a-z]{1,2}", key):  # Fz, ixx, izx
+        return f"{key[0]}_{{{key[1:]}}}"
+    if key.endswith("_mass"):  # body_mass, forearm_mass
+        return f"m_{{\\text{{{key[:-5].replace('_', ' ')}}}}}"
+    head, _, rest = key.partition("_")
+    if rest and re.fullmatch(r"[A-Za-z]\d*", head):  # q_flexion, l_forearm_com
+        sub = head[1:]
+        words = rest.replace("_", " ")
+        return f"{head[0]}_{{{sub + ',' if sub else ''}\\text{{{words}}}}}"
+    return r"\mathrm{" + key.replace("_", r"\_") + "}"
+
+
+def _infer_components(eoms: EquationsOfMotion) -> list[str]:
+    """Component names guessed from the equations alone (``components`` not given):
+    the prefixes of coordinates and speeds before their ``q``/``u`` key, and body names
+    and their prefixes."""
+    found: set[str] = set()
+    for symbol in [*eoms.q, *eoms.u, *eoms.u_aux]:
+        tokens = _plain_name(symbol).split("_")
+        for i in range(len(tokens) - 1, 0, -1):
+            if re.fullmatch(r"[qu]\d*", tokens[i]):
+                found.add("_".join(tokens[:i]))
+                break
+    for body in eoms.bodies:
+        tokens = body.name.split("_")
+        found |= {"_".join(tokens[:i]) for i in range(1, len(tokens) + 1)}
+    return sorted(found)
+
+
+def _plain_name(symbol: Any) -> str:
+    return symbol.func.__name__ if isinstance(symbol, sm.core.function.AppliedUndef) \
+        else str(symbol)
+
+
+def latex_names(symbols: Any, components: Any) -> dict[str, str]:
+    """LaTeX of each symbol's name: the component's key in the field's notation
+    (``bicycle_q4`` -> ``q_{4}``), with the component as a superscript where two
+    components have the same key (``q_{1}^{\\text{rear wheel}}``)."""
+    components = sorted(set(components), key=len, reverse=True)
+    split: dict[str, tuple[str | None, str]] = {}
+    for name in {_plain_name(s) for s in symbols}:
+        owner = next((c for c in components if name.startswith(c + "_")), None)
+        if owner is None and re.fullmatch(r"\w+_[A-Za-z]{1,3}\d*", name):
+            owner = name.rsplit("_", 1)[0]  # a load group's symbol: steer_T
+        split[name] = (owner, name[len(owner) + 1:] if owner else name)
+    base = {name: _key_latex(key) for name, (_, key) in split.items()}
+    counts: dict[str, int] = {}
+    for text in base.values():
+        counts[text] = counts.get(text, 0) + 1
+    names = {}
+    for name, text in base.items():
+        owner = split[name][0]
+        if counts[text] > 1 and owner:
+            text = f"{text}^{{\\text{{{owner.replace('_', ' ')}}}}}"
+        names[name] = text
+    seen: dict[str, int] = {}
+    for text in names.values():
+        seen[text] = seen.get(text, 0) + 1
+    for name, text in names.items():  # still the same: the full name, unmistakable
+        if seen[text] > 1:
+            names[name] = r"\mathrm{" + name.replace("_", r"\_") + "}"
+    return names
+
+
+class _FieldPrinter(LatexPrinter):
+    """Dynamic symbols without ``(t)``, time derivatives as dots, names of the field."""
+
+    def __init__(self, names: dict[str, str]) -> None:
+        super().__init__({"mul_symbol": None})
+        self._names = names
+
+    def _print_Symbol(self, expr: Any, style: str = "plain") -> str:
+        return self._names.get(expr.name) or super()._print_Symbol(expr, style)
+
+    def _print_Function(self, expr: Any, exp: Any = None) -> str:
+        if isinstance(expr, sm.core.function.AppliedUndef) and \
+                expr.func.__name__ in self._names:
+            text = self._names[expr.func.__name__]
+            return f"\\left({text}\\right)^{{{exp}}}" if exp else text
+        return super()._print_Function(expr, exp)
+
+    def _print_Derivative(self, expr: Any) -> str:
+        function = expr.expr
+        variables = expr.variable_count
+        if isinstance(function, sm.core.function.AppliedUndef) and len(variables) == 1 and \
+                variables[0][0] == sm.Symbol("t") and variables[0][1] <= 3:
+            dots = {1: r"\dot", 2: r"\ddot", 3: r"\dddot"}[variables[0][1]]
+            inner = self._print(function)
+            head, sep, tail = inner.partition("_")
+            # Dot the letter, not its subscript: \dot{q}_{4}.
+            return f"{dots}{{{head}}}{sep}{tail}" if sep and "{" not in head else \
+                f"{dots}{{{inner}}}"
+        return super()._print_Derivative(expr)
+
+
+def symbolic_exports(eoms: EquationsOfMotion, components: Any = None) -> dict[str, str]:
+    """``symbolic.json`` and ``equations.tex`` of symbolic equations.
+
+    ``components`` are the model's component names, which name the symbols
+    (``bicycle_q4`` is the bicycle's ``q4``); without them they are guessed from
+    the coordinates, speeds and bodies. The LaTeX writes each symbol as the
+    field does (``q_{4}``, ``\\dot{q}_{4}``, ``F_{z}``), not ``bicycle_q4(t)``.
+    """
     plain = {str(v): str(k) for k, v in eoms.plain.items()}
     data = {
         "format": "brim_cli symbolic equations of motion; every expression is a sympy "
@@ -62,16 +176,26 @@ def symbolic_exports(eoms: EquationsOfMotion) -> dict[str, str]:
                          "outputs": [sm.srepr(sm.sympify(o)) for o in eoms.bias.outputs]},
         "potential_energy": sm.srepr(eoms.potential_energy),
     }
-    lines = [r"% Equations of motion derived by brim_cli.", r"\section*{Kinematics}"]
+    symbols = [*eoms.q, *eoms.u, *eoms.u_aux, *eoms.parameters, *eoms.inputs,
+               *eoms.reactions]
+    names = latex_names(symbols, _infer_components(eoms) if components is None
+                        else components)
+    printer = _FieldPrinter(names)
+    legend = ", ".join(f"${names[_plain_name(s)]}$: \\verb|{_plain_name(s)}|"
+                       for s in symbols)
+    lines = [r"% Equations of motion derived by brim_cli.",
+             r"% Symbols as the model file names them: " + legend.replace("\n", " "),
+             r"\section*{Kinematics}"]
 
     def latex(expr: Any) -> str:
         expr = eoms.to_dynamic(expr)
         if sm.count_ops(expr) > _LATEX_LIMIT:
             return r"\text{(long: see the _symbolic.json file)}"
-        return sm.latex(expr)
+        return printer.doprint(expr)
 
+    t = sm.Symbol("t")
     for q, rate in zip(eoms.q, eoms.qdot):
-        lines.append(rf"\[ \dot{{{sm.latex(q)}}} = {latex(rate)} \]")
+        lines.append(rf"\[ {printer.doprint(sm.Derivative(q, t))} = {latex(rate)} \]")
     if len(eoms.holonomic):
         lines.append(r"\section*{Holonomic constraints}")
         lines += [rf"\[ 0 = {latex(c)} \]" for c in eoms.holonomic]

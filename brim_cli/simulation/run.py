@@ -84,7 +84,8 @@ class PreparedRun:
         """Run the simulation with the file's solver settings."""
         solver = self.solver
         return self.simulator.solve(
-            self.times(duration, max_rows), solver="projection" if solver["projection"] else "solve_ivp",
+            self.times(duration, max_rows),
+            solver="projection" if solver["projection"] else "solve_ivp",
             method=solver["method"], rtol=solver["rtol"], atol=solver["atol"],
             max_step=solver["max_step"] or np.inf, progress=progress)
 
