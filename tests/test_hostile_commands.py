@@ -269,7 +269,7 @@ def test_an_interrupted_simulation_writes_nothing(capsys, earlier, monkeypatch):
     assert [p.name for p in earlier.parent.iterdir() if p.name.startswith(".")] == []
 
 
-@pytest.mark.parametrize("where", ["file", "devnull", "under_file", "model", "read_only",
+@pytest.mark.parametrize("where", ["file", "fifo", "under_file", "model", "read_only",
                                    "broken_link"])
 def test_output_paths_that_cannot_hold_results(capsys, tmp_path, where):
     model = tmp_path / "disc.yaml"
@@ -284,9 +284,11 @@ def test_output_paths_that_cannot_hold_results(capsys, tmp_path, where):
         locked.chmod(0o500)
     link = tmp_path / "link"
     link.symlink_to(tmp_path / "nowhere" / "deeper")
-    target = {"file": taken, "devnull": Path(os.devnull), "under_file": taken / "sub",
+    fifo = tmp_path / "fifo"  # stands for /dev/null: a test must never risk the real one
+    os.mkfifo(fifo)
+    target = {"file": taken, "fifo": fifo, "under_file": taken / "sub",
               "model": model, "read_only": locked / "out", "broken_link": link}[where]
-    words = {"file": "is a file", "devnull": "not a folder", "under_file": "which is a file",
+    words = {"file": "is a file", "fifo": "not a folder", "under_file": "which is a file",
              "model": "is the input file", "read_only": "cannot write",
              "broken_link": "not a folder"}[where]
     before = snapshot(tmp_path)
@@ -520,9 +522,14 @@ def test_ctrl_c_during_a_simulation_writes_nothing(tmp_path, earlier):
     assert [p.name for p in earlier.parent.iterdir() if p.name.startswith(".")] == []
 
 
-def test_schema_output_that_is_a_folder(capsys, tmp_path):
+def test_schema_output_that_is_a_folder_or_a_device(capsys, tmp_path):
     refused(capsys, ["schema", "--output", str(tmp_path)], 2, "is a folder")
     refused(capsys, ["schema", "--check", str(tmp_path)], 2, "is a folder")
+    fifo = tmp_path / "null"  # as /dev/null: a device or a pipe is never replaced by a file
+    os.mkfifo(fifo)
+    refused(capsys, ["schema", "--output", str(fifo)], 2, "not a regular file")
+    assert fifo.is_fifo()
+    refused(capsys, ["schema", "--check", "/dev/zero"], 2, "not a regular file")
 
 
 # Units on the axes ------------------------------------------------------------------------

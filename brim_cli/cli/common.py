@@ -328,6 +328,10 @@ class StagedOutputs:
                 os.chmod(source, mode)
                 if destination.is_dir() and not destination.is_symlink():
                     raise IsADirectoryError(errno.EISDIR, "a folder of that name is there")
+                if destination.exists() and not destination.is_file():
+                    # Never replace a device (/dev/null), a pipe or a socket by a file.
+                    raise OSError(errno.EEXIST, "it is not a regular file (a device, a pipe "
+                                  "or a socket); it is left as it is")
                 try:
                     os.replace(source, destination)
                 except OSError as exc:
