@@ -587,3 +587,34 @@ def test_latex_export_reads_like_the_field():
     assert names["tire_Fz"] == "F_{z}" and names["steer_T"] == "T"
     assert names["left_shoulder_q_flexion"] == r"q_{\text{flexion}}"
     assert len(set(names.values())) == len(names)
+
+
+def test_extreme_but_finite_numbers(capsys, tmp_path):
+    refused(capsys, ["linearize", str(WHIPPLE), "--speed", "1e300"], 2, "cannot linearize",
+            "not finite")
+    refused(capsys, ["eig", str(WHIPPLE), "--speeds", "1e300"], 2, "cannot linearize")
+    out = tmp_path / "tiny"
+    assert main(["simulate", str(DISC), "-o", str(out), "--duration", "1e-300",
+                 "--no-animation", "--no-plots"]) == 0
+    assert (out / "trajectory.csv").is_file()
+
+
+def test_names_with_a_nul_byte(capsys):
+    refused(capsys, ["derive", "model\0.yaml"], 2, "NUL")
+    refused(capsys, ["simulate", str(DISC), "-o", "out\0put"], 2, "--output")
+
+
+def test_sigterm_cleans_up_like_ctrl_c(tmp_path, earlier):
+    path = _model(tmp_path, DISC, lambda s: s.replace("duration: 3.0", "duration: 3000.0"))
+    before = snapshot(earlier)
+    process = subprocess.Popen([sys.executable, "-m", "brim_cli", "simulate", str(path), "-o",
+                                str(earlier), "--max-rows", "10000000"],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               cwd=ROOT)
+    time.sleep(8)
+    process.terminate()
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 130, err
+    assert "Traceback" not in err
+    assert snapshot(earlier) == before
+    assert [p.name for p in earlier.parent.iterdir() if p.name.startswith(".")] == []

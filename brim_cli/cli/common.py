@@ -165,9 +165,11 @@ def check_input_file(path: str, what: str = "model file") -> None:
     try:
         mode = os.stat(path).st_mode
     except FileNotFoundError:
-        raise UsageError(f"{path}: no such file") from None
+        raise UsageError(f"{path}: cannot read: no such file") from None
     except OSError as exc:
         raise UsageError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    except ValueError:  # a NUL byte in the name
+        raise UsageError(f"{path!r}: not a file name (it holds a NUL byte)") from None
     if stat.S_ISDIR(mode):
         raise UsageError(f"{path}: is a folder, not a {what}")
     if not stat.S_ISREG(mode):
@@ -224,6 +226,9 @@ def check_output_folder(folder: str, *, option: str = "--output",
         kind = "a file" if path.is_file() else "not a folder (a device, a pipe or a " \
                                                "broken link)"
         raise UsageError(f"the output folder {folder} is {kind}; give a folder "
+                         f"({option})")
+    if is_dir and not os.access(path, os.W_OK | os.X_OK):
+        raise UsageError(f"cannot write in the output folder {folder}; choose another "
                          f"({option})")
     existing = _nearest_existing(path)
     if not existing.is_dir():

@@ -173,6 +173,8 @@ def eig(
     Whipple bicycle and finds the weave and capsize speeds by root finding.
     Any model file with a forward speed works: riders, suspension, tyres.
     """
+    import numpy as np
+
     from brim_cli.dynamics.stability import eigenvalue_sweep, symbol_name
 
     if as_json and as_csv:
@@ -191,8 +193,9 @@ def eig(
     inputs = _inputs(numeric, given_inputs)
     start = time.perf_counter()
     try:
-        sweep = eigenvalue_sweep(numeric, model, values, speed_list, inputs=inputs)
-    except (ValueError, RuntimeError) as exc:
+        with np.errstate(all="ignore"):
+            sweep = eigenvalue_sweep(numeric, model, values, speed_list, inputs=inputs)
+    except (ValueError, RuntimeError, ArithmeticError) as exc:
         raise UsageError(f"cannot linearize {where}: {exc}") from None
     progress(f"linearized at {len(speed_list)} speed(s) "
               f"({time.perf_counter() - start:.1f} s)")
@@ -258,9 +261,13 @@ def linearize(
     model, numeric, values, gravity, where = _linear_model(file)
     inputs = _inputs(numeric, given_inputs)
     try:
-        lin = upright_linearization(numeric, model, values, inputs)(speed)
-    except (ValueError, RuntimeError) as exc:
-        raise UsageError(f"cannot linearize {where} at {speed} m/s: {exc}") from None
+        with np.errstate(all="ignore"):
+            lin = upright_linearization(numeric, model, values, inputs)(speed)
+            if not (np.all(np.isfinite(lin.A)) and np.all(np.isfinite(lin.B))):
+                raise ValueError("the matrices are not finite (is the speed far too large?)")
+            eigenvalues = lin.eigenvalues()
+    except (ValueError, RuntimeError, ArithmeticError) as exc:
+        raise UsageError(f"cannot linearize {where} at {speed:g} m/s: {exc}") from None
     canonical, why_not = None, "the canonical form is for a Whipple bicycle with gravity"
     if isinstance(model, bc.WhippleBicycle) and gravity is not None:
         try:
@@ -283,7 +290,7 @@ def linearize(
         "ignorable": [symbol_name(s) for s in lin.ignorable],
         "A": lin.A.tolist(), "B": lin.B.tolist(),
         "eigenvalues": [[float(e.real), float(e.imag)] for e in sorted(
-            lin.eigenvalues(), key=lambda z: (z.real, z.imag))],
+            eigenvalues, key=lambda z: (z.real, z.imag))],
         "operating_point": {symbol_name(k): v for k, v in lin.operating_point.items()},
         "canonical": {k: v.tolist() for k, v in canonical.items()} if canonical else None,
     }

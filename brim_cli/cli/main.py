@@ -450,12 +450,30 @@ from brim_cli.cli import sweep as _sweep  # noqa: E402,F401
 
 def main(argv: list[str] | None = None) -> int:
     """Run the ``brim`` command; returns the exit code."""
+    import signal
+    import threading
+
     argv = list(sys.argv[1:] if argv is None else argv)
+    if threading.current_thread() is threading.main_thread():
+        # A terminated run (kill, a batch system's time limit) cleans up as an
+        # interrupted one: no scratch folder left, nothing half moved into place.
+        def terminate(signum: int, frame: Any) -> None:
+            raise KeyboardInterrupt
+
+        previous = signal.signal(signal.SIGTERM, terminate)
+    else:  # pragma: no cover - signals only in the main thread
+        previous = None
     try:
         app(args=argv, prog_name="brim", standalone_mode=True)
     except SystemExit as exc:
         code = exc.code
         return code if isinstance(code, int) else (0 if code is None else 1)
+    except KeyboardInterrupt:  # outside a command (while typer parses the options)
+        print("brim: interrupted", file=sys.stderr)
+        return 130
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
     return 0
 
 

@@ -83,8 +83,9 @@ class PreparedRun:
               max_rows: int | None = None) -> SimulationResult:
         """Run the simulation with the file's solver settings."""
         solver = self.solver
+        times = self.times(duration, max_rows)
         return self.simulator.solve(
-            self.times(duration, max_rows),
+            times[[0, -1]], t_eval=times,  # two output times are not a (start, stop) span
             solver="projection" if solver["projection"] else "solve_ivp",
             method=solver["method"], rtol=solver["rtol"], atol=solver["atol"],
             max_step=solver["max_step"] or np.inf, progress=progress)
