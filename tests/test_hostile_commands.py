@@ -618,3 +618,13 @@ def test_sigterm_cleans_up_like_ctrl_c(tmp_path, earlier):
     assert "Traceback" not in err
     assert snapshot(earlier) == before
     assert [p.name for p in earlier.parent.iterdir() if p.name.startswith(".")] == []
+
+
+def test_a_simulation_sweep_with_a_broken_controller_writes_nothing(capsys, tmp_path):
+    path = _model(tmp_path, MODELS / "benchmark_speed_sweep.yaml", lambda s: s.replace(
+        "steer_T: {type: constant, value: 0}",
+        "steer_T: {type: expression, expression: 'steer_T * 2'}"))
+    out = tmp_path / "out"
+    refused(capsys, ["sweep", str(path), "-o", str(out), "--workers", "0"], 1,
+            "simulation.inputs.steer_T", "itself")
+    assert not out.exists()

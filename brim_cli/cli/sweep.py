@@ -46,6 +46,19 @@ def _check_scheduler_address(address: str) -> None:
                          "tcp://10.0.0.5:8786 (a protocol, a host and a port)")
 
 
+def _check_simulation_starts(payload, point, built) -> None:
+    """Set up the first point's simulation: a problem of the file (a controller that
+    cannot be bound, a bad time series) is refused before any point runs or is written.
+    A point whose initial conditions cannot be met is a result (a failed point)."""
+    from brim_cli.simulation.run import simulator_for
+
+    try:
+        simulator_for(payload.numeric, payload.motion, payload.values_for(point.parameters),
+                      point.simulation, Path(payload.base_dir), built.file.diagnostic)
+    except (ValueError, ArithmeticError):
+        pass  # the point fails when it runs, recorded with its error
+
+
 @app.command("sweep")
 @handle_errors
 def sweep(
@@ -109,6 +122,8 @@ def sweep(
     try:
         plan = plan_sweep(built, derived.numeric, max_points=max_points)
         payload = payload_for(derived, plan)
+        if plan.compute == "simulation" and plan.points:
+            _check_simulation_starts(payload, plan.points[0], built)
     except FileError as exc:
         for diagnostic in exc.diagnostics:
             print(diagnostic)
