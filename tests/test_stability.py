@@ -158,8 +158,8 @@ def test_models_without_forward_speed_are_refused(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("speeds, message", [
-    ("1:0:1", "need start <= stop"), ("0:10:0", "need start <= stop and step > 0"),
-    ("a,b", "expected start:stop:step"), ("nan", "no finite speeds")])
+    ("1:0:1", "need start <= stop"), ("0:10:0", "need step > 0"),
+    ("a,b", "expected start:stop:step"), ("nan", "is not finite")])
 def test_bad_speeds_are_usage_errors(speeds, message, capsys):
     assert main(["eig", str(MODELS / "benchmark_whipple.yaml"), "--speeds", speeds]) == 2
     assert message in capsys.readouterr().err
