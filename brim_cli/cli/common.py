@@ -324,19 +324,23 @@ class StagedOutputs:
             raise UsageError(f"cannot create the output folder {self.target}: "
                              f"{exc.strerror or exc} ({self.option})") from None
         mode = _file_mode()
+        names = [n for n in (self._names if names is None else names)
+                 if (self.scratch / n).exists()]
+        for name in names:  # all checked before any is moved: all are replaced, or none
+            destination = self.target / name
+            if destination.is_dir() and not destination.is_symlink():
+                raise UsageError(f"cannot write {destination}: a folder of that name is "
+                                 f"there; nothing was written to {self.target}")
+            if destination.exists() and not destination.is_file():
+                # Never replace a device (/dev/null), a pipe or a socket by a file.
+                raise UsageError(f"cannot write {destination}: it is not a regular file (a "
+                                 "device, a pipe or a socket) and is left as it is; nothing "
+                                 f"was written to {self.target}")
         written = []
-        for name in self._names if names is None else names:
+        for name in names:
             source, destination = self.scratch / name, self.target / name
-            if not source.exists():
-                continue
             try:
                 os.chmod(source, mode)
-                if destination.is_dir() and not destination.is_symlink():
-                    raise IsADirectoryError(errno.EISDIR, "a folder of that name is there")
-                if destination.exists() and not destination.is_file():
-                    # Never replace a device (/dev/null), a pipe or a socket by a file.
-                    raise OSError(errno.EEXIST, "it is not a regular file (a device, a pipe "
-                                  "or a socket); it is left as it is")
                 try:
                     os.replace(source, destination)
                 except OSError as exc:
