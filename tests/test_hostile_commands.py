@@ -628,3 +628,21 @@ def test_a_simulation_sweep_with_a_broken_controller_writes_nothing(capsys, tmp_
     refused(capsys, ["sweep", str(path), "-o", str(out), "--workers", "0"], 1,
             "simulation.inputs.steer_T", "itself")
     assert not out.exists()
+
+
+@pytest.mark.parametrize(("edit", "codes"), [
+    (("steer_T: {type: constant, value: 0}", "steer_T: {type: constant, value: .nan}"), (1, 2)),
+    (("bicycle_u4: 0.5", "bicycle_u4: .nan"), (1, 2)),
+    (("forward_speed: 5.0", "forward_speed: .inf"), (1, 2)),
+])
+def test_non_finite_values_in_the_simulation_section_write_nothing(capsys, tmp_path, earlier,
+                                                                   edit, codes):
+    # 1 when the file check refuses the number, 2 when it reaches the simulator.
+    path = _model(tmp_path, WHIPPLE, lambda s: s.replace(*edit))
+    before = snapshot(earlier)
+    assert main(["simulate", str(path), "-o", str(earlier), "--no-animation"]) in codes
+    captured = capsys.readouterr()
+    assert "Traceback" not in captured.err and "internal error" not in captured.err
+    assert "nan" in (captured.err + captured.out).lower() or \
+        "inf" in (captured.err + captured.out).lower() or "finite" in captured.err
+    assert snapshot(earlier) == before
