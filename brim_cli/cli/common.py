@@ -72,6 +72,14 @@ def _quiet_stdout() -> None:
         pass
 
 
+def _say(message: str) -> None:
+    # An error message on stderr; a closed stderr (brim ... 2>&1 | head) is not an error.
+    try:
+        print(message, file=sys.stderr, flush=True)
+    except (BrokenPipeError, ValueError):
+        pass
+
+
 def handle_errors(command: Any) -> Any:
     """Turn errors into a message and an exit code (a traceback only with --debug)."""
 
@@ -83,19 +91,18 @@ def handle_errors(command: Any) -> Any:
         except UsageError as exc:
             if STATE["debug"]:
                 raise
-            print(f"brim {name}: error: {exc}", file=sys.stderr)
+            _say(f"brim {name}: error: {exc}")
             raise typer.Exit(2) from None
         except Findings as exc:
-            print(f"brim {name}: {exc}", file=sys.stderr)
+            _say(f"brim {name}: {exc}")
             raise typer.Exit(1) from None
         except SimulationStopped as exc:
-            print(f"brim {name}: {exc}", file=sys.stderr)
+            _say(f"brim {name}: {exc}")
             raise typer.Exit(exc.code) from None
         except (typer.Exit, typer.Abort):
             raise
         except KeyboardInterrupt:
-            print(f"brim {name}: interrupted; no output of this run was written",
-                  file=sys.stderr)
+            _say(f"brim {name}: interrupted; no output of this run was written")
             raise typer.Exit(130) from None
         except BrokenPipeError:
             _quiet_stdout()
@@ -103,18 +110,16 @@ def handle_errors(command: Any) -> Any:
         except RecursionError:
             if STATE["debug"]:
                 raise
-            print(f"brim {name}: error: the input is nested too deeply to process",
-                  file=sys.stderr)
+            _say(f"brim {name}: error: the input is nested too deeply to process")
             raise typer.Exit(2) from None
         except MemoryError:
-            print(f"brim {name}: error: out of memory; the input asks for too much",
-                  file=sys.stderr)
+            _say(f"brim {name}: error: out of memory; the input asks for too much")
             raise typer.Exit(2) from None
         except Exception as exc:
             if STATE["debug"]:
                 raise
-            print(f"brim {name}: internal error: {type(exc).__name__}: {exc} (for the "
-                  f"traceback run: brim --debug {name} ...)", file=sys.stderr)
+            _say(f"brim {name}: internal error: {type(exc).__name__}: {exc} (for the "
+                 f"traceback run: brim --debug {name} ...)")
             raise typer.Exit(1) from None
 
     return wrapper

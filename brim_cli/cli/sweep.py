@@ -33,6 +33,8 @@ def _check_scheduler_address(address: str) -> None:
     """Refuse a --scheduler that is no address before any work (it would only time out)."""
     from urllib.parse import urlsplit
 
+    if address.startswith("inproc://"):
+        return
     text = address if "://" in address else f"tcp://{address}"
     try:
         parts = urlsplit(text)
