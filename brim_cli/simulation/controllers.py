@@ -130,7 +130,7 @@ class Controller:
 
 
 class _Params(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)  # numbers are finite
 
 
 CONTROLLERS: dict[str, type[Controller]] = {}
