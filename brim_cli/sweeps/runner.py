@@ -41,12 +41,43 @@ def manifest_for(derived: Any, plan: SweepPlan) -> dict[str, Any]:
     """What identifies a sweep's results: a folder holds the results of one manifest."""
     data = derived.built.file.data
     return {"format": 1, "model_file": derived.built.file.path.name,
+            "units": _units(derived, plan.variables),
             "model_hash": derived.key,
             "parameter_values": {str(k): float(v) for k, v in sorted(
                 derived.built.values.items(), key=lambda item: str(item[0]))},
             "sweep": data.get("sweep"), "simulation": data.get("simulation"),
             "compute": plan.compute, "speeds": plan.speeds, "variables": plan.variables,
             "points": len(plan.points)}
+
+
+def _units(derived: Any, names: list[str]) -> dict[str, str | None]:
+    """Units of the swept names, for the axes of the pictures (None: not known)."""
+    units: dict[str, str | None] = {name: None for name in names}
+    try:
+        from brim_cli.dynamics import parameter_vector
+        from brim_cli.simulation.units import signal_units
+
+        numeric = derived.numeric
+        values = {s: derived.built.values.get(s, 0.1) for s in numeric.parameters}
+        known = signal_units(numeric, parameter_vector(numeric, values))
+    except Exception:  # noqa: BLE001 - labels only
+        known = {}
+    for name in names:
+        if name == "duration":
+            units[name] = "s"
+        elif name == "initial_conditions.forward_speed":
+            units[name] = "m/s"
+        elif name.startswith("initial_conditions."):
+            units[name] = known.get(name.partition(".")[2])
+    return units
+
+
+def _same_sweep(existing: Any, manifest: dict[str, Any]) -> bool:
+    # The units are labels of the pictures, not part of what the results are.
+    if not isinstance(existing, dict):
+        return False
+    strip = lambda m: {k: v for k, v in m.items() if k != "units"}  # noqa: E731
+    return strip(existing) == strip(manifest)
 
 
 class SweepError(RuntimeError):
@@ -97,31 +128,41 @@ def _write_text(path: Path, text: str) -> None:
             os.unlink(temporary)
 
 
-def _prepare_folder(folder: Path, manifest: dict[str, Any]) -> None:
-    (folder / "points").mkdir(parents=True, exist_ok=True)
+def _check_folder(folder: Path, manifest: dict[str, Any]) -> bool:
+    """Whether ``folder`` holds this sweep already (read only; refuses another sweep)."""
     path = folder / "sweep.json"
-    if path.exists():
-        try:
-            existing = json.loads(path.read_text(encoding="utf-8"))
-        except ValueError:
-            existing = None
-        if existing != manifest:
-            raise SweepError(f"{folder} holds the results of another sweep (or of another "
-                             "version of this model file); give another output folder, or "
-                             "remove that one to start again")
-    else:
-        _write_json(path, manifest)
+    if not path.exists():
+        if folder.is_dir() and any(not p.name.startswith(".") for p in folder.iterdir()):
+            raise SweepError(f"{folder} is not empty and holds no sweep (no sweep.json); give "
+                             "a new or empty output folder")
+        return False
+    try:
+        existing = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        existing = None
+    if not _same_sweep(existing, manifest):
+        raise SweepError(f"{folder} holds the results of another sweep (or of another "
+                         "version of this model file); give another output folder, or "
+                         "remove that one to start again")
+    return True
+
+
+def _prepare_folder(folder: Path, manifest: dict[str, Any]) -> None:
+    folder.mkdir(parents=True, exist_ok=True)
+    if not (folder / "sweep.json").exists():
+        _write_json(folder / "sweep.json", manifest)
+    (folder / "points").mkdir(exist_ok=True)
 
 
 def read_results(folder: Path) -> dict[str, dict[str, Any]]:
-    """The finished points in a sweep folder, by point id."""
+    """The finished points in a sweep folder, by point id (unreadable files are skipped)."""
     results = {}
     for path in sorted((folder / "points").glob("*.json")):
         try:
             record = json.loads(path.read_text(encoding="utf-8"))
-        except ValueError:  # pragma: no cover - files are written atomically
+            results[record["id"]] = record
+        except (OSError, ValueError, KeyError, TypeError):  # edited or foreign files
             continue
-        results[record["id"]] = record
     return results
 
 
@@ -145,17 +186,52 @@ def _local(payload: SweepPayload, points: list[dict[str, Any]], workers: int
                 future.cancel()
 
 
-def _dask(payload: SweepPayload, points: list[dict[str, Any]], address: str
-          ) -> Iterator[dict[str, Any]]:
+def _connect(client_class: Any, address: str, timeout: float) -> Any:
+    """A Dask client, or TimeoutError after ``timeout`` (+ 2) s whatever the other end does.
+
+    distributed's own timeout covers the connection, not a peer that accepts it and
+    never answers; the client is therefore made in a daemon thread that is given
+    up (and dies with the process) when it does not return in time.
+    """
+    import threading
+
+    outcome: dict[str, Any] = {}
+
+    def connect() -> None:
+        try:
+            outcome["client"] = client_class(address, timeout=f"{timeout}s")
+        except BaseException as exc:  # noqa: BLE001 - handed to the caller
+            outcome["error"] = exc
+
+    thread = threading.Thread(target=connect, name="brim-dask-connect", daemon=True)
+    thread.start()
+    thread.join(timeout + 2.0)
+    if thread.is_alive():
+        raise TimeoutError(f"no answer after {timeout:g} s")
+    if "error" in outcome:
+        raise outcome["error"]
+    return outcome["client"]
+
+
+def _dask(payload: SweepPayload, points: list[dict[str, Any]], address: str,
+          timeout: float = 10.0) -> Iterator[dict[str, Any]]:
     try:
         from distributed import Client, as_completed
     except ImportError:
         raise SweepError("--scheduler needs Dask's distributed: pip install "
                          "'brim_cli[dask]'") from None
     try:
-        client = Client(address, timeout="20s")
-    except (OSError, TimeoutError) as exc:
-        raise SweepError(f"cannot reach the Dask scheduler at {address}: {exc}") from None
+        client = _connect(Client, address, timeout)
+    except (OSError, TimeoutError, ValueError, TypeError) as exc:
+        raise SweepError(f"cannot reach the Dask scheduler at {address} within {timeout:g} s "
+                         f"({type(exc).__name__}: {exc}); check --scheduler, or raise "
+                         "--scheduler-timeout") from None
+    except Exception as exc:  # noqa: BLE001 - distributed raises its own kinds here
+        reason = str(exc)
+        reason = reason if len(reason) < 200 else reason[:200] + "..."
+        raise SweepError(f"what answers at {address} is not a Dask scheduler, or it refused "
+                         f"the connection ({type(exc).__name__}: {reason}); check "
+                         "--scheduler") from None
     try:
         # The model goes to every worker once; the tasks refer to that copy.
         shared = client.scatter(payload, broadcast=True, hash=False)
@@ -172,34 +248,46 @@ def _dask(payload: SweepPayload, points: list[dict[str, Any]], address: str
 def run_sweep(plan: SweepPlan, payload: SweepPayload, folder: str | Path,
               manifest: dict[str, Any], *, workers: int | None = None,
               scheduler: str | None = None, retry_failed: bool = False,
-              on_point: Callable[[dict[str, Any], int, int], None] | None = None
-              ) -> SweepOutcome:
+              on_point: Callable[[dict[str, Any], int, int], None] | None = None,
+              scheduler_timeout: float = 10.0) -> SweepOutcome:
     """Compute the points not yet done in ``folder``; write each as it finishes.
 
     ``workers``: local worker processes (default: the number of CPUs; 0 runs in
     this process); ``scheduler``: the address of a Dask scheduler instead.
-    ``on_point(outcome, done, total)`` is called after each point.
+    ``on_point(outcome, done, total)`` is called after each point. Nothing is
+    written before the first point is done: a sweep that cannot start (another
+    sweep in the folder, an unreachable scheduler) leaves the folder as it was.
+
+    Raises
+    ------
+    SweepError
+        When the folder holds another sweep or the scheduler cannot be reached.
     """
     folder = Path(folder)
-    _prepare_folder(folder, manifest)
-    done = read_results(folder)
+    resumed = _check_folder(folder, manifest)
+    done = read_results(folder) if resumed else {}
     todo = [p for p in plan.points
             if p.id not in done or (retry_failed and done[p.id]["status"] == "failed")]
     skipped = len(plan.points) - len(todo)
     records = {p.id: {"index": p.index, "id": p.id, "variables": p.variables,
                       "parameters": p.parameters, "simulation": p.simulation}
                for p in todo}
-    if plan.save_trajectories:
-        (folder / "trajectories").mkdir(exist_ok=True)
     outcome = SweepOutcome(len(plan.points), skipped, 0, 0)
     if not todo:
         summary_csv(plan, folder)
         return outcome
     count = (os.cpu_count() or 1) if workers is None else workers
-    stream = (_dask(payload, list(records.values()), scheduler) if scheduler else
-              _local(payload, list(records.values()), count))
+    count = min(count, len(todo))
+    stream = (_dask(payload, list(records.values()), scheduler, scheduler_timeout)
+              if scheduler else _local(payload, list(records.values()), count))
+    prepared = False
     try:
         for result in stream:
+            if not prepared:  # the sweep has started: now the folder is made
+                _prepare_folder(folder, manifest)
+                if plan.save_trajectories:
+                    (folder / "trajectories").mkdir(exist_ok=True)
+                prepared = True
             record = records[result["id"]]
             trajectory = result.pop("trajectory_csv", None)
             if trajectory is not None:
@@ -213,7 +301,8 @@ def run_sweep(plan: SweepPlan, payload: SweepPayload, folder: str | Path,
     except KeyboardInterrupt:
         outcome.interrupted = True
     finally:
-        summary_csv(plan, folder)
+        if prepared:  # something was computed now; a run that never started changes nothing
+            summary_csv(plan, folder)
     return outcome
 
 
