@@ -32,13 +32,16 @@ def _bundled_whipple(bicycle: str, rider: str | None, data: str | None) -> tuple
     import brim_cli as bc
     from brim_cli.dynamics import form_eoms
 
+    from brim_cli.parameters.values import gravity_given
+
     start = time.perf_counter()
-    try:
-        parameters = bc.load_bicycle(bicycle, rider=rider, path=data)
-    except bc.BicycleParameterError as exc:
-        raise UsageError(str(exc)) from None
     bike = bc.default_whipple_bicycle("bicycle")
     bike.define_all()
+    try:
+        parameters = bc.load_bicycle(bicycle, rider=rider, path=data)
+        values = bike.get_param_values(parameters, include_rider=True)
+    except bc.BicycleParameterError as exc:
+        raise UsageError(str(exc)) from None
     system = bike.to_system()
     g = sm.Symbol("g")
     system.apply_uniform_gravity(-g * bike.ground.get_normal())
@@ -47,8 +50,10 @@ def _bundled_whipple(bicycle: str, rider: str | None, data: str | None) -> tuple
     numeric = form_eoms(system).compile()
     progress(f"formed and compiled its equations of motion "
               f"({time.perf_counter() - start:.1f} s)")
-    values = bike.get_param_values(parameters, include_rider=True)
-    values[g] = 9.81
+    given = gravity_given(parameters)
+    values[g] = 9.81 if given is None else given
+    progress(f"gravity g = {values[g]:g} m/s^2 ("
+             + ("default" if given is None else f"from the {bicycle} data set") + ")")
     return bike, numeric, values, g
 
 

@@ -92,7 +92,12 @@ def _summary(derived) -> dict[str, Any]:
         "parameters": len(numeric.parameters),
         "missing_values": {
             "in_equations": names(s for s in missing if s in used),
-            "elsewhere": names(s for s in missing if s not in used)},
+            "elsewhere": names(s for s in missing if s not in used),
+            "why": {str(s): built.values.why_missing(s) for s in missing
+                    if built.values.why_missing(s)}},
+        "gravity": None if built.gravity is None else {
+            "symbol": str(built.gravity), "value": built.values.get(built.gravity),
+            "source": built.sources.get(built.gravity)},
         "operations": numeric.operations, "cache_key": derived.key,
         "from_cache": derived.from_cache,
         "timings_s": {k: round(v, 3) for k, v in derived.timings.items()},
@@ -154,11 +159,20 @@ def derive(
     if summary["reactions"]:
         print(f"  computed contact forces: {', '.join(summary['reactions'])}")
     missing = summary["missing_values"]
+
+    def listed(names: list[str]) -> str:
+        return ", ".join(f"{n} ({missing['why'][n]})" if n in missing["why"] else n
+                         for n in names)
+
     print(f"  parameters: {summary['parameters']}"
           + (f"; needed by the equations but without a value: "
-             f"{', '.join(missing['in_equations'])}" if missing["in_equations"] else ""))
+             f"{listed(missing['in_equations'])}" if missing["in_equations"] else ""))
     if missing["elsewhere"]:
-        print(f"  without a value but not in the equations: {', '.join(missing['elsewhere'])}")
+        print(f"  without a value but not in the equations: {listed(missing['elsewhere'])}")
+    gravity = summary["gravity"]
+    if gravity is not None and gravity["value"] is not None:
+        print(f"  gravity: {gravity['symbol']} = {gravity['value']:g} m/s^2 "
+              f"({gravity['source']})")
     source = "the cache" if derived.from_cache else "derived now"
     print(f"  generated code: {summary['operations']} operations ({source})")
 
@@ -292,9 +306,12 @@ def _symbol_rows(built) -> list[dict[str, Any]]:
         kind, owner = owners.get(symbol, ("input" if symbol in built.extra_inputs else
                                           "constant", "(model file)"))
         value = built.values.get(symbol)
+        missing = kind == "constant" and value is None
         rows.append({"symbol": str(symbol), "kind": kind, "component": owner,
                      "description": built.describe(symbol),
-                     "value": value, "missing": kind == "constant" and value is None})
+                     "value": value, "source": built.sources.get(symbol) if not missing
+                     else None, "missing": missing,
+                     "why_missing": built.values.why_missing(symbol) if missing else None})
     return rows
 
 
@@ -310,7 +327,8 @@ def describe_symbols(
         raise UsageError("choose one of --json and --csv")
     built = load_and_build(file)
     rows = _symbol_rows(built)
-    missing = [r["symbol"] for r in rows if r["missing"]]
+    missing = [r["symbol"] + (f" ({r['why_missing']})" if r["why_missing"] else "")
+               for r in rows if r["missing"]]
     if missing:
         print(f"{len(missing)} constant(s) without a value: {', '.join(missing)}",
               file=sys.stderr)
@@ -325,12 +343,15 @@ def describe_symbols(
         writer.writerows(rows)
         return
     width = max((len(r["symbol"]) for r in rows), default=6)
-    print(f"{'symbol':{width}s}  {'kind':15s}  {'component':18s}  {'value':>14s}  description")
+    from_width = max((len(r["source"] or "") for r in rows), default=0) or 1
+    print(f"{'symbol':{width}s}  {'kind':15s}  {'component':18s}  {'value':>14s}  "
+          f"{'from':{from_width}s}  description")
     for r in rows:
         value = "MISSING" if r["missing"] else ("" if r["value"] is None
                                                 else f"{r['value']:.8g}")
+        why = f" [no value: {r['why_missing']}]" if r["why_missing"] else ""
         print(f"{r['symbol']:{width}s}  {r['kind']:15s}  {r['component']:18s}  {value:>14s}  "
-              f"{r['description']}")
+              f"{r['source'] or '':{from_width}s}  {r['description']}{why}")
 
 
 @app.command("schema")

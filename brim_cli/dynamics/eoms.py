@@ -429,14 +429,14 @@ class NumericEquationsOfMotion:
             "velocity_constraints": NumericFunction(
                 "velocity_constraints", [t_arg, qa, ua_, aux, pa],
                 groups["velocity_constraints"]),
-            "potential_energy": NumericFunction("potential_energy", [t_arg, qa, pa],
+            "potential_energy": NumericFunction("potential_energy", [t_arg, qa, ra, pa],
                                                 [eoms.potential_energy]),
         }
         self._functions = functions
         body_loads = [(i, ld) for i, ld in enumerate(loads) if ld.body is not None]
         self.spec = {
             "n_q": len(self.q), "n_u": len(self.u), "n_aux": len(self.u_aux),
-            "n_bodies": len(eoms.bodies), "n_loads": len(loads),
+            "n_bodies": len(eoms.bodies), "n_loads": len(loads), "n_inputs": len(self.inputs),
             "n_constraints": eoms.velocity_jacobian.shape[0],
             "n_holonomic": eoms.holonomic.shape[0], "n_reactions": len(self.reactions),
             "force_bodies": [ld.body for _, ld in body_loads if ld.kind == "force"],
@@ -548,6 +548,9 @@ class NumericEquationsOfMotion:
         """Kinetic energy ``u^T M u / 2`` at state ``x``."""
         return self.engine.kinetic_energy(t, x, r, p)
 
-    def potential_energy(self, t: float, x: Any, p: Any) -> float:
-        """Potential energy of the uniform force fields (gravity), zero at the origin."""
-        return self.engine.potential_energy(t, x, p)
+    def potential_energy(self, t: float, x: Any, p: Any, r: Any = None) -> float:
+        """Potential energy of gravity (zero at the origin) and of the springs.
+
+        ``r`` are the input values (a spring's stiffness may be an input); default 0.
+        """
+        return self.engine.potential_energy(t, x, p, r)

@@ -100,6 +100,7 @@ class Engine:
         self.n_bodies, self.n_loads = spec["n_bodies"], spec["n_loads"]
         self.n_constraints, self.n_holonomic = spec["n_constraints"], spec["n_holonomic"]
         self.n_reactions = spec["n_reactions"]
+        self.n_inputs = spec["n_inputs"]
         self.force_bodies = np.array(spec["force_bodies"], dtype=int)
         self.force_rows = np.array(spec["force_rows"], dtype=int)
         self.torque_bodies = np.array(spec["torque_bodies"], dtype=int)
@@ -262,6 +263,11 @@ class Engine:
         u = np.asarray(x)[self.n_q:self.n_q + self.n_u]
         return float(u @ parts["M"][:self.n_u, :self.n_u] @ u / 2)
 
-    def potential_energy(self, t: float, x: Any, p: Any) -> float:
-        """Potential energy of the uniform force fields (gravity), zero at the origin."""
-        return float(self._potential([t], np.asarray(x)[:self.n_q], p)[0])
+    def potential_energy(self, t: float, x: Any, p: Any, r: Any = None) -> float:
+        """Potential energy of gravity (zero at the origin) and of the springs.
+
+        ``r`` are the input values (a spring's stiffness may be an input); default 0.
+        """
+        if r is None:
+            r = np.zeros(self.n_inputs)
+        return float(self._potential([t], np.asarray(x)[:self.n_q], r, p)[0])

@@ -30,10 +30,12 @@ from brim_cli.model_files.paths import PathError, resolve_path
 from brim_cli.model_files.schema import option_fields
 from brim_cli.model_files.sources import Diagnostic, FileError, KeyPath, read_document
 from brim_cli.parameters import BicycleParameterError, load_bicycle
+from brim_cli.parameters.values import ParameterValues, gravity_given
 
 __all__ = ["BuiltModel", "build_model"]
 
 _t = dynamicsymbols._t
+DEFAULT_GRAVITY = 9.81
 
 
 @dataclass
@@ -45,11 +47,14 @@ class BuiltModel:
     system: System
     components: dict[str, BrimBase]
     paths: dict[str, KeyPath]
-    values: dict[sm.Basic, float]
+    values: ParameterValues
+    """Parameter values; ``values.unavailable`` says why a symbol has none."""
     gravity: sm.Symbol | None
     extra_inputs: list[sm.Basic] = field(default_factory=list)
     vectors: list[dict[str, Any]] = field(default_factory=list)
     """Animation vectors of the simulation section, resolved: point, vector, name, ..."""
+    sources: dict[sm.Basic, str] = field(default_factory=dict)
+    """Where each value came from, e.g. ``"bicycle Balanceassistv1 (its g)"``."""
 
     @property
     def symbols(self) -> set[sm.Basic]:
@@ -186,6 +191,18 @@ def _parameter_values(built: BuiltModel, out: _Collector) -> None:
     base = loaded.path.parent
     values = built.values
     known = _known_symbols(root, [built.gravity] if built.gravity is not None else [])
+    # A data set's g wins over the default, not over the file's own gravity.value.
+    data_set_gravity = built.gravity is not None and built.sources.get(built.gravity) in (
+        "default", None) and "value" not in (loaded.data.get("gravity") or {})
+
+    def take(new: ParameterValues, source: str, data_set: Any = None) -> None:
+        values.update(new)
+        built.sources.update(dict.fromkeys(new, source))
+        g = gravity_given(data_set) if data_set is not None else None
+        if data_set_gravity and g is not None:
+            values[built.gravity] = g
+            built.sources[built.gravity] = f"{source} (its g)"
+
     for i, entry in enumerate(loaded.data.get("parameters") or []):
         path = ("parameters", i)
         if "bicycle" in entry:
@@ -193,8 +210,11 @@ def _parameter_values(built: BuiltModel, out: _Collector) -> None:
             try:
                 bicycle = load_bicycle(entry["bicycle"], rider=entry.get("rider"),
                                        path=(base / data) if data else None)
-                values.update(root.get_param_values(
-                    bicycle, include_rider=bool(entry.get("include_rider", False))))
+                source = f"bicycle {entry['bicycle']}" + (
+                    f" with rider {entry['rider']}" if entry.get("rider") else "")
+                take(root.get_param_values(
+                    bicycle, include_rider=bool(entry.get("include_rider", False))),
+                    source, bicycle)
             except BicycleParameterError as exc:
                 key = "bicycle"
                 if "rider" in str(exc) and "rider" in entry:
@@ -210,8 +230,9 @@ def _parameter_values(built: BuiltModel, out: _Collector) -> None:
             if numbers is None:
                 continue
             try:
-                values.update(root.get_param_values(
-                    _ParameterSet(Path(entry["parameter_set"]).stem, numbers)))
+                data_set = _ParameterSet(Path(entry["parameter_set"]).stem, numbers)
+                take(root.get_param_values(data_set),
+                     f"parameter set {entry['parameter_set']}", data_set)
             except (ValueError, TypeError, KeyError, ZeroDivisionError,
                     BicycleParameterError) as exc:
                 out.add((*path, "parameter_set"),
@@ -237,6 +258,7 @@ def _parameter_values(built: BuiltModel, out: _Collector) -> None:
                             f"{', '.join(sorted(map(str, missing)))} has no value yet "
                             "(give it in an earlier entry)")
                     values[symbol] = evaluate(expr.xreplace(values))
+                    built.sources[symbol] = f"parameters[{i}].values"
                 except (ExpressionError, TypeError) as exc:
                     out.add(key_path, str(exc))
 
@@ -335,12 +357,16 @@ def build_model(loaded: LoadedFile, *, with_parameters: bool = True) -> BuiltMod
     vectors = _check_simulation(loaded, root, system, components, extra, out)
     _check_sweep(loaded, out)
     out.check()
-    built = BuiltModel(loaded, root, system, components, paths, {}, gravity_symbol, extra,
-                       vectors)
-    if gravity_symbol is not None and loaded.data.get("gravity", {}) is not None:
-        value = (loaded.data.get("gravity") or {}).get("value", 9.81)
-        if value is not None:
-            built.values[gravity_symbol] = float(value)  # finite: see schema.FiniteFloat
+    built = BuiltModel(loaded, root, system, components, paths, ParameterValues(),
+                       gravity_symbol, extra, vectors)
+    if gravity_symbol is not None:
+        entry = loaded.data.get("gravity") or {}
+        if "value" not in entry:
+            built.values[gravity_symbol] = DEFAULT_GRAVITY
+            built.sources[gravity_symbol] = "default"
+        elif entry["value"] is not None:
+            built.values[gravity_symbol] = float(entry["value"])  # finite: schema.FiniteFloat
+            built.sources[gravity_symbol] = "gravity.value"
     if with_parameters:
         with contextlib.redirect_stdout(io.StringIO()):
             _parameter_values(built, out)

@@ -292,8 +292,8 @@ def kinetic_energy(t, x, r=None, p=None):
     return ENGINE.kinetic_energy(t, x, _r(r), _p(p))
 
 
-def potential_energy(t, x, p=None):
-    """Potential energy of gravity."""
-    return ENGINE.potential_energy(t, x, _p(p))
+def potential_energy(t, x, p=None, r=None):
+    """Potential energy of gravity and of the springs (r: inputs, default 0)."""
+    return ENGINE.potential_energy(t, x, _p(p), _r(r))
 ''')
     return "".join(parts)

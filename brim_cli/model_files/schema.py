@@ -130,7 +130,10 @@ class Gravity(Strict):
     """Uniform gravity; by default along the ground's downward normal."""
 
     symbol: Identifier = "g"
-    value: FiniteFloat | None = Field(default=9.81, description="Value of the gravity symbol.")
+    value: FiniteFloat | None = Field(
+        default=None, description="Value of the gravity symbol. Without it, the g of the "
+        "last bundled bicycle or parameter set that gives one, else 9.81; null for no "
+        "value (give it under parameters).")
     direction: DottedPath | None = Field(
         default=None, description="Unit vector of the downward direction, when the model has "
         "no ground (e.g. a stationary bicycle).")

@@ -16,7 +16,7 @@ from typing import Any
 
 __all__ = [
     "BicycleParameterError", "MissingMeasurement", "ParameterValues", "benchmark_parameters",
-    "bicycle_name", "bottom_bracket_offsets", "gravity", "hand_grip_offsets", "has_measured",
+    "bicycle_name", "bottom_bracket_offsets", "gravity", "gravity_given", "hand_grip_offsets", "has_measured",
     "measured_parameters", "missing_values_message", "moore_parameters", "plain",
     "saddle_offsets",
 ]
@@ -178,6 +178,16 @@ def measured_parameters(bicycle: Any, needs: str = "", keys: tuple[str, ...] = (
     return meas
 
 
+def gravity_given(bicycle: Any) -> float | None:
+    """The gravitational acceleration the data set gives (``g``), or None."""
+    par = getattr(bicycle, "parameters", {}).get("Benchmark", {})
+    try:
+        value = plain(par["g"])
+    except (KeyError, TypeError, ValueError):
+        return None
+    return value if math.isfinite(value) and value > 0 else None
+
+
 def gravity(bicycle: Any, default: float = 9.81) -> float:
     """The gravitational acceleration the data set gives (``g``), else ``default``.
 
@@ -187,12 +197,8 @@ def gravity(bicycle: Any, default: float = 9.81) -> float:
     >>> gravity(load_bicycle("Balanceassistv1"))
     9.80665
     """
-    par = getattr(bicycle, "parameters", {}).get("Benchmark", {})
-    try:
-        value = plain(par["g"])
-    except (KeyError, TypeError, ValueError):
-        return default
-    return value if math.isfinite(value) and value > 0 else default
+    given = gravity_given(bicycle)
+    return default if given is None else given
 
 
 _RIDER_KEYS = ("mB", "xB", "yB", "zB", "IBxx", "IByy", "IBzz", "IBxz")

@@ -215,10 +215,39 @@ def _trajectory_table(run: PreparedRun, result: SimulationResult) -> tuple[list[
         blocks.append(forces)
     kinetic = [numeric.kinetic_energy(t, x, r, p) for t, x, r in
                zip(result.t, result.x.T, inputs.T)]
-    potential = [numeric.potential_energy(t, x, p) for t, x in zip(result.t, result.x.T)]
+    potential = [numeric.potential_energy(t, x, p, r) for t, x, r in
+                 zip(result.t, result.x.T, inputs.T)]
     columns += ["kinetic_energy", "potential_energy"]
     blocks += [np.array([kinetic]), np.array([potential])]
     return columns, np.vstack(blocks)
+
+
+ENERGY_COLUMNS = {
+    "kinetic_energy": "Kinetic energy u^T M u / 2 of every body.",
+    "potential_energy": "Potential energy: gravity's (zero with every coordinate at zero) "
+                        "plus every spring's k x^2 / 2, so that kinetic plus potential is "
+                        "constant for a model without damping, inputs or friction.",
+}
+
+
+def column_descriptions(run: PreparedRun, columns: list[str]) -> list[dict[str, Any]]:
+    """What each column of trajectory.csv holds: name, unit and description."""
+    from brim_cli.simulation.units import signal_units
+
+    numeric, built = run.simulator.numeric, run.derived.built
+    units = signal_units(numeric, run.simulator._p)
+    by_name = {_name(s): s for s in [*numeric.state, *numeric.inputs, *numeric.reactions]}
+    out = []
+    for name in columns:
+        if name == "t":
+            out.append({"name": name, "unit": "s", "description": "Time."})
+        elif name in ENERGY_COLUMNS:
+            out.append({"name": name, "unit": "J", "description": ENERGY_COLUMNS[name]})
+        else:
+            symbol = by_name.get(name)
+            out.append({"name": name, "unit": units.get(name),
+                        "description": built.describe(symbol) if symbol is not None else ""})
+    return out
 
 
 def _csv_text(columns: list[str], table: np.ndarray) -> str:
@@ -409,6 +438,7 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
         "derived_from_cache": run.derived.from_cache,
         "files": [*made, "metadata.json"],
         "notes": notes,
+        "columns": column_descriptions(run, columns),
     }
     (scratch / "metadata.json").write_text(json.dumps(metadata, indent=2) + "\n",
                                            encoding="utf-8")

@@ -1,4 +1,4 @@
-# expect: 17:3 sweep.speeds '0:10:0': need start <= stop and step > 0
+# expect: 17:3 sweep.speeds '0:10:0': need step > 0
 schema_version: 1
 model:
   type: RollingDisc
