@@ -345,7 +345,7 @@ def test_a_huge_grid_is_refused_before_anything_is_made(capsys, tmp_path):
                                  "    rear_wheel_r: {start: 0.3, stop: 0.4, count: 100000}")
     out = tmp_path / "out"
     start = time.perf_counter()
-    refused(capsys, ["sweep", str(path), "-o", str(out)], 1, "points; at most 100000",
+    refused(capsys, ["sweep", str(path), "-o", str(out)], 1, "points, more than the limit of 100000",
             "--max-points")
     assert time.perf_counter() - start < 30 and not out.exists()
 

@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 
 from brim_cli.cli.main import main
-from brim_cli.model_files import limits
+from brim_cli import limits
 from brim_cli.model_files.expressions import ExpressionError, evaluate, parse_expression
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -309,6 +309,23 @@ def test_output_rows_limit_and_its_override(tmp_path, monkeypatch, capsys):
     refused(path, tmp_path, capsys, "", "3e+06 output rows, more than the limit of 1000000")
     monkeypatch.setenv("BRIM_MAX_OUTPUT_ROWS", "10000000")
     assert main(["validate", str(path)]) == 0
+
+
+def test_a_command_option_raises_the_same_limit_the_file_checks_read(tmp_path):
+    """--max-rows and $BRIM_MAX_OUTPUT_ROWS are one limit (brim_cli.limits), so the
+    option gets a file past validation too, and only for that command."""
+    from brim_cli import limits
+    from brim_cli.model_files import FileError, build_model, load_model_file
+
+    path = tmp_path / "rows.yaml"
+    path.write_text(DISC.replace("duration: 3.0", "duration: 3.0\n  output_step: 1e-6"))
+    with pytest.raises(FileError):
+        build_model(load_model_file(path), with_parameters=False)
+    with limits.raised(output_rows=4_000_000):
+        limits.set_limits(speeds=7)
+        build_model(load_model_file(path), with_parameters=False)
+        assert limits.max_speeds() == 7
+    assert limits.max_output_rows() == 1_000_000 and limits.max_speeds() == 100_000
 
 
 def test_sweep_points_limit_and_its_override(tmp_path, monkeypatch, capsys):

@@ -85,9 +85,12 @@ def handle_errors(command: Any) -> Any:
 
     @functools.wraps(command)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
+        from brim_cli import limits
+
         name = command.__name__.replace("_", "-")
         try:
-            return command(*args, **kwargs)
+            with limits.raised():  # a command's --max-* options last that command only
+                return command(*args, **kwargs)
         except UsageError as exc:
             if STATE["debug"]:
                 raise
@@ -155,11 +158,10 @@ def finite(value: float | None, option: str, *, positive: bool = False,
 def parse_speeds(text: str, option: str = "--speeds", limit: int | None = None
                  ) -> list[float]:
     """Speeds from ``start:stop:step`` (stop included) or a comma-separated list."""
-    from brim_cli.dynamics.stability import MAX_SPEEDS
     from brim_cli.dynamics.stability import parse_speeds as parse
 
     try:
-        return parse(text, limit=MAX_SPEEDS if limit is None else limit)
+        return parse(text, limit=limit)
     except ValueError as exc:
         raise UsageError(f"{option} {exc}") from None
 

@@ -18,6 +18,7 @@ from typing import Annotated, Any
 
 import typer
 
+from brim_cli import limits
 from brim_cli.cli.common import (
     Findings, UsageError, app, check_input_file, check_output_folder, finite, handle_errors,
     load_and_build, parse_speeds, progress, write_outputs)
@@ -163,8 +164,9 @@ def eig(
     output: Annotated[str | None, typer.Option(
         "--output", "-o", help="Folder for <name>_eigenvalues.csv and the plot "
         "<name>_eigenvalues.png.")] = None,
-    max_speeds: Annotated[int, typer.Option(
-        "--max-speeds", help="Refuse --speeds that give more speeds than this.")] = 100_000,
+    max_speeds: Annotated[int | None, typer.Option(
+        "--max-speeds", help="Refuse --speeds that give more speeds than this (default "
+        "$BRIM_MAX_SPEEDS, else 100000).")] = None,
     given_inputs: Annotated[list[str] | None, typer.Option(
         "--input", help="NAME=VALUE: hold an input at a value (default 0); repeatable.")]
     = None,
@@ -187,9 +189,10 @@ def eig(
     if file is not None and (rider is not None or data is not None):
         raise UsageError("--rider and --data are for the bundled Whipple bicycle; a model "
                          "file names its parameters itself")
-    if max_speeds < 1:
+    if max_speeds is not None and max_speeds < 1:
         raise UsageError(f"--max-speeds must be 1 or more, not {max_speeds}")
-    speed_list = parse_speeds(speeds, limit=max_speeds)
+    limits.set_limits(speeds=max_speeds)
+    speed_list = parse_speeds(speeds)
     if file is not None:
         check_input_file(file)
     if output is not None:

@@ -15,6 +15,7 @@ from typing import Annotated, Any
 
 import typer
 
+from brim_cli import limits
 from brim_cli.cli.common import (  # noqa: F401  (parse_speeds re-exported)
     Findings, SimulationStopped, StagedOutputs, UsageError, app, check_input_file,
     check_output_folder, finite, handle_errors, load_and_build, parse_speeds, progress,
@@ -184,8 +185,9 @@ def simulate(
     output: Annotated[str, typer.Option("--output", "-o", help="Folder for the results.")],
     duration: Annotated[float | None, typer.Option(help="Override the simulated time, s.")]
     = None,
-    max_rows: Annotated[int, typer.Option(
-        "--max-rows", help="Refuse runs with more output times than this.")] = 1_000_000,
+    max_rows: Annotated[int | None, typer.Option(
+        "--max-rows", help="Refuse runs with more output times than this (default "
+        "$BRIM_MAX_OUTPUT_ROWS, else 1000000).")] = None,
     no_cache: Annotated[bool, typer.Option("--no-cache", help="Derive the equations again.")]
     = False,
     no_animation: Annotated[bool, typer.Option("--no-animation", help="Skip the 3D "
@@ -210,8 +212,9 @@ def simulate(
     from brim_cli.simulation.run import OutputError, prepare, write_results
 
     finite(duration, "--duration", positive=True, unit="seconds")
-    if max_rows < 1:
+    if max_rows is not None and max_rows < 1:
         raise UsageError(f"--max-rows must be 1 or more, not {max_rows}")
+    limits.set_limits(output_rows=max_rows)
     check_input_file(file)
     check_output_folder(output, inputs=(file,))
     start = time.perf_counter()
@@ -220,7 +223,7 @@ def simulate(
     unchanged = f"nothing was written to {output}"
     try:
         run = prepare(derived)
-        times = run.times(duration, max_rows)
+        times = run.times(duration)
     except FileError as exc:
         for diagnostic in exc.diagnostics:
             print(diagnostic)
@@ -240,8 +243,7 @@ def simulate(
     with Progress(TextColumn("simulated"), BarColumn(), TextColumn("{task.fields[t]:7.3f} s"),
                   TimeElapsedColumn(), console=Console(stderr=True), transient=True) as bar:
         task = bar.add_task("t", total=end, t=0.0)
-        result = run.solve(duration, progress=lambda t: bar.update(task, completed=t, t=t),
-                           max_rows=max_rows)
+        result = run.solve(duration, progress=lambda t: bar.update(task, completed=t, t=t))
     settings["duration"] = end
     progress(f"{result.status}: t = {result.t[-1]:.3f} s of {end:g} s, "
              f"{result.evaluations} evaluations in {result.wall_time:.1f} s, largest "

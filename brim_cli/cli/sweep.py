@@ -10,6 +10,7 @@ from typing import Annotated
 
 import typer
 
+from brim_cli import limits
 from brim_cli.cli.common import (
     Findings, UsageError, app, check_input_file, check_output_folder, handle_errors,
     load_and_build, progress, write_outputs)
@@ -73,8 +74,9 @@ def sweep(
         "its workers instead.")] = None,
     scheduler_timeout: Annotated[float, typer.Option(
         "--scheduler-timeout", help="Seconds to wait for the Dask scheduler.")] = 10.0,
-    max_points: Annotated[int, typer.Option(
-        "--max-points", help="Refuse sweeps with more points than this.")] = 100_000,
+    max_points: Annotated[int | None, typer.Option(
+        "--max-points", help="Refuse sweeps with more points than this (default "
+        "$BRIM_MAX_SWEEP_POINTS, else 100000).")] = None,
     retry_failed: Annotated[bool, typer.Option(
         "--retry-failed", help="Compute the points that failed before again.")] = False,
     no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the pictures.")] = False,
@@ -112,8 +114,9 @@ def sweep(
     if not (math.isfinite(scheduler_timeout) and 0 < scheduler_timeout <= 3600):
         raise UsageError(f"--scheduler-timeout must be a number of seconds between 0 and "
                          f"3600, not {scheduler_timeout}")
-    if max_points < 1:
+    if max_points is not None and max_points < 1:
         raise UsageError(f"--max-points must be 1 or more, not {max_points}")
+    limits.set_limits(sweep_points=max_points)
     if scheduler is not None:
         _check_scheduler_address(scheduler)
     check_input_file(file)
@@ -122,7 +125,7 @@ def sweep(
     built = load_and_build(file)
     derived = derive(built, progress=progress)
     try:
-        plan = plan_sweep(built, derived.numeric, max_points=max_points)
+        plan = plan_sweep(built, derived.numeric)
         payload = payload_for(derived, plan)
         if plan.compute == "simulation" and plan.points:
             _check_simulation_starts(payload, plan.points[0], built)

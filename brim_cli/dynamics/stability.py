@@ -38,14 +38,12 @@ _OSCILLATORY = 1e-9  # |imaginary part| above which an eigenvalue is oscillatory
 _ZERO_GROWTH = 1e-9  # |real part| below which a mode neither grows nor decays
 
 
-MAX_SPEEDS = 100_000  # speeds of one sweep unless a caller allows more
-
-
-def parse_speeds(text: str, limit: int = MAX_SPEEDS) -> list[float]:
+def parse_speeds(text: str, limit: int | None = None) -> list[float]:
     """Speeds from ``start:stop:step`` (stop included) or a comma-separated list.
 
     Every speed is finite; a range has ``start <= stop`` and ``step > 0`` and
-    at most ``limit`` speeds (a list too).
+    at most ``limit`` speeds (a list too; default
+    `brim_cli.limits.max_speeds`).
 
     Raises
     ------
@@ -59,6 +57,10 @@ def parse_speeds(text: str, limit: int = MAX_SPEEDS) -> list[float]:
     >>> parse_speeds("1, 2.5")
     [1.0, 2.5]
     """
+    if limit is None:
+        from brim_cli import limits
+
+        limit = limits.max_speeds()
     text = str(text)
     usage = "expected start:stop:step (e.g. 0:10:0.5) or a list such as 1,2.5,4"
     if ":" in text:

@@ -23,7 +23,7 @@ from sympy.physics.mechanics import Force, System, Torque, TorqueActuator, dynam
 
 from brim_cli.bicycle.grounds import GroundBase
 from brim_cli.core import REGISTRY, BrimBase, ModelBase
-from brim_cli.model_files import limits
+from brim_cli import limits
 from brim_cli.model_files.expressions import ExpressionError, evaluate, parse_expression, names_in
 from brim_cli.model_files.loader import LIST_HINT, LoadedFile, suggest
 from brim_cli.model_files.paths import PathError, resolve_path
@@ -505,8 +505,8 @@ def _check_output_rows(settings: dict[str, Any], out: _Collector) -> None:
         out.add(("simulation", "output_step") if "output_step" in settings else
                 ("simulation", "duration"),
                 f"duration {duration:g} s / output_step {step:g} s gives {rows:.4g} output "
-                f"rows, more than the limit of {limit} (raise output_step, or set "
-                f"BRIM_MAX_OUTPUT_ROWS to a larger number)")
+                f"rows, more than the limit of {limit} (raise output_step, or allow more: "
+                f"brim simulate --max-rows N, or BRIM_MAX_OUTPUT_ROWS=N)")
 
 
 def _controller_reads(entry: dict[str, Any]) -> tuple[KeyPath, set[str]] | None:
@@ -611,7 +611,8 @@ def _check_sweep(loaded: LoadedFile, out: _Collector) -> None:
     if points > limit:
         out.add(("sweep", "grid") if sweep.get("grid") else ("sweep", "random"),
                 f"the sweep has {points:.4g} points, more than the limit of {limit} (fewer "
-                "values, or set BRIM_MAX_SWEEP_POINTS to a larger number)")
+                "values, or allow more: brim sweep --max-points N, or "
+                "BRIM_MAX_SWEEP_POINTS=N)")
     for name, text in (sweep.get("set") or {}).items():
         try:
             parse_expression(text, sm.Symbol)

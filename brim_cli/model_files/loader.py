@@ -15,7 +15,7 @@ from typing import Any
 from pydantic import BaseModel, ValidationError
 
 from brim_cli.core import REGISTRY
-from brim_cli.model_files import limits
+from brim_cli import limits
 from brim_cli.model_files.schema import SCHEMA_VERSION, entry_model, model_file_class
 from brim_cli.model_files.sources import (
     Diagnostic, Document, FileError, KeyPath, Location, format_path, locate, read_document)

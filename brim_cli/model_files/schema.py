@@ -22,7 +22,7 @@ from pydantic import (
     create_model)
 
 import brim_cli  # noqa: F401  (registers every component)
-from brim_cli.model_files.limits import MAX_ITEMS
+from brim_cli.limits import MAX_ITEMS
 from brim_cli.core import REGISTRY, ConnectionBase, LoadGroupBase, ModelBase
 
 __all__ = ["SCHEMA_VERSION", "FiniteFloat", "ModelFile", "entry_model", "json_schema", "json_schema_text",

@@ -21,7 +21,7 @@ from typing import Any
 
 import yaml
 
-from brim_cli.model_files import limits
+from brim_cli import limits
 
 __all__ = ["Diagnostic", "Document", "FileError", "Location", "NotRegularFileError",
            "format_path", "locate", "read_document", "read_text"]

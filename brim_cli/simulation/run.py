@@ -30,9 +30,8 @@ from brim_cli.simulation.controllers import (
     ControllerError, SignalContext, bind_inputs, controller_from_dict)
 from brim_cli.simulation.simulator import InitializationError, SimulationResult, Simulator
 
-__all__ = ["MAX_ROWS", "PreparedRun", "prepare", "write_results"]
+__all__ = ["PreparedRun", "prepare", "write_results"]
 
-MAX_ROWS = 1_000_000  # output times of one simulation unless asked for more
 
 
 @dataclass
@@ -60,7 +59,8 @@ class PreparedRun:
         ------
         ValueError
             For a duration or output step that is not a positive finite number,
-            or more than ``max_rows`` (default `MAX_ROWS`) output times.
+            or more than ``max_rows`` output times (default
+            `brim_cli.limits.max_output_rows`).
         """
         end = float(duration if duration is not None else self.settings["duration"])
         step = float(self.settings.get("output_step", 0.01))
@@ -70,7 +70,9 @@ class PreparedRun:
         if not (math.isfinite(step) and step > 0):
             raise ValueError(f"simulation.output_step must be a positive finite number of "
                              f"seconds, not {step}")
-        limit = MAX_ROWS if max_rows is None else max_rows
+        from brim_cli import limits
+
+        limit = limits.max_output_rows() if max_rows is None else max_rows
         if end / step > limit:
             raise ValueError(f"{end:g} s every {step:g} s is {end / step:.3g} output rows; at "
                              f"most {limit} (a larger output_step, a shorter duration, or "

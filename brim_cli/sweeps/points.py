@@ -31,7 +31,7 @@ from brim_cli.model_files.expressions import ExpressionError, parse_expression
 from brim_cli.model_files.loader import suggest
 from brim_cli.model_files.sources import Diagnostic, FileError
 
-__all__ = ["MAX_POINTS", "Point", "SweepPlan", "plan_sweep"]
+__all__ = ["Point", "SweepPlan", "plan_sweep"]
 
 _SIMULATION_PREFIXES = ("initial_conditions.", "inputs.")
 
@@ -62,7 +62,6 @@ class SweepPlan:
     save_trajectories: bool
 
 
-MAX_POINTS = 100_000  # points of one sweep unless the caller allows more
 
 
 def _finite(value: Any, what: str) -> float:
@@ -96,8 +95,9 @@ def _speeds(text: Any) -> list[float]:
     return parse_speeds(str(text))
 
 
-def plan_sweep(built: BuiltModel, numeric: Any, max_points: int = MAX_POINTS) -> SweepPlan:
-    """The points of a model file's ``sweep:`` section (at most ``max_points``).
+def plan_sweep(built: BuiltModel, numeric: Any, max_points: int | None = None) -> SweepPlan:
+    """The points of a model file's ``sweep:`` section (at most ``max_points``, default
+    `brim_cli.limits.max_sweep_points`; validation refuses more already).
 
     Every value of a point is checked to be finite before any point is made,
     so a sweep with a bad value is refused before anything runs or is written.
@@ -108,6 +108,10 @@ def plan_sweep(built: BuiltModel, numeric: Any, max_points: int = MAX_POINTS) ->
         For unknown names, names that do not fit the computation, bad
         expressions or speeds, each located in the file.
     """
+    from brim_cli import limits
+
+    if max_points is None:
+        max_points = limits.max_sweep_points()
     loaded = built.file
     sweep = loaded.data.get("sweep")
     if not sweep:
