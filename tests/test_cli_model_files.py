@@ -136,7 +136,8 @@ def test_describe_symbols_flags_missing_values(tmp_path, capsys):
     (tmp_path / "no_values.yaml").write_text(text)
     assert main(["describe-symbols", str(tmp_path / "no_values.yaml"), "--csv"]) == 0
     out, err = capsys.readouterr()
-    assert out.splitlines()[0] == "symbol,kind,component,description,value,missing"
+    assert out.splitlines()[0] == ("symbol,kind,component,description,value,source,missing,"
+                                   "why_missing")
     assert "3 constant(s) without a value: front_frame_c, front_frame_d9, front_frame_k" in err
 
 
@@ -179,4 +180,5 @@ def test_derive_names_the_values_the_equations_still_need(tmp_path, capsys):
     path.write_text(text.replace("      wheel_iyy: wheel_mass * wheel_r**2 / 2\n", ""))
     assert main(["derive", str(path), "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)
-    assert summary["missing_values"] == {"in_equations": ["wheel_iyy"], "elsewhere": []}
+    assert summary["missing_values"] == {"in_equations": ["wheel_iyy"], "elsewhere": [],
+                                         "why": {}}

@@ -244,6 +244,14 @@ def check_output_folder(folder: str, *, option: str = "--output",
     if not os.access(existing, os.W_OK | os.X_OK):
         raise UsageError(f"cannot write in {existing}; choose another output folder "
                          f"({option})")
+    # Permissions do not tell everything (root, read-only or virtual file systems such
+    # as /proc): make and remove an empty folder where the outputs' scratch folder goes.
+    probe_in = path if is_dir else existing
+    try:
+        os.rmdir(tempfile.mkdtemp(dir=probe_in, prefix=".brim-probe-"))
+    except OSError as exc:
+        raise UsageError(f"cannot write the output folder {folder} (in {probe_in}: "
+                         f"{exc.strerror or exc}); choose another ({option})") from None
 
 
 def _file_mode() -> int:

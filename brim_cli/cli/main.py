@@ -232,7 +232,8 @@ def simulate(
         raise SimulationStopped(f"the initial conditions cannot satisfy the constraints: "
                                 f"{exc} Nothing was written.", 2) from None
     except ValueError as exc:
-        raise UsageError(f"{file}: the simulation cannot start: {exc}; {unchanged}") \
+        given = " (--duration)" if duration is not None else ""
+        raise UsageError(f"{file}: the simulation cannot start{given}: {exc}; {unchanged}") \
             from None
     settings = run.settings
     end = float(times[-1])

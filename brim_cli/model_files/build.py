@@ -283,6 +283,13 @@ def _read_parameter_set(base: Path, name: str, path: KeyPath, out: _Collector
         out.problems.extend(exc.diagnostics)
         return None
     content = document.data
+    kind = content.get("parameterization") if isinstance(content, dict) else None
+    if kind is not None and str(kind).lower() not in ("benchmark", "meijaard2007"):
+        where = document.diagnostic(("parameterization",), "")
+        out.add(path, f"cannot use parameter set {name}: its parameterization is {kind!r} "
+                f"(at {where.location}); brim_cli reads benchmark (Meijaard 2007) parameter "
+                "sets: parameterization: Benchmark")
+        return None
     inner: KeyPath = ("values",) if isinstance(content, dict) and "values" in content else ()
     raw = content.get("values") if inner else content
     if not isinstance(raw, dict) or not raw:
@@ -351,11 +358,16 @@ def build_model(loaded: LoadedFile, *, with_parameters: bool = True) -> BuiltMod
     except Exception as exc:  # noqa: BLE001 - modelling errors, reported at the model
         out.add(("model",), f"{type(exc).__name__}: {exc}")
         out.check()
+    if not system.q and not system.u:
+        out.add(("model", "type"), f"{type(root).__name__} {root.name!r} has no coordinates "
+                "or speeds: nothing in the model moves (a model is e.g. a WhippleBicycle, a "
+                "BicycleRider or a RollingDisc; 'brim list-components' lists them)")
+        out.check()
     gravity_symbol = _apply_gravity(loaded, root, system, components, out)
     extra = _apply_loads(loaded, root, system, components, out)
     _apply_split(loaded, system, out)
     vectors = _check_simulation(loaded, root, system, components, extra, out)
-    _check_sweep(loaded, out)
+    _check_sweep(loaded, root, system, gravity_symbol, out)
     out.check()
     built = BuiltModel(loaded, root, system, components, paths, ParameterValues(),
                        gravity_symbol, extra, vectors)
@@ -521,19 +533,43 @@ def _controller_reads(entry: dict[str, Any]) -> tuple[KeyPath, set[str]] | None:
 
 def _check_controllers(settings: dict[str, Any], root: ModelBase, system: System,
                        extra: list[sm.Basic], out: _Collector) -> None:
-    """Controller expressions are safe and finite, and no input reads itself."""
+    """Controllers drive inputs of the model and read its signals; their expressions are
+    safe and finite, and no input reads itself."""
     inputs = settings.get("inputs") or {}
     base = out.loaded.path.parent
     known = _known_symbols(root, extra)
+    states = {_name(s) for s in [*system.q, *system.u, *system.u_aux]}
+    model_inputs = {n for n, s in known.items() if _is_input(s)} - states
+    signals = states | model_inputs
+    gravity = out.loaded.data.get("gravity")
+    if isinstance(gravity, dict) or "gravity" not in out.loaded.data:
+        known = {**known, str((gravity or {}).get("symbol", "g")): sm.Symbol("g")}
     reads: dict[str, set[str]] = {}
     for name, entry in inputs.items():
         path = ("simulation", "inputs", name)
         if not isinstance(entry, dict):
             continue
+        if name not in model_inputs:
+            out.add(path, f"{name!r} is not an input of the model"
+                    f"{suggest(name, sorted(model_inputs))} (inputs: "
+                    f"{', '.join(sorted(model_inputs)) or 'none'})")
+            continue
+        for key in ("signal", "rate"):
+            if entry.get("type") in ("proportional", "pid") and \
+                    isinstance(entry.get(key), str) and entry[key] not in signals:
+                out.add((*path, key), f"unknown signal {entry[key]!r}"
+                        f"{suggest(entry[key], sorted(signals))} (signals are coordinates, "
+                        "speeds and inputs by name)")
         if entry.get("type") == "expression":
+            def resolve(n: str) -> sm.Basic:
+                if n != "t" and n not in known and n not in signals:
+                    raise ExpressionError(
+                        f"unknown name {n!r}{suggest(n, sorted(signals | set(known)))} (an "
+                        "expression reads t, coordinates, speeds, inputs and parameters)")
+                return known.get(n) or sm.Symbol(n)
+
             try:
-                parse_expression(entry.get("expression"),
-                                 lambda n: known.get(n) or sm.Symbol(n))
+                parse_expression(entry.get("expression"), resolve)
             except ExpressionError as exc:
                 out.add((*path, "expression"), str(exc))
                 continue
@@ -581,14 +617,27 @@ def _check_series_file(base: Path, name: str, path: KeyPath, out: _Collector) ->
                 "socket)")
 
 
-def _check_sweep(loaded: LoadedFile, out: _Collector) -> None:
-    """The size of a sweep and the safety of its expressions (the rest is checked by
-    'brim sweep' against the equations)."""
+def _check_sweep(loaded: LoadedFile, root: ModelBase, system: System,
+                 gravity: sm.Symbol | None, out: _Collector) -> None:
+    """The size of a sweep, its names (against the model's symbols; 'brim sweep' checks
+    them again against the equations' parameters) and its expressions."""
     sweep = loaded.data.get("sweep")
     if not isinstance(sweep, dict):
         return
-    points = 1
+    from brim_cli.sweeps.points import check_sweep_names
+
+    parameters = {_name(s) for s in root.get_all_symbols() if not _is_input(s)}
+    if gravity is not None:
+        parameters.add(str(gravity))
+    check_sweep_names(sweep, loaded.data.get("simulation"), sorted(parameters),
+                      [_name(s) for s in [*system.q, *system.u]],
+                      lambda path, message: out.add(("sweep", *path), message))
+    points, largest, largest_count = 1, None, 0
     for name, axis in (sweep.get("grid") or {}).items():
+        count = int(axis.get("count", 1)) if isinstance(axis, dict) else \
+            len(axis) if isinstance(axis, list) else 1
+        if count > largest_count:
+            largest, largest_count = name, count
         if isinstance(axis, dict):
             points *= int(axis.get("count", 1))
             if axis.get("start", 0) > axis.get("stop", 0):
@@ -609,15 +658,10 @@ def _check_sweep(loaded: LoadedFile, out: _Collector) -> None:
                         f"[{high}, {low}] (low, high)")
     limit = limits.max_sweep_points()
     if points > limit:
-        out.add(("sweep", "grid") if sweep.get("grid") else ("sweep", "random"),
+        out.add(("sweep", "grid", largest) if largest is not None else ("sweep", "random"),
                 f"the sweep has {points:.4g} points, more than the limit of {limit} (fewer "
                 "values, or allow more: brim sweep --max-points N, or "
                 "BRIM_MAX_SWEEP_POINTS=N)")
-    for name, text in (sweep.get("set") or {}).items():
-        try:
-            parse_expression(text, sm.Symbol)
-        except ExpressionError as exc:
-            out.add(("sweep", "set", name), str(exc))
     speeds = sweep.get("speeds")
     if isinstance(speeds, str):
         from brim_cli.dynamics.stability import parse_speeds

@@ -129,7 +129,13 @@ def _data_path(data: Any, loc: tuple[Any, ...], missing: bool = False) -> KeyPat
     current = data
     for i, part in enumerate(loc):
         if isinstance(current, dict):
-            if part in current:
+            rest = loc[i + 1:]
+            # A tag can share its name with a key ({bicycle: Browser, include_rider: x} is
+            # the union member "bicycle"): a key holding a scalar cannot be descended into,
+            # so when a name of the location follows that is a key here, this is the tag.
+            is_tag = part in current and not isinstance(current[part], dict | list) and \
+                bool(rest) and rest[0] in current
+            if part in current and not is_tag:
                 path.append(part)
                 current = current[part]
             elif missing and i == len(loc) - 1:
@@ -242,9 +248,11 @@ def _plain_message(error: dict[str, Any], data: Any, path: KeyPath) -> str:
         return f"unknown key {key!r}{hint}{listing}"
     if kind == "missing":
         return f"missing required key {path[-1]!r}" if path else "missing required key"
-    if kind == "string_pattern_mismatch" and path and path[-1] == "name":
+    if kind == "string_pattern_mismatch" and path and path[-1] in ("name", "symbol") or \
+            kind == "string_pattern_mismatch" and len(path) > 1 and path[-2] in (
+                "q_dependent", "u_dependent"):
         return (f"{error.get('input')!r} is not a valid name: use letters, digits and "
-                "underscores, not starting with a digit")
+                "underscores, not starting with a digit or with two underscores")
     if kind == "literal_error" and path == ("schema_version",):
         return f"schema_version must be {SCHEMA_VERSION}, not {error.get('input')!r}"
     if kind in ("model_type", "dict_type", "model_attributes_type", "list_type",

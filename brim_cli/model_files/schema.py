@@ -31,8 +31,10 @@ __all__ = ["SCHEMA_VERSION", "FiniteFloat", "ModelFile", "entry_model", "json_sc
 SCHEMA_VERSION = 1
 FiniteFloat = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 """A finite number: an integer or a float, not a boolean, not text, not nan or inf."""
-Identifier = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$", max_length=100,
-                                  description="A Python identifier; it prefixes the symbols.")]
+Identifier = Annotated[str, Field(pattern=r"^(?:[A-Za-z]|_[A-Za-z0-9]|_$)[A-Za-z0-9_]*$",
+                                  max_length=100,
+                                  description="A Python identifier not starting with two "
+                                  "underscores; it prefixes the symbols.")]
 Expression = Annotated[StrictInt | FiniteFloat | StrictStr, Field(
     description="A number or an expression of numbers, symbol names, + - * / ** and "
                 "elementary functions (sin, cos, sqrt, ...).")]

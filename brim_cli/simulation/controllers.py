@@ -39,10 +39,15 @@ __all__ = ["CONTROLLERS", "Controller", "ControllerError", "SignalContext", "bin
 class ControllerError(ValueError):
     """A controller cannot be set up (unknown signal, bad file, loop of inputs).
 
-    ``input_name`` is the input whose controller failed, when known.
+    ``input_name`` is the input whose controller failed, when known; ``key`` the
+    setting of that controller the problem is in (e.g. ``"q"``), when known.
     """
 
     input_name: str | None = None
+
+    def __init__(self, message: str, key: str | None = None) -> None:
+        super().__init__(message)
+        self.key = key
 
 
 class SignalContext:
@@ -368,12 +373,13 @@ class LQR(Controller):
         weights = np.atleast_1d(np.asarray(p.q, dtype=float))
         if weights.size not in (1, len(keep)):
             raise ControllerError(f"q needs 1 or {len(keep)} weights (states: "
-                                  f"{', '.join(map(str, kept))})")
+                                  f"{', '.join(map(str, kept))})", key="q")
         q = np.diag(np.broadcast_to(weights, (len(keep),)))
         try:
             riccati = solve_continuous_are(a, b, q, np.array([[p.r]]))
         except (np.linalg.LinAlgError, ValueError) as exc:
-            raise ControllerError(f"no LQR gains at {p.speed} m/s: {exc}") from None
+            raise ControllerError(f"no LQR gains at {p.speed} m/s: {exc}", key="speed") \
+                from None
         gains = (b.T @ riccati / p.r).ravel()
         index = [numeric.state.index(s) for s in kept]
         reference = state[index]
@@ -395,10 +401,19 @@ class TimeSeries(Controller):
         time_column: str = "t"
 
     def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
-        p = self.parameters
-        path = context.base_dir / p.file
+        try:
+            times, values = self._read(context.base_dir / self.parameters.file)
+        except ControllerError as exc:
+            exc.key = exc.key or "file"
+            raise
+        return lambda t, x: float(np.interp(t, times, values))
+
+    def _read(self, path: Path) -> tuple[np.ndarray, np.ndarray]:
+        """Times and values of the CSV file, every number checked where it is."""
         import os
         import stat
+
+        p = self.parameters
 
         try:
             mode = os.stat(path).st_mode
@@ -445,7 +460,7 @@ class TimeSeries(Controller):
             raise ControllerError(f"{path}:{line}:{columns[p.time_column] + 1}: the times must "
                                   f"increase ({times[backwards[0] + 1]:g} after "
                                   f"{times[backwards[0]]:g})")
-        return lambda t, x: float(np.interp(t, times, values))
+        return times, values
 
 
 def controller_from_dict(data: Mapping[str, Any]) -> Controller:

@@ -183,6 +183,8 @@ def simulator_for(numeric: Any, motion: Any, values: dict[sm.Basic, float],
     except ControllerError as exc:
         where = ("simulation", "inputs", exc.input_name) if exc.input_name else \
             ("simulation", "inputs")
+        if exc.input_name and exc.key:
+            where = (*where, exc.key)
         raise FileError([locate(where, str(exc))]) from None
     simulator.inputs = {r: functions[_name(r)] for r in numeric.inputs}
     simulator.initial_conditions = guess

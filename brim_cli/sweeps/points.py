@@ -167,25 +167,8 @@ def plan_sweep(built: BuiltModel, numeric: Any, max_points: int | None = None) -
         if low > high:
             problem(("random", "ranges", name), f"the range [{low:g}, {high:g}] is reversed")
     names = [*axes, *((random or {}).get("ranges") or {})]
-    if not names:
-        problem(("grid",), "nothing to sweep: give 'grid' or 'random' names")
-    for name in names:
-        where = ("grid", name) if name in axes else ("random", "ranges", name)
-        if name in axes and random and name in random["ranges"]:
-            problem(where, f"{name!r} is both in the grid and in the random ranges")
-        if name.startswith(_SIMULATION_PREFIXES) or name == "duration":
-            if compute != "simulation":
-                problem(where, f"{name!r} is a simulation setting; this sweep computes "
-                        "eigenvalues")
-            elif simulation:
-                _check_simulation_name(name, simulation, numeric, where, problem)
-        elif name not in parameters and not _used_in(name, set_entries):
-            problem(where, f"{name!r} is not a parameter of the equations of motion"
-                    f"{suggest(name, parameters)}, nor used in 'set'")
-    for name in set_entries:
-        if name not in parameters:
-            problem(("set", name), f"{name!r} is not a parameter of the equations of motion"
-                    f"{suggest(name, parameters)}")
+    check_sweep_names(sweep, simulation, parameters,
+                      [symbol_name(s) for s in numeric.state], problem)
     if problems:
         raise FileError(problems)
 
@@ -226,6 +209,55 @@ def plan_sweep(built: BuiltModel, numeric: Any, max_points: int | None = None) -
     return SweepPlan(compute, speeds, names, points, bool(sweep.get("save_trajectories")))
 
 
+def check_sweep_names(sweep: dict[str, Any], simulation: dict[str, Any] | None,
+                      parameters: Any, states: list[str], problem: Any) -> None:
+    """Every swept name means something: a parameter, a name used in ``set``, or a
+    simulation setting (``duration``, ``initial_conditions.X``, ``inputs.X.Y``).
+
+    ``parameters`` are the names a sweep may set, ``states`` the coordinates and speeds;
+    ``problem(path, message)`` is called for each problem (paths below ``sweep``). The
+    same check runs at validation (with the model's symbols) and before a sweep (with
+    the equations' parameters).
+    """
+    random = sweep.get("random") or {}
+    grid = sweep.get("grid") or {}
+    ranges = random.get("ranges") or {}
+    set_entries = dict(sweep.get("set") or {})
+    names = [*grid, *ranges]
+    if not names:
+        problem(("grid",), "nothing to sweep: give 'grid' or 'random' names")
+    for name in names:
+        where = ("grid", name) if name in grid else ("random", "ranges", name)
+        if name in grid and name in ranges:
+            problem(where, f"{name!r} is both in the grid and in the random ranges")
+        if name.startswith(_SIMULATION_PREFIXES) or name == "duration":
+            if sweep.get("compute") != "simulation":
+                problem(where, f"{name!r} is a simulation setting; this sweep computes "
+                        "eigenvalues")
+            elif simulation:
+                _check_simulation_name(name, simulation, states, where, problem)
+        elif name not in parameters and not _used_in(name, set_entries):
+            problem(where, f"{name!r} is not a parameter of the equations of motion"
+                    f"{suggest(name, parameters)}, nor used in 'set'")
+    for name in set_entries:
+        if name not in parameters:
+            problem(("set", name), f"{name!r} is not a parameter of the equations of motion"
+                    f"{suggest(name, parameters)}")
+        else:
+            try:
+                parse_expression(set_entries[name], lambda n: _known_name(
+                    n, parameters, names))
+            except ExpressionError as exc:
+                problem(("set", name), str(exc))
+
+
+def _known_name(name: str, parameters: Any, swept: list[str]) -> sm.Basic:
+    if name in parameters or name in swept:
+        return sm.Symbol(name)
+    raise ExpressionError(f"unknown name {name!r}{suggest(name, [*parameters, *swept])} "
+                          "(use swept names and parameters)")
+
+
 def _used_in(name: str, expressions: dict[str, Any]) -> bool:
     found: set[str] = set()
     for text in expressions.values():
@@ -245,7 +277,7 @@ def _number(name: str, scope: dict[str, float]) -> sm.Basic:
                    "parameters)")
 
 
-def _check_simulation_name(name: str, simulation: dict, numeric: Any, where: tuple,
+def _check_simulation_name(name: str, simulation: dict, states: list[str], where: tuple,
                            problem: Any) -> None:
     from brim_cli.simulation.controllers import CONTROLLERS
 
@@ -253,7 +285,6 @@ def _check_simulation_name(name: str, simulation: dict, numeric: Any, where: tup
         return
     head, _, rest = name.partition(".")
     if head == "initial_conditions":
-        states = [symbol_name(s) for s in numeric.state]
         if rest != "forward_speed" and rest not in states:
             problem(where, f"{rest!r} is not a coordinate or speed of the model"
                     f"{suggest(rest, [*states, 'forward_speed'])}")

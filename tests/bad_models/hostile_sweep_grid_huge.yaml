@@ -1,4 +1,4 @@
-# expect: 18:3 sweep.grid the sweep has 1e+15 points, more than the limit of 100000 (fewer values, or set
+# expect: 19:5 sweep.grid.wheel_mass the sweep has 1e+15 points, more than the limit of 100000 (fewer values, or allow more: brim sweep --max-points N
 schema_version: 1
 model:
   type: RollingDisc

@@ -6,4 +6,4 @@ model:
   ground: {type: FlatGround, name: ground}
   wheel: {type: KnifeEdgeWheel, name: wheel}
   tire: {type: InContactTire, name: tire}
-sweep: {compute: eigenvalues, speeds: '0:1e300:1e-300', grid: {a: [1]}}
+sweep: {compute: eigenvalues, speeds: '0:1e300:1e-300', grid: {wheel_mass: [1]}}
