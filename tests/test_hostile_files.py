@@ -267,11 +267,15 @@ def test_a_symlink_loop_is_reported_at_the_include(tmp_path, capsys):
 def test_an_include_cycle_is_reported_at_the_including_key(tmp_path, capsys):
     (tmp_path / "wheel.yaml").write_text("schema_version: 1\nmodel: {file: top.yaml}\n")
     top = _including(tmp_path, "wheel.yaml")
-    # the cycle closes in wheel.yaml, at its own file: key
+    # the cycle closes in wheel.yaml, at its own file: key; it is reported at the include
+    # of the file the user gave, naming that place
     assert main(["validate", str(top)]) == 1
     out = capsys.readouterr().out
-    assert out.startswith(f"{tmp_path / 'wheel.yaml'}:2:9: error: model.wheel.file: "
-                          "include cycle: top.yaml -> wheel.yaml -> top.yaml"), out
+    line = next(n for n, text in enumerate(top.read_text().splitlines(), 1)
+                if "wheel.yaml" in text)
+    assert out.startswith(f"{top}:{line}:"), out
+    assert "model.wheel.file: include cycle: top.yaml -> wheel.yaml -> top.yaml (at " \
+        f"{tmp_path / 'wheel.yaml'}:2:9, in an included file)" in out, out
 
 
 def test_a_deep_include_chain_is_refused(tmp_path, capsys):

@@ -66,7 +66,7 @@ class KnifeEdgeWheel(WheelBase):
 
     def _define_objects(self) -> None:
         super()._define_objects()
-        self._add_symbol("r", "Radius of the wheel.")
+        self._add_symbol("r", "Radius of the wheel.", positive=True)
 
     @property
     def radius(self) -> Any:
@@ -98,7 +98,7 @@ class ToroidalWheel(WheelBase):
     def _define_objects(self) -> None:
         super()._define_objects()
         self._add_symbol("r", "Radius from the wheel centre to the centre of the crown's "
-                         "cross section (major radius of the torus).")
+                         "cross section (major radius of the torus).", positive=True)
         self._add_symbol("tr", "Transverse radius of curvature of the crown (minor radius "
                          "of the torus).")
 

@@ -56,10 +56,13 @@ class SymbolInfo:
 
     ``kind`` is ``"parameter"`` (a constant), ``"input"`` (a specified function
     of time) or ``"reaction"`` (a force the equations of motion determine).
+    ``positive`` says that only a value above zero makes sense (a wheel radius);
+    model files check it where the value is given.
     """
 
     description: str
     kind: str = "parameter"
+    positive: bool = False
 
 
 def _symbols_of(expr: Any) -> set[sm.Basic]:
@@ -137,10 +140,12 @@ class BrimBase:
         return ", ".join(f"{self._name}_{s.name}" for s in syms)
 
     # Declaring symbols, coordinates and bodies ------------------------------------
-    def _add_symbol(self, key: str, description: str, *, kind: str = "parameter") -> Any:
+    def _add_symbol(self, key: str, description: str, *, kind: str = "parameter",
+                    positive: bool = False) -> Any:
         """Create ``symbols[key]`` named ``<name>_<key>`` with its description.
 
-        A value the user already put in ``symbols[key]`` is kept.
+        A value the user already put in ``symbols[key]`` is kept. ``positive``: only
+        values above zero make sense (see `SymbolInfo`).
         """
         if kind not in ("parameter", "input", "reaction"):
             raise ValueError(f"Unknown symbol kind {kind!r}.")
@@ -150,7 +155,7 @@ class BrimBase:
             name = f"{self._name}_{key}"
             self.symbols[key] = (sm.Symbol(name) if kind == "parameter"
                                  else dynamicsymbols(name))
-        self._symbol_info[key] = SymbolInfo(description, kind)
+        self._symbol_info[key] = SymbolInfo(description, kind, positive)
         return self.symbols[key]
 
     def _describe_state(self, symbol: sm.Basic, description: str) -> sm.Basic:

@@ -55,6 +55,8 @@ class BuiltModel:
     """Animation vectors of the simulation section, resolved: point, vector, name, ..."""
     sources: dict[sm.Basic, str] = field(default_factory=dict)
     """Where each value came from, e.g. ``"bicycle Balanceassistv1 (its g)"``."""
+    origins: dict[sm.Basic, KeyPath] = field(default_factory=dict)
+    """The key of the file that gave each value (for diagnostics)."""
 
     @property
     def symbols(self) -> set[sm.Basic]:
@@ -195,13 +197,15 @@ def _parameter_values(built: BuiltModel, out: _Collector) -> None:
     data_set_gravity = built.gravity is not None and built.sources.get(built.gravity) in (
         "default", None) and "value" not in (loaded.data.get("gravity") or {})
 
-    def take(new: ParameterValues, source: str, data_set: Any = None) -> None:
+    def take(new: ParameterValues, source: str, key: KeyPath, data_set: Any = None) -> None:
         values.update(new)
         built.sources.update(dict.fromkeys(new, source))
+        built.origins.update(dict.fromkeys(new, key))
         g = gravity_given(data_set) if data_set is not None else None
         if data_set_gravity and g is not None:
             values[built.gravity] = g
             built.sources[built.gravity] = f"{source} (its g)"
+            built.origins[built.gravity] = key
 
     for i, entry in enumerate(loaded.data.get("parameters") or []):
         path = ("parameters", i)
@@ -214,7 +218,7 @@ def _parameter_values(built: BuiltModel, out: _Collector) -> None:
                     f" with rider {entry['rider']}" if entry.get("rider") else "")
                 take(root.get_param_values(
                     bicycle, include_rider=bool(entry.get("include_rider", False))),
-                    source, bicycle)
+                    source, (*path, "bicycle"), bicycle)
             except BicycleParameterError as exc:
                 key = "bicycle"
                 if "rider" in str(exc) and "rider" in entry:
@@ -232,7 +236,8 @@ def _parameter_values(built: BuiltModel, out: _Collector) -> None:
             try:
                 data_set = _ParameterSet(Path(entry["parameter_set"]).stem, numbers)
                 take(root.get_param_values(data_set),
-                     f"parameter set {entry['parameter_set']}", data_set)
+                     f"parameter set {entry['parameter_set']}", (*path, "parameter_set"),
+                     data_set)
             except (ValueError, TypeError, KeyError, ZeroDivisionError,
                     BicycleParameterError) as exc:
                 out.add((*path, "parameter_set"),
@@ -259,8 +264,16 @@ def _parameter_values(built: BuiltModel, out: _Collector) -> None:
                             "(give it in an earlier entry)")
                     values[symbol] = evaluate(expr.xreplace(values))
                     built.sources[symbol] = f"parameters[{i}].values"
+                    built.origins[symbol] = key_path
                 except (ExpressionError, TypeError) as exc:
                     out.add(key_path, str(exc))
+    for comp in root._walk():
+        for symbol, info in comp.symbol_info.items():
+            value = values.get(symbol)
+            if info.positive and value is not None and not value > 0:
+                out.add(built.origins.get(symbol, ("parameters",)),
+                        f"{_name(symbol)} = {value:g}: {info.description.rstrip('.').lower()} "
+                        "must be above zero")
 
 
 def _read_parameter_set(base: Path, name: str, path: KeyPath, out: _Collector

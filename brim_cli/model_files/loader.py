@@ -56,21 +56,29 @@ class LoadedFile:
 
 def _resolve_includes(document: Document, data: Any, path: KeyPath, locations: dict,
                       stack: list[Path], problems: list[Diagnostic], included: list[Path],
-                      texts: dict, local: KeyPath | None = None) -> Any:
+                      texts: dict, local: KeyPath | None = None,
+                      via: tuple[Location, str] | None = None) -> Any:
     """Replace ``{file: other}`` entries under ``model`` by the other file's model.
 
     ``path`` is the key path in the merged data, ``local`` the same place in
     ``document`` (they differ inside an included file): problems with an include are
-    reported at its ``file:`` key in the file that includes.
+    reported at its ``file:`` key in the file that includes. ``via`` is the include
+    of the file the user gave that leads here: a problem deeper down is reported
+    there, naming where it is, so the user's own file always says where to look.
     """
     local = path if local is None else local
     if isinstance(data, dict):
         if set(data) == {"file"} and path[:1] == ("model",) and len(path) > 1:
             where = document.locate((*local, "file"))
             key = format_path((*path, "file"))
+            outer = via or (where, key)
 
             def problem(message: str) -> None:
-                problems.append(Diagnostic(where, key, message))
+                if via is None:
+                    problems.append(Diagnostic(where, key, message))
+                else:
+                    problems.append(Diagnostic(via[0], via[1], f"{message} (at {where}, "
+                                                                "in an included file)"))
 
             if not isinstance(data["file"], str) or not data["file"].strip():
                 problem("an include names a model file: {file: other.yaml}")
@@ -110,12 +118,14 @@ def _resolve_includes(document: Document, data: Any, path: KeyPath, locations: d
                 if key_path[:1] == ("model",):
                     texts[(*path, *key_path[1:])] = text
             return _resolve_includes(other, other.data["model"], path, locations,
-                                     [*stack, target], problems, included, texts, ("model",))
+                                     [*stack, target], problems, included, texts, ("model",),
+                                     outer)
         return {k: _resolve_includes(document, v, (*path, k), locations, stack, problems,
-                                     included, texts, (*local, k)) for k, v in data.items()}
+                                     included, texts, (*local, k), via)
+                for k, v in data.items()}
     if isinstance(data, list):
         return [_resolve_includes(document, v, (*path, i), locations, stack, problems, included,
-                                  texts, (*local, i))
+                                  texts, (*local, i), via)
                 for i, v in enumerate(data)]
     return data
 

@@ -192,6 +192,15 @@ def simulator_for(numeric: Any, motion: Any, values: dict[sm.Basic, float],
     if fall is not None and motion.roll is not None:
         limit = float((fall or {}).get("roll_limit", 1.0))
         index = motion.roll
+        roll = _name(numeric.state[index])
+        start = float(guess.get(numeric.state[index], 0.0))
+        if not abs(start) < limit:
+            raise FileError([locate(
+                ("simulation", "initial_conditions", roll) if roll in initial else
+                ("simulation", "fall", "roll_limit"),
+                f"the initial roll {roll} = {start:g} rad is past the fall limit of "
+                f"{limit:g} rad: the bicycle would start fallen (give a smaller roll, or a "
+                "larger simulation.fall.roll_limit, or fall: null for no fall event)")])
         simulator.events = [("fell", lambda t, x: limit - abs(x[index]))]
     simulator.initialize()
     # Evaluate every input once at the start: inputs that read each other in a loop
