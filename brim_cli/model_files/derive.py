@@ -148,7 +148,7 @@ def derive(built: BuiltModel, *, use_cache: bool = True, progress: Any = None) -
     say("generating the numeric code")
     numeric = eoms.compile()
     timings["numeric"] = time.perf_counter() - start
-    exports = symbolic_exports(eoms)
+    exports = symbolic_exports(eoms, components=[c.name for c in built.root._walk()])
     if use_cache:
         try:
             _write_atomically(folder, {"numeric.json": json.dumps(numeric.to_dict()),
