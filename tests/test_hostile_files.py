@@ -402,3 +402,29 @@ def test_ordinary_values_evaluate():
     assert evaluate(parse_expression("atan2(1, 1) * 4")) == pytest.approx(3.141592653589793)
     assert evaluate(parse_expression("max(1, 2, -3) + abs(-1) + sign(-2)")) == 2
     assert evaluate(parse_expression("10**-300")) == pytest.approx(1e-300)
+
+
+@pytest.mark.parametrize("kind, accepted", [("Benchmark", True), ("benchmark", True),
+                                            ("principal", False), ("Moore2012", False)])
+def test_a_parameter_set_must_be_a_benchmark_set(kind, accepted, tmp_path, capsys):
+    """bicycleparameters' YAML sets name their parameterization; only the benchmark one
+    (Meijaard 2007) means what brim_cli reads from it."""
+    import yaml
+
+    from brim_cli.parameters import data_path
+
+    values = {}
+    for line in (data_path() / "bicycles" / "Benchmark" / "Parameters" /
+                 "BenchmarkBenchmark.txt").read_text().splitlines():
+        name, _, number = line.partition("=")
+        values[name.strip()] = float(number.split("+/-")[0])
+    (tmp_path / "set.yml").write_text(yaml.safe_dump({"parameterization": kind,
+                                                      "values": values}))
+    path = tmp_path / "uses.yaml"
+    path.write_text(DISC_MODEL + "parameters:\n  - parameter_set: set.yml\n")
+    if accepted:
+        assert main(["validate", str(path)]) == 0
+        capsys.readouterr()
+    else:
+        out = refused(path, tmp_path, capsys, "9:5", f"its parameterization is {kind!r}")
+        assert "set.yml:1:" in out

@@ -495,6 +495,18 @@ def _check_simulation(loaded: LoadedFile, root: ModelBase, system: System,
             out.add(("simulation", "initial_conditions", name),
                     f"{name!r} is not a coordinate or speed of the model"
                     f"{suggest(name, sorted(states | {'forward_speed'}))}")
+    roll = next((c.roll_coordinate for c in root._walk() if hasattr(c, "roll_coordinate")),
+                None)
+    given = (settings.get("initial_conditions") or {}).get(_name(roll)) if roll is not None \
+        else None
+    fall = settings.get("fall", {})
+    if isinstance(given, int | float) and fall is not None:
+        from brim_cli.simulation.run import starts_fallen
+
+        fallen = starts_fallen(_name(roll), float(given),
+                               float((fall or {}).get("roll_limit", 1.0)))
+        if fallen:
+            out.add(("simulation", "initial_conditions", _name(roll)), fallen)
     known = _known_symbols(root, extra)
     vectors = []
     for i, entry in enumerate((settings.get("animation") or {}).get("vectors") or []):

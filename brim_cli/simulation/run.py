@@ -124,6 +124,15 @@ def prepare(derived: Derived) -> PreparedRun:
                        None if motion.roll is None else derived.numeric.state[motion.roll])
 
 
+def starts_fallen(roll: str, value: float, limit: float) -> str | None:
+    """Why a run whose roll starts at ``value`` cannot start, or None."""
+    if abs(value) < limit:
+        return None
+    return (f"the initial roll {roll} = {value:g} rad is past the fall limit of {limit:g} "
+            "rad: the bicycle would start fallen (give a smaller roll, or a larger "
+            "simulation.fall.roll_limit, or fall: null for no fall event)")
+
+
 def simulator_for(numeric: Any, motion: Any, values: dict[sm.Basic, float],
                   settings: dict[str, Any], base_dir: Path,
                   locate: Callable[[tuple, str], Diagnostic]) -> Simulator:
@@ -193,14 +202,11 @@ def simulator_for(numeric: Any, motion: Any, values: dict[sm.Basic, float],
         limit = float((fall or {}).get("roll_limit", 1.0))
         index = motion.roll
         roll = _name(numeric.state[index])
-        start = float(guess.get(numeric.state[index], 0.0))
-        if not abs(start) < limit:
+        fallen = starts_fallen(roll, float(guess.get(numeric.state[index], 0.0)), limit)
+        if fallen:
             raise FileError([locate(
                 ("simulation", "initial_conditions", roll) if roll in initial else
-                ("simulation", "fall", "roll_limit"),
-                f"the initial roll {roll} = {start:g} rad is past the fall limit of "
-                f"{limit:g} rad: the bicycle would start fallen (give a smaller roll, or a "
-                "larger simulation.fall.roll_limit, or fall: null for no fall event)")])
+                ("simulation", "fall", "roll_limit"), fallen)])
         simulator.events = [("fell", lambda t, x: limit - abs(x[index]))]
     simulator.initialize()
     # Evaluate every input once at the start: inputs that read each other in a loop

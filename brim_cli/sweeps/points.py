@@ -237,8 +237,8 @@ def check_sweep_names(sweep: dict[str, Any], simulation: dict[str, Any] | None,
             elif simulation:
                 _check_simulation_name(name, simulation, states, where, problem)
         elif name not in parameters and not _used_in(name, set_entries):
-            problem(where, f"{name!r} is not a parameter of the equations of motion"
-                    f"{suggest(name, parameters)}, nor used in 'set'")
+            problem(where, f"{name!r} is not a parameter of the equations of motion, nor "
+                    f"used in 'set'{suggest(name, parameters)}")
     for name in set_entries:
         if name not in parameters:
             problem(("set", name), f"{name!r} is not a parameter of the equations of motion"

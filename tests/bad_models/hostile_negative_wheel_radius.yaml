@@ -1,0 +1,18 @@
+# expect: 18:7 parameters[1].values.front_wheel_r front_wheel_r = -0.35: radius of the wheel must be above zero
+schema_version: 1
+model:
+  type: WhippleBicycle
+  name: bicycle
+  ground: {type: FlatGround, name: ground}
+  rear_frame: {type: RigidRearFrame, name: rear_frame}
+  front_frame: {type: RigidFrontFrame, name: front_frame}
+  rear_wheel: {type: KnifeEdgeWheel, name: rear_wheel}
+  front_wheel: {type: KnifeEdgeWheel, name: front_wheel}
+  rear_tire: {type: NonHolonomicTire, name: rear_tire}
+  front_tire: {type: NonHolonomicTire, name: front_tire}
+  load_groups:
+    - {type: SteerTorque, name: steer}
+parameters:
+  - bicycle: Benchmark
+  - values:
+      front_wheel_r: -0.35
