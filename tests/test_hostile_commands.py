@@ -499,23 +499,36 @@ def test_a_closed_pipe_ends_quietly():
     assert b"Traceback" not in err
 
 
+def _long_simulation(path: Path, earlier: Path) -> subprocess.Popen:
+    """``brim simulate`` of a long run, with Ctrl-C and SIGTERM at their defaults in the
+    child (a test run started in the background inherits an ignored SIGINT)."""
+    def defaults() -> None:
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+    return subprocess.Popen([sys.executable, "-m", "brim_cli", "simulate", str(path), "-o",
+                             str(earlier), "--max-rows", "10000000"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            cwd=ROOT, preexec_fn=defaults)
+
+
 def test_ctrl_c_during_a_simulation_writes_nothing(tmp_path, earlier):
     path = _model(tmp_path, DISC, lambda s: s.replace("duration: 3.0", "duration: 3000.0"))
     before = snapshot(earlier)
-    process = subprocess.Popen([sys.executable, "-m", "brim_cli", "simulate", str(path), "-o",
-                                str(earlier), "--max-rows", "10000000"],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                               cwd=ROOT)
-    deadline = time.time() + 50
-    while time.time() < deadline:  # wait until it simulates
-        time.sleep(0.5)
-        if process.poll() is not None:
-            break
-        if any(p.name.startswith(".") for p in earlier.parent.iterdir()) or \
-                time.time() > deadline - 40:
-            break
-    process.send_signal(signal.SIGINT)
-    _, err = process.communicate(timeout=60)
+    process = _long_simulation(path, earlier)
+    try:
+        deadline = time.time() + 50
+        while time.time() < deadline:  # wait until it simulates
+            time.sleep(0.5)
+            if process.poll() is not None:
+                break
+            if any(p.name.startswith(".") for p in earlier.parent.iterdir()) or \
+                    time.time() > deadline - 40:
+                break
+        process.send_signal(signal.SIGINT)
+        _, err = process.communicate(timeout=60)
+    finally:
+        process.kill()
     assert process.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err
     assert snapshot(earlier) == before
@@ -607,13 +620,13 @@ def test_names_with_a_nul_byte(capsys):
 def test_sigterm_cleans_up_like_ctrl_c(tmp_path, earlier):
     path = _model(tmp_path, DISC, lambda s: s.replace("duration: 3.0", "duration: 3000.0"))
     before = snapshot(earlier)
-    process = subprocess.Popen([sys.executable, "-m", "brim_cli", "simulate", str(path), "-o",
-                                str(earlier), "--max-rows", "10000000"],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                               cwd=ROOT)
-    time.sleep(8)
-    process.terminate()
-    _, err = process.communicate(timeout=60)
+    process = _long_simulation(path, earlier)
+    try:
+        time.sleep(8)
+        process.terminate()
+        _, err = process.communicate(timeout=60)
+    finally:
+        process.kill()
     assert process.returncode == 130, err
     assert "Traceback" not in err
     assert snapshot(earlier) == before

@@ -251,6 +251,12 @@ def _read_yaml(name: str, text: str) -> Document:
             where = _mark(name, mark)
             problem = exc.problem or str(exc)
             context = (exc.context or "").strip()
+            if "maximum nesting depth" in problem:
+                # libyaml (PyYAML >= 6.0.5) stops deep nesting itself, before our limit
+                # sees it: the same limit, in our words
+                raise FileError([Diagnostic(where, "(file)", f"nested more than "
+                                            f"{limits.MAX_DEPTH} levels deep: flatten the "
+                                            "file")]) from None
             if context.startswith("found duplicate anchor") and exc.context_mark is not None:
                 problem = (f"{context.split(';')[0]} (first at line "
                            f"{exc.context_mark.line + 1}): give each anchor its own name")
