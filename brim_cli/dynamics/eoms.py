@@ -473,6 +473,16 @@ class NumericEquationsOfMotion:
         self._functions = {}
         self.engine = Engine(self.spec)
 
+    @property
+    def compiled(self) -> Any:
+        """The same equations as CasADi functions (`brim_cli.dynamics.compiled`), made on
+        first use: what simulation, linearization and optimization evaluate."""
+        if getattr(self, "_compiled", None) is None:
+            from brim_cli.dynamics.compiled import CompiledModel
+
+            self._compiled = CompiledModel(self.spec, len(self.parameters))
+        return self._compiled
+
     # Sizes and names -------------------------------------------------------------------------
     @property
     def n_q(self) -> int:

@@ -94,6 +94,15 @@ class Engine:
     """
 
     def __init__(self, spec: dict[str, Any]) -> None:
+        self._sizes(spec)
+        sources, sizes = spec["sources"], spec["outputs"]
+        self._dynamics = CompiledFunction(sources["dynamics"], "dynamics", sizes["dynamics"])
+        self._holonomic = CompiledFunction(sources["holonomic"], "holonomic", sizes["holonomic"])
+        self._velocity = CompiledFunction(sources["velocity_constraints"], "velocity_constraints",
+                                   sizes["velocity_constraints"])
+        self._potential = CompiledFunction(sources["potential_energy"], "potential_energy", 1)
+
+    def _sizes(self, spec: dict[str, Any]) -> None:
         self.spec = spec
         self.n_q, self.n_u, self.n_aux = spec["n_q"], spec["n_u"], spec["n_aux"]
         self.n_all = self.n_u + self.n_aux
@@ -106,12 +115,6 @@ class Engine:
         self.torque_bodies = np.array(spec["torque_bodies"], dtype=int)
         self.torque_rows = np.array(spec["torque_rows"], dtype=int)
         self.other_rows = np.array(spec["other_rows"], dtype=int)
-        sources, sizes = spec["sources"], spec["outputs"]
-        self._dynamics = CompiledFunction(sources["dynamics"], "dynamics", sizes["dynamics"])
-        self._holonomic = CompiledFunction(sources["holonomic"], "holonomic", sizes["holonomic"])
-        self._velocity = CompiledFunction(sources["velocity_constraints"], "velocity_constraints",
-                                   sizes["velocity_constraints"])
-        self._potential = CompiledFunction(sources["potential_energy"], "potential_energy", 1)
 
     # Reading the flat outputs -------------------------------------------------------
     def _unpack(self, values: np.ndarray) -> dict[str, np.ndarray]:
@@ -144,9 +147,18 @@ class Engine:
                  ) -> dict[str, np.ndarray]:
         """All pieces at a state, with the unconstrained ``M`` and ``F`` of all speeds."""
         x = np.asarray(x)
+        q, u = x[:self.n_q], x[self.n_q:self.n_q + self.n_u]
+        return self.assemble(self._dynamics([t], q, u, r, p, complex_step=complex_step), u)
+
+    def assemble(self, values: np.ndarray, u: Any) -> dict[str, np.ndarray]:
+        """The pieces from the flat outputs of ``dynamics`` at speeds ``u``.
+
+        Plain numpy operations, so that the same assembly also runs on object
+        arrays of symbolic scalars (how `brim_cli.dynamics.compiled` builds its
+        compiled graph from this very code).
+        """
         n, na, nb = self.n_u, self.n_all, self.n_bodies
-        q, u = x[:self.n_q], x[self.n_q:self.n_q + n]
-        parts = self._unpack(self._dynamics([t], q, u, r, p, complex_step=complex_step))
+        parts = self._unpack(values)
         m, inertia, jv, jw = parts["mass"], parts["inertia"], parts["jv"], parts["jw"]
         jv_rows = jv.reshape(3 * nb, na)
         jw_rows = jw.reshape(3 * nb, na)
