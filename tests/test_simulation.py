@@ -81,6 +81,18 @@ def test_cell_25_the_controller_keeps_the_bicycle_up(whipple_simulation):
     assert result.max_residual < 1e-8
 
 
+def test_cell_25_the_dae_solver_completes_with_consistent_states(whipple_simulation):
+    bike, system, sim = whipple_simulation
+    result = sim.solve(np.arange(0, 2.5, 0.01), solver="dae", rtol=1e-3, atol=1e-6)
+    assert result.complete and sim.t[-1] == pytest.approx(2.49)
+    assert result.solver == "idas" and result.path == "python inputs"  # the cell's lambdas
+    assert result.max_residual < 1e-8
+    reference = sim.solve(np.arange(0, 2.5, 0.01), rtol=1e-10, atol=1e-10)
+    roll = list(system.q).index(bike.q[3])
+    # rtol 1e-3 of a saturating controller: close, not equal
+    assert np.max(np.abs(result.x[roll] - reference.x[roll])) < 0.05
+
+
 def test_constraints_hold_for_ten_seconds(whipple_simulation):
     """The reference's DAE run stops at 1.63 s; the projection keeps every residual tiny."""
     _, _, sim = whipple_simulation
@@ -369,8 +381,8 @@ def test_simulator_needs_inputs_and_constants(benchmark_whipple):
     sim = Simulator(d.numeric)
     with pytest.raises(ValueError, match="No value for"):
         sim.initialize()
-    with pytest.raises(ValueError, match="no DAE solver: use solver='projection'"):
-        sim.solve((0, 1), solver="dae")  # the reference tutorial's choice
+    with pytest.raises(ValueError, match="solver must be one of"):
+        sim.solve((0, 1), solver="radau5")
     with pytest.raises(TypeError, match="Simulator needs"):
         Simulator(42)
     with pytest.raises(TypeError, match="must be a function"):

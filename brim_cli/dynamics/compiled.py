@@ -29,7 +29,7 @@ import numpy as np
 
 from brim_cli.dynamics.runtime import FUNCTIONS, Engine
 
-__all__ = ["CompiledModel", "available", "casadi"]
+__all__ = ["CompiledModel", "available", "casadi", "run_program"]
 
 try:  # CasADi is a dependency; the import is guarded for a clear message only.
     import casadi
@@ -48,11 +48,17 @@ def _namespace() -> dict[str, Any]:
     return scope
 
 
-def _run_symbolic(source: str, name: str, *args: Any) -> np.ndarray:
-    """Run a generated function on lists of SX scalars; an object array of SX."""
+def run_program(source: str, name: str, *args: Any) -> list[Any]:
+    """Run a generated function (`brim_cli.dynamics.codegen`) on CasADi symbols (SX or
+    MX scalars, in lists as the numeric version takes them); its outputs as a list."""
     scope = _namespace()
     exec(compile(source, f"<brim_cli {name}>", "exec"), scope)  # noqa: S102 - our own code
-    values = scope[name](*args)
+    return list(scope[name](*args))
+
+
+def _run_symbolic(source: str, name: str, *args: Any) -> np.ndarray:
+    """Run a generated function on lists of SX scalars; an object array of SX."""
+    values = run_program(source, name, *args)
     out = np.empty(len(values), dtype=object)
     for i, value in enumerate(values):
         out[i] = value if isinstance(value, casadi.SX) else casadi.SX(float(value))
@@ -149,6 +155,13 @@ class CompiledModel:
     @property
     def n_states(self) -> int:
         return self.spec["n_q"] + self.spec["n_u"]
+
+    @property
+    def dependent(self) -> list[int]:
+        """Indices in ``x`` of the dependent coordinates and speeds."""
+        nq = self.n_q
+        return [*self.spec.get("dependent_coordinates", []),
+                *[nq + i for i in self.spec.get("dependent_speeds", [])]]
 
     @property
     def constraints(self) -> Any:

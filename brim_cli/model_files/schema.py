@@ -220,13 +220,17 @@ ParameterEntry = Annotated[
 
 
 class SolverSettings(Strict):
-    """How to integrate."""
+    """How to integrate: scipy's methods on the Python engine, or ``cvodes`` / ``idas``
+    inside CasADi on the compiled equations (no Python in the loop)."""
 
-    method: Literal["DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA"] = "DOP853"
+    method: Literal["DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA", "cvodes", "idas"] = \
+        "DOP853"
     rtol: FiniteFloat = Field(default=1e-8, gt=0)
     atol: FiniteFloat = Field(default=1e-8, gt=0)
-    projection: StrictBool = Field(default=True, description="Project onto the constraints at every "
-                             "output time (keeps the residuals at 1e-12).")
+    projection: StrictBool = Field(default=True, description="scipy's methods: project onto "
+                             "the constraints at every output time (keeps the residuals at "
+                             "1e-12). cvodes and idas solve the dependent states of every "
+                             "output from the constraints.")
     max_step: FiniteFloat | None = Field(default=None, gt=0)
 
 

@@ -16,6 +16,13 @@ first; a loop is an error), and in expressions also the parameters.
 ``lqr``              state feedback from the linearization at ``speed``
 ``time_series``      a column of a CSV file, interpolated linearly in time
 ===================  ===========================================================
+
+Every bound controller also carries its *symbolic form*: ``function.symbolic``
+takes a `SymbolicSignals` and returns the input as a CasADi expression of time
+and the state, so a simulation can run inside CasADi's integrators with no
+Python in the loop (`brim_cli.simulation.integrators`). A Python function
+without one (a lambda given to `Simulator.inputs`) still works there, called
+back from the integrator, and on the scipy solvers.
 """
 
 from __future__ import annotations
@@ -32,8 +39,8 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from brim_cli.model_files.expressions import ExpressionError, parse_expression
 
-__all__ = ["CONTROLLERS", "Controller", "ControllerError", "SignalContext", "bind_inputs",
-           "controller_from_dict"]
+__all__ = ["CONTROLLERS", "Controller", "ControllerError", "NotSymbolic", "SignalContext",
+           "SymbolicSignals", "bind_inputs", "controller_from_dict"]
 
 
 class ControllerError(ValueError):
@@ -117,6 +124,72 @@ def _name(symbol: sm.Basic) -> str:
         else str(symbol)
 
 
+class NotSymbolic(ValueError):
+    """An input has no symbolic form (a plain Python function)."""
+
+
+class SymbolicSignals:
+    """The signals of a simulation as CasADi expressions of ``t`` and the state ``x``.
+
+    Parameters
+    ----------
+    state_names : list of str
+        Names of the states, in the order of ``x``.
+    functions : mapping
+        The bound inputs by name (functions of ``(t, x)``, each with a
+        ``symbolic`` attribute when it has a symbolic form).
+    t, x : casadi.MX
+        The symbols of time and state.
+
+    Controllers with internal states (PID) add them with `new_state`; the
+    integrator integrates ``states`` with ``rates`` beside the model.
+    """
+
+    def __init__(self, state_names: list[str], functions: Mapping[str, Callable],
+                 t: Any, x: Any) -> None:
+        self.state_index = {name: i for i, name in enumerate(state_names)}
+        self.functions = dict(functions)
+        self.t, self.x = t, x
+        self.states: list[Any] = []
+        self.rates: list[Any] = []
+        self._values: dict[str, Any] = {}
+
+    def read(self, name: str) -> Any:
+        """The signal ``name`` (a state or an input) as an expression."""
+        if name in self.state_index:
+            return self.x[self.state_index[name]]
+        return self.input(name)
+
+    def input(self, name: str) -> Any:
+        """The input ``name`` as an expression (NotSymbolic if it has no symbolic form)."""
+        if name not in self._values:
+            make = getattr(self.functions.get(name), "symbolic", None)
+            if make is None:
+                raise NotSymbolic(f"the input {name} is a Python function without a symbolic "
+                                  "form")
+            self._values[name] = make(self)
+        return self._values[name]
+
+    def new_state(self, name: str) -> Any:
+        """A new controller state (its rate is appended to ``rates`` by the caller)."""
+        import casadi
+
+        state = casadi.MX.sym(name)
+        self.states.append(state)
+        return state
+
+
+def _with_symbolic(function: Callable, symbolic: Callable[[SymbolicSignals], Any]) -> Callable:
+    function.symbolic = symbolic  # type: ignore[attr-defined]
+    return function
+
+
+def _symbolic_clip(value: Any, limit: float | None) -> Any:
+    import casadi
+
+    return value if limit is None else casadi.fmin(casadi.fmax(value, -limit), limit)
+
+
 class Controller:
     """Base of controllers: parameters in ``Parameters``, behaviour in `bind`."""
 
@@ -162,7 +235,7 @@ class Constant(Controller):
 
     def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
         value = self.parameters.value
-        return lambda t, x: value
+        return _with_symbolic(lambda t, x: value, lambda s: value)
 
 
 @_register
@@ -197,7 +270,14 @@ class Expression(Controller):
         function = NumericFunction("signal", [("t", [used.get("t", sm.Symbol("t"))]),
                                               ("s", [used[n] for n in names])], [expr])
         readers = [context.reader(n) for n in names]
-        return lambda t, x: float(function([t], [r(t, x) for r in readers])[0])
+
+        def symbolic(s: SymbolicSignals) -> Any:
+            from brim_cli.dynamics.compiled import run_program
+
+            return run_program(function.source, "signal", [s.t], [s.read(n) for n in names])[0]
+
+        return _with_symbolic(lambda t, x: float(function([t], [r(t, x) for r in readers])[0]),
+                              symbolic)
 
 
 @_register
@@ -214,9 +294,14 @@ class Sine(Controller):
         offset: float = 0.0
 
     def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
+        import casadi
+
         p = self.parameters
-        return lambda t, x: p.amplitude * math.sin(2 * math.pi * p.frequency * t + p.phase) \
-            + p.offset
+        return _with_symbolic(
+            lambda t, x: p.amplitude * math.sin(2 * math.pi * p.frequency * t + p.phase)
+            + p.offset,
+            lambda s: p.amplitude * casadi.sin(2 * math.pi * p.frequency * s.t + p.phase)
+            + p.offset)
 
 
 @_register
@@ -236,8 +321,15 @@ class Chirp(Controller):
     def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
         p = self.parameters
         rate = (p.f1 - p.f0) / p.duration
-        return lambda t, x: p.amplitude * math.sin(
-            2 * math.pi * (p.f0 * t + rate * t * t / 2)) + p.offset
+
+        def symbolic(s: SymbolicSignals) -> Any:
+            import casadi
+
+            return p.amplitude * casadi.sin(2 * math.pi * (p.f0 * s.t + rate * s.t * s.t / 2)) \
+                + p.offset
+
+        return _with_symbolic(lambda t, x: p.amplitude * math.sin(
+            2 * math.pi * (p.f0 * t + rate * t * t / 2)) + p.offset, symbolic)
 
 
 @_register
@@ -253,8 +345,11 @@ class Step(Controller):
         initial: float = 0.0
 
     def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
+        import casadi
+
         p = self.parameters
-        return lambda t, x: p.value if t >= p.time else p.initial
+        return _with_symbolic(lambda t, x: p.value if t >= p.time else p.initial,
+                              lambda s: casadi.if_else(s.t >= p.time, p.value, p.initial))
 
 
 @_register
@@ -277,7 +372,9 @@ class Proportional(Controller):
     def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
         p = self.parameters
         read = context.reader(p.signal)
-        return lambda t, x: _clip(p.gain * (read(t, x) - p.reference), p.saturation)
+        return _with_symbolic(
+            lambda t, x: _clip(p.gain * (read(t, x) - p.reference), p.saturation),
+            lambda s: _symbolic_clip(p.gain * (s.read(p.signal) - p.reference), p.saturation))
 
 
 class StatefulInput:
@@ -330,7 +427,15 @@ class PID(Controller):
             error = p.reference - read(t, x)
             return _clip(p.kp * error + p.ki * z[0] - p.kd * read_rate(t, x), p.saturation)
 
-        return StatefulInput(1, output, lambda t, x, z: np.array([p.reference - read(t, x)]))
+        def symbolic(s: SymbolicSignals) -> Any:
+            integral = s.new_state(f"{self.input_name}_integral")
+            error = p.reference - s.read(p.signal)
+            s.rates.append(error)
+            rate = s.read(p.rate) if p.rate else 0.0
+            return _symbolic_clip(p.kp * error + p.ki * integral - p.kd * rate, p.saturation)
+
+        return _with_symbolic(StatefulInput(1, output, lambda t, x, z: np.array(
+            [p.reference - read(t, x)])), symbolic)
 
 
 @_register
@@ -384,8 +489,16 @@ class LQR(Controller):
         index = [numeric.state.index(s) for s in kept]
         reference = state[index]
         self.gains = dict(zip(map(str, kept), gains.tolist()))
-        return lambda t, x: _clip(float(-gains @ (np.asarray(x)[index] - reference)),
-                                  p.saturation)
+
+        def symbolic(s: SymbolicSignals) -> Any:
+            import casadi
+
+            deviation = casadi.vertcat(*[s.x[i] for i in index]) - casadi.DM(reference)
+            return _symbolic_clip(-casadi.dot(casadi.DM(gains), deviation), p.saturation)
+
+        return _with_symbolic(lambda t, x: _clip(float(-gains @ (np.asarray(x)[index]
+                                                                  - reference)), p.saturation),
+                              symbolic)
 
 
 @_register
@@ -406,7 +519,17 @@ class TimeSeries(Controller):
         except ControllerError as exc:
             exc.key = exc.key or "file"
             raise
-        return lambda t, x: float(np.interp(t, times, values))
+        def symbolic(s: SymbolicSignals) -> Any:
+            import casadi
+
+            if len(times) < 2:
+                return float(values[0])
+            # np.interp holds the end values outside the times; so does the clamped lookup
+            lookup = casadi.interpolant(f"{self.parameters.column}_series", "linear",
+                                        [times.tolist()], values.tolist())
+            return lookup(casadi.fmin(casadi.fmax(s.t, times[0]), times[-1]))
+
+        return _with_symbolic(lambda t, x: float(np.interp(t, times, values)), symbolic)
 
     def _read(self, path: Path) -> tuple[np.ndarray, np.ndarray]:
         """Times and values of the CSV file, every number checked where it is."""

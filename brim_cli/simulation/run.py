@@ -86,9 +86,13 @@ class PreparedRun:
         """Run the simulation with the file's solver settings."""
         solver = self.solver
         times = self.times(duration, max_rows)
+        if solver["method"] in ("cvodes", "idas"):
+            kind = solver["method"]
+        else:
+            kind = "projection" if solver["projection"] else "solve_ivp"
         return self.simulator.solve(
             times[[0, -1]], t_eval=times,  # two output times are not a (start, stop) span
-            solver="projection" if solver["projection"] else "solve_ivp",
+            solver=kind,
             method=solver["method"], rtol=solver["rtol"], atol=solver["atol"],
             max_step=solver["max_step"] or np.inf, progress=progress)
 
@@ -450,6 +454,9 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
                           zip(run.simulator.numeric.state, run.simulator.x0.tolist())},
         "parameters": {str(k): v for k, v in sorted(built.values.items(), key=str)},
         "inputs": settings.get("inputs", {}),
+        "integration": {"solver": result.solver, "path": result.path,
+                        "steps": result.steps, "note": result.note,
+                        "constraint_residual_before_consistent_outputs": result.raw_residual},
         "rhs_evaluations": result.evaluations, "max_constraint_residual": result.max_residual,
         "wall_time_s": {"simulation": round(result.wall_time, 3),
                         "outputs": round(time.perf_counter() - start, 3),

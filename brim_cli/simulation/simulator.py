@@ -1,5 +1,14 @@
 """The Simulator: initial conditions, inputs, integration with the constraints kept.
 
+Solvers (``Simulator.solve(..., solver=...)``):
+
+``"cvodes"``, ``"idas"`` (also ``"dae"``)
+    Inside CasADi on the compiled equations, with no Python in the loop when
+    every input has a symbolic form (the controllers of model files); see
+    `brim_cli.simulation.integrators`. ``"dae"`` is the index-1 DAE in IDAS.
+``"projection"`` (default), ``"solve_ivp"``
+    scipy's ``solve_ivp`` on the Python engine, described below.
+
 The state derivatives of `brim_cli.dynamics` satisfy the *differentiated*
 constraints, so an integrator alone lets the constraints drift by the
 integration error. The Simulator integrates from one output time to the next
@@ -51,6 +60,12 @@ class SimulationResult:
     evaluations: int = 0
     max_residual: float = 0.0
     events: list[dict[str, Any]] = field(default_factory=list)
+    solver: str = ""  # "cvodes", "idas", or scipy's method with "projection"/"solve_ivp"
+    path: str = ""  # "compiled", "python inputs" (called back) or "python" (scipy)
+    raw_residual: float | None = None  # before the outputs were made consistent
+    inputs: np.ndarray | None = None  # (n_inputs, n_times) when the integrator gave them
+    steps: int = 0
+    note: str = ""
 
     @property
     def complete(self) -> bool:
@@ -207,6 +222,10 @@ class Simulator:
 
     def input_history(self, t: np.ndarray, x: np.ndarray) -> np.ndarray:
         """Inputs along a trajectory, shape (n_inputs, n_times)."""
+        result = self._result
+        if result is not None and result.inputs is not None and result.t.shape == np.shape(t) \
+                and np.array_equal(result.t, t) and np.array_equal(result.x, x):
+            return result.inputs  # with the controllers' own states (a PID's integral)
         return np.array([self._input_values(ti, xi) for ti, xi in zip(t, x.T)]).T.reshape(
             len(self.numeric.inputs), len(t))
 
@@ -236,21 +255,24 @@ class Simulator:
         ----------
         t_span : (start, stop) or array of output times
             With two numbers, outputs every 0.01 s unless ``t_eval`` is given.
-        solver : {"projection", "solve_ivp"}
+        solver : {"projection", "solve_ivp", "cvodes", "idas", "dae"}
             "projection" (default) integrates between output times and projects
             onto the constraints there; "solve_ivp" integrates once without
-            projection (the constraints drift by the integration error).
-        method, rtol, atol, max_step
-            Passed to ``scipy.integrate.solve_ivp``.
+            projection (the constraints drift by the integration error);
+            "cvodes" and "idas" (or "dae") integrate inside CasADi, the dependent
+            states of the outputs solved from the constraints (see the module
+            docstring).
+        method
+            scipy's method for "projection" and "solve_ivp".
+        rtol, atol, max_step
+            Tolerances and largest step of the integrator.
         progress : callable, optional
             Called with the simulated time after each output time.
         """
-        if solver == "dae":
-            raise ValueError("brim_cli has no DAE solver: use solver='projection' (the "
-                             "default), which integrates the ODE and projects onto the "
-                             "constraints, so they hold as in a DAE solution.")
-        if solver not in ("projection", "solve_ivp"):
-            raise ValueError(f"solver must be 'projection' or 'solve_ivp', not {solver!r}.")
+        solvers = ("projection", "solve_ivp", "cvodes", "idas", "dae")
+        if solver not in solvers:
+            raise ValueError(f"solver must be one of {', '.join(map(repr, solvers))}, not "
+                             f"{solver!r}.")
         if self._x0 is None:
             self.initialize()
         times = np.asarray(t_span, dtype=float)
@@ -266,6 +288,9 @@ class Simulator:
             grid = times
         if grid.size < 2 or np.any(np.diff(grid) <= 0):
             raise ValueError("Output times must increase, at least two of them.")
+        if solver in ("cvodes", "idas", "dae"):
+            return self._solve_compiled(grid, "idas" if solver == "dae" else solver, rtol,
+                                        atol, max_step, progress)
         counter = [0]
         n = len(self._x0)
         stateful = [f for f in self._inputs.values() if isinstance(f, StatefulInput)]
@@ -363,7 +388,28 @@ class Simulator:
         unpack(y_all[:, -1])
         result = SimulationResult(
             t_all, x_all, status, message, time.perf_counter() - start, counter[0],
-            max(self.residual(xi, ti) for ti, xi in zip(t_all, x_all.T)), fired)
+            max(self.residual(xi, ti) for ti, xi in zip(t_all, x_all.T)), fired,
+            solver=f"{method} ({solver})", path="python")
+        self._result = result
+        return result
+
+    def _solve_compiled(self, grid: np.ndarray, solver: str, rtol: float, atol: float,
+                        max_step: float, progress: Callable[[float], None] | None
+                        ) -> SimulationResult:
+        from brim_cli.simulation.integrators import CompiledIntegration
+
+        start = time.perf_counter()
+        integration = CompiledIntegration(self.numeric, self._p, self._inputs, solver, rtol,
+                                          atol, max_step)
+        outcome = integration.run(grid, self._x0, self.events)
+        if progress is not None and len(outcome.t):
+            progress(float(outcome.t[-1]))
+        result = SimulationResult(
+            outcome.t, outcome.x, outcome.status, outcome.message,
+            time.perf_counter() - start, outcome.evaluations, outcome.max_residual,
+            outcome.events, solver=solver, path=integration.path,
+            raw_residual=outcome.raw_residual, inputs=outcome.inputs, steps=outcome.steps,
+            note=integration.note)
         self._result = result
         return result
 

@@ -1,0 +1,387 @@
+"""Integration inside CasADi: CVODES on the ODE, IDAS on an index-1 DAE.
+
+Both take the compiled equations (`brim_cli.dynamics.compiled`) and the inputs
+as CasADi expressions (`controllers.SymbolicSignals`), so the integrator runs
+with no Python in the loop over the whole output grid in one call. Inputs
+that are plain Python functions (the tutorial's lambdas) are called back from
+the integrator instead (path ``"python inputs"``: the same solvers, slower).
+
+``cvodes``
+    The state derivative ``[q', u']`` (the KKT-solved accelerations satisfy the
+    differentiated constraints) with CVODES' Adams method and functional
+    iterations, which need no Jacobian (a bicycle is not a stiff system); if
+    that fails, again with BDF and Newton iterations on the exact Jacobian
+    (stiff springs). The constraints drift by the integration error.
+``idas``
+    The index-1 DAE of the same equations: the independent coordinates and
+    speeds are differential states, the dependent ones algebraic states defined
+    by the holonomic and velocity constraints ``h(q) = 0``, ``A(q) u + b = 0``
+    (nonsingular in the dependent states: that is how they were chosen).
+
+At the output times IDAS interpolates its steps, which satisfies the
+constraints only to the tolerance; so do the CVODES states. With
+``consistent=True`` (the default) the dependent states of each output are
+solved from the constraints given the integrator's independent ones (a Newton
+solve, for all output times at once). For the DAE this is its own definition
+of the algebraic states; for the ODE it is the projection of the outputs. The
+residuals before (``raw_residual``) and after (``max_residual``) are reported.
+
+A terminal event (the fall of a bicycle) is located between output times on
+the cubic Hermite interpolant of the states and the state there is integrated
+from the output before.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import sympy as sm
+
+from brim_cli.simulation.controllers import NotSymbolic, StatefulInput, SymbolicSignals
+
+__all__ = ["COMPILED_SOLVERS", "CompiledIntegration", "IntegrationOutcome"]
+
+COMPILED_SOLVERS = ("cvodes", "idas")
+
+
+def _name(symbol: sm.Basic) -> str:
+    return symbol.func.__name__ if isinstance(symbol, sm.core.function.AppliedUndef) \
+        else str(symbol)
+
+
+@dataclass
+class IntegrationOutcome:
+    """What one compiled integration produced (output columns reached so far)."""
+
+    t: np.ndarray
+    x: np.ndarray  # (n_states, n_times)
+    inputs: np.ndarray  # (n_inputs, n_times)
+    status: str = "complete"
+    message: str = ""
+    raw_residual: float = 0.0
+    max_residual: float = 0.0
+    steps: int = 0
+    evaluations: int = 0
+    events: list[dict[str, Any]] = field(default_factory=list)
+
+
+class CompiledIntegration:
+    """An integrator over the compiled equations with the inputs applied.
+
+    Parameters
+    ----------
+    numeric : NumericEquationsOfMotion
+        The equations (their ``compiled`` graph is used).
+    p : array
+        Parameter values.
+    inputs : mapping
+        Input symbol -> function of ``(t, x)``, with a ``symbolic`` form where it
+        has one.
+    solver : {"cvodes", "idas"}
+    rtol, atol, max_step
+        Tolerances and largest step.
+    """
+
+    def __init__(self, numeric: Any, p: Sequence[float],
+                 inputs: Mapping[sm.Basic, Callable[[float, np.ndarray], float]],
+                 solver: str = "cvodes", rtol: float = 1e-8, atol: float = 1e-8,
+                 max_step: float = np.inf) -> None:
+        import casadi
+
+        if solver not in COMPILED_SOLVERS:
+            raise ValueError(f"solver must be one of {', '.join(COMPILED_SOLVERS)}, "
+                             f"not {solver!r}")
+        self.numeric, self.solver = numeric, solver
+        self.p = np.asarray(p, dtype=float)
+        self.rtol, self.atol, self.max_step = float(rtol), float(atol), float(max_step)
+        compiled = numeric.compiled
+        n = numeric.n_q + numeric.n_u
+        self.n = n
+        t, x = casadi.MX.sym("t"), casadi.MX.sym("x", n)
+        p_sym = casadi.MX.sym("p", len(self.p))
+        functions = {_name(r): f for r, f in inputs.items()}
+        names = [_name(r) for r in numeric.inputs]
+        signals = SymbolicSignals([_name(s) for s in numeric.state], functions, t, x)
+        self.path, self.note = "compiled", ""
+        try:
+            r = casadi.vertcat(*[signals.input(name) for name in names]) if names \
+                else casadi.MX(0, 1)
+        except NotSymbolic as exc:
+            stateful = [name for name, f in functions.items() if isinstance(f, StatefulInput)]
+            if stateful:
+                raise NotSymbolic(f"{exc}, and {', '.join(stateful)} have internal states: "
+                                  "give every input a symbolic form, or use the "
+                                  "'projection' solver") from None
+            self.path, self.note = "python inputs", f"{exc}: called back from the integrator"
+            signals.states, signals.rates = [], []
+            self._callback = _InputCallback(numeric, inputs, n)
+            r = self._callback(t, x) if names else casadi.MX(0, 1)
+        self.n_controller_states = len(signals.states)
+        z = casadi.vertcat(*signals.states) if signals.states else casadi.MX(0, 1)
+        z_rate = casadi.vertcat(*signals.rates) if signals.rates else casadi.MX(0, 1)
+        xdot = compiled.function("rhs")(t, x, r, p_sym)
+        nq = numeric.n_q
+        dependent = [numeric.q.index(s) for s in numeric.q_dep] + \
+            [nq + numeric.u.index(s) for s in numeric.u_dep]
+        self.dependent = dependent
+        self.independent = [i for i in range(n) if i not in dependent]
+        self._inputs_of = casadi.Function("inputs", [t, x, z, p_sym], [r])
+        self._rhs_of = casadi.Function("xdot", [t, x, z, p_sym], [xdot])
+        if solver == "cvodes" or not dependent:
+            y = casadi.vertcat(x, z)
+            self._dae = {"x": y, "t": t, "p": p_sym, "ode": casadi.vertcat(xdot, z_rate)}
+        else:
+            ind = self.independent
+            xd = casadi.MX.sym("xd", len(ind))
+            xa = casadi.MX.sym("xa", len(dependent))
+            parts: list[Any] = [None] * n
+            for k, i in enumerate(ind):
+                parts[i] = xd[k]
+            for k, i in enumerate(dependent):
+                parts[i] = xa[k]
+            full = casadi.vertcat(*parts)
+            residual = compiled.function("constraints")(t, full, p_sym)[0]
+            ode = casadi.substitute(casadi.vertcat(xdot[ind], z_rate), x, full)
+            self._dae = {"x": casadi.vertcat(xd, z), "z": xa, "t": t, "p": p_sym,
+                         "ode": ode, "alg": casadi.substitute(residual, x, full)}
+        self._consistent = _ConsistentOutputs(numeric, dependent, len(self.p))
+        self.stiff = False  # set when the non-stiff method had to give way
+
+    # One integrator per output grid ---------------------------------------------------
+    def _options(self, stiff: bool) -> dict[str, Any]:
+        options: dict[str, Any] = {"reltol": self.rtol, "abstol": self.atol,
+                                   "max_num_steps": 5_000,  # per output interval
+                                   "disable_internal_warnings": True,
+                                   "show_eval_warnings": False}
+        if self.path == "compiled":
+            options["expand"] = True  # one SX graph: no MX overhead per evaluation
+        if np.isfinite(self.max_step):
+            options["max_step_size"] = self.max_step
+        if not stiff and "alg" not in self._dae:
+            options.update(linear_multistep_method="adams",
+                           nonlinear_solver_iteration="functional")
+        return options
+
+    def _integrate(self, t0: float, times: np.ndarray, y0: np.ndarray
+                   ) -> tuple[np.ndarray, dict[str, Any]]:
+        """States (with controller states) at ``times``; raises RuntimeError on failure."""
+        try:
+            return self._integrate_with(t0, times, y0, stiff=self.stiff)
+        except RuntimeError:
+            if self.stiff:
+                raise
+            self.stiff = True  # the Adams method with functional iterations gave up
+            return self._integrate_with(t0, times, y0, stiff=True)
+
+    def _integrate_with(self, t0: float, times: np.ndarray, y0: np.ndarray, stiff: bool
+                        ) -> tuple[np.ndarray, dict[str, Any]]:
+        import casadi
+
+        plugin = "idas" if "alg" in self._dae else "cvodes"
+        try:
+            integrator = casadi.integrator("simulation", plugin, self._dae, float(t0),
+                                           [float(v) for v in times], self._options(stiff))
+        except RuntimeError as exc:  # not a failure of the integration: say so
+            raise ValueError(f"cannot set up the {plugin} integrator: "
+                             f"{_solver_message(exc)}") from None
+        n, nz = self.n, self.n_controller_states
+        if plugin == "cvodes":
+            out = integrator(x0=y0, p=self.p)
+            y = np.asarray(out["xf"]).reshape(n + nz, len(times))
+        else:
+            ind, dep = self.independent, self.dependent
+            out = integrator(x0=np.concatenate([y0[ind], y0[n:]]), z0=y0[dep], p=self.p)
+            xf = np.asarray(out["xf"]).reshape(len(ind) + nz, len(times))
+            y = np.empty((n + nz, len(times)))
+            y[ind], y[n:] = xf[:len(ind)], xf[len(ind):]
+            y[dep] = np.asarray(out["zf"]).reshape(len(dep), len(times))
+        return y, integrator.stats()
+
+    def run(self, grid: np.ndarray, x0: np.ndarray,
+            events: Sequence[tuple[str, Callable[[float, np.ndarray], float]]] = (),
+            consistent: bool = True) -> IntegrationOutcome:
+        """Integrate from ``x0`` at ``grid[0]`` over the output times ``grid``."""
+        grid = np.asarray(grid, dtype=float)
+        y0 = np.concatenate([np.asarray(x0, dtype=float), np.zeros(self.n_controller_states)])
+        status, message, stats = "complete", "", {}
+        try:
+            y, stats = self._integrate(grid[0], grid[1:], y0)
+        except RuntimeError as exc:
+            reached, y = self._last_good(grid, y0)
+            status = "failed"
+            message = (f"the {self.solver} solver failed after t = {grid[reached]:.4f} s: "
+                       f"{_solver_message(exc)}")
+            grid = grid[:reached + 1]
+        y = np.concatenate([y0[:, None], y], axis=1)
+        fired: list[dict[str, Any]] = []
+        for name, function in events:
+            values = np.array([function(ti, yi[:self.n]) for ti, yi in zip(grid, y.T)])
+            crossed = np.flatnonzero(values <= 0)
+            if len(crossed) and crossed[0] > 0:
+                k = int(crossed[0])
+                t_event, y_event = self._locate(function, grid[k - 1], y[:, k - 1],
+                                                grid[k], y[:, k])
+                grid = np.append(grid[:k], t_event)
+                y = np.concatenate([y[:, :k], y_event[:, None]], axis=1)
+                status, message = name, f"event '{name}' at t = {t_event:.4f} s"
+                fired = [{"name": name, "t": float(t_event)}]
+        x = y[:self.n]
+        raw = self._consistent.residual(grid, x, self.p)
+        if consistent and self.dependent:
+            x = self._consistent.solve(grid, x, self.p)
+        final = self._consistent.residual(grid, x, self.p)
+        inputs = self._input_history(grid, x, y[self.n:])
+        if not np.all(np.isfinite(x)) and status == "complete":
+            status, message = "failed", "the state is not finite"
+        return IntegrationOutcome(
+            grid, x, inputs, status, message, raw, final, int(stats.get("nsteps", 0)),
+            int(stats.get("nfevals", stats.get("nres", 0))), fired)
+
+    def _input_history(self, grid: np.ndarray, x: np.ndarray, z: np.ndarray) -> np.ndarray:
+        n_inputs = len(self.numeric.inputs)
+        if not n_inputs or not len(grid):
+            return np.zeros((n_inputs, len(grid)))
+        mapped = self._inputs_of.map(len(grid))
+        return np.asarray(mapped(grid[None, :], x, z, self.p)).reshape(n_inputs, len(grid))
+
+    def _last_good(self, grid: np.ndarray, y0: np.ndarray) -> tuple[int, np.ndarray]:
+        """The last output index reachable, by bisection on shorter grids."""
+        good, states = 0, np.zeros((len(y0), 0))
+        low, high = 1, len(grid) - 1  # grid[high] failed
+        for _ in range(10):  # a failing attempt is slow: at most 10, ~1/1000 of the grid
+            if low >= high:
+                break
+            middle = (low + high) // 2
+            try:
+                y, _ = self._integrate(grid[0], grid[1:middle + 1], y0)
+            except RuntimeError:
+                high = middle
+            else:
+                good, states, low = middle, y, middle + 1
+        return good, states
+
+    def _locate(self, function: Callable, t0: float, y0: np.ndarray, t1: float,
+                y1: np.ndarray) -> tuple[float, np.ndarray]:
+        """Where ``function`` crosses zero between two outputs, and the state there."""
+        n = self.n
+        f0 = self._rates(t0, y0)
+        f1 = self._rates(t1, y1)
+        h = t1 - t0
+
+        def state(t: float) -> np.ndarray:  # cubic Hermite interpolant
+            s = (t - t0) / h
+            return ((2 * s**3 - 3 * s**2 + 1) * y0 + (s**3 - 2 * s**2 + s) * h * f0
+                    + (-2 * s**3 + 3 * s**2) * y1 + (s**3 - s**2) * h * f1)
+
+        low, high = t0, t1
+        for _ in range(60):
+            middle = 0.5 * (low + high)
+            if function(middle, state(middle)[:n]) > 0:
+                low = middle
+            else:
+                high = middle
+            if high - low < 1e-12 * max(1.0, abs(t1)):
+                break
+        t_event = high
+        try:
+            y, _ = self._integrate(t0, np.array([t_event]), y0)
+            return t_event, y[:, 0]
+        except RuntimeError:
+            return t_event, state(t_event)
+
+    def _rates(self, t: float, y: np.ndarray) -> np.ndarray:
+        z = y[self.n:]
+        xdot = np.asarray(self._rhs_of(t, y[:self.n], z, self.p)).reshape(-1)
+        if not self.n_controller_states:
+            return xdot
+        # the controller states' rates are not needed exactly to locate an event
+        return np.concatenate([xdot, np.zeros(self.n_controller_states)])
+
+
+def _solver_message(exc: Exception) -> str:
+    text = str(exc)
+    for marker in ("returned ", "Error in"):
+        if marker in text:
+            tail = text.rsplit(marker, 1)[-1].strip()
+            return tail.split(". Consult")[0].strip().strip('"') if marker == "returned " \
+                else text.splitlines()[-1].strip()
+    return text.splitlines()[-1].strip() if text else type(exc).__name__
+
+
+class _ConsistentOutputs:
+    """Constraint residuals of many states at once, and the dependent states solved
+    from them (Newton's method, every output time in one mapped evaluation)."""
+
+    def __init__(self, numeric: Any, dependent: list[int], n_parameters: int) -> None:
+        import casadi
+
+        self.dependent = dependent
+        self.n = numeric.n_q + numeric.n_u
+        compiled = numeric.compiled
+        self._constraints = compiled.function("constraints")
+        if dependent:
+            t, x = compiled.t, compiled.x
+            residual, jacobian = self._constraints(t, x, compiled.p)
+            step = casadi.solve(jacobian[:, dependent], residual)
+            self._step = casadi.Function("newton", [t, x, compiled.p], [step, residual])
+
+    def residual(self, grid: np.ndarray, x: np.ndarray, p: np.ndarray) -> float:
+        if not self.dependent or not len(grid):
+            return 0.0
+        mapped = self._constraints.map(len(grid))
+        values = np.asarray(mapped(grid[None, :], x, p)[0])
+        finite = values[np.isfinite(values)]
+        return float(np.max(np.abs(finite))) if finite.size else float("nan")
+
+    def solve(self, grid: np.ndarray, x: np.ndarray, p: np.ndarray,
+              tolerance: float = 1e-13, iterations: int = 8) -> np.ndarray:
+        x = np.array(x, dtype=float)
+        mapped = self._step.map(len(grid))
+        for _ in range(iterations):
+            step, residual = (np.asarray(v) for v in mapped(grid[None, :], x, p))
+            if not np.all(np.isfinite(step)):
+                break
+            x[self.dependent] -= step
+            if np.max(np.abs(residual), initial=0.0) < tolerance:
+                break
+        return x
+
+
+def _callback_class() -> type:
+    import casadi
+
+    class InputCallback(casadi.Callback):
+        """Python input functions ``f(t, x)`` called from inside a CasADi integrator."""
+
+        def __init__(self, numeric: Any, inputs: Mapping, n: int) -> None:
+            casadi.Callback.__init__(self)
+            self._functions = [inputs[r] for r in numeric.inputs]
+            self._n = n
+            self.construct("python_inputs", {"enable_fd": True})
+
+        def get_n_in(self) -> int:
+            return 2
+
+        def get_n_out(self) -> int:
+            return 1
+
+        def get_sparsity_in(self, i: int) -> Any:
+            return casadi.Sparsity.dense(1 if i == 0 else self._n, 1)
+
+        def get_sparsity_out(self, i: int) -> Any:
+            return casadi.Sparsity.dense(len(self._functions), 1)
+
+        def eval(self, arguments: list) -> list:
+            t = float(arguments[0])
+            x = np.asarray(arguments[1]).reshape(-1)
+            return [np.array([float(f(t, x)) for f in self._functions])]
+
+    return InputCallback
+
+
+def _InputCallback(numeric: Any, inputs: Mapping, n: int) -> Any:  # noqa: N802 - a class
+    return _callback_class()(numeric, inputs, n)

@@ -1,0 +1,162 @@
+"""Integration inside CasADi: CVODES on the ODE, IDAS on the index-1 DAE.
+
+The references are the scipy projection route (DOP853, rtol 1e-10), whose
+trajectories are checked against Meijaard's eigenvalues and the energy in
+tests/test_simulation.py and tests/test_energy.py, and the tutorial's cell 25
+(a DAE solve with rtol 1e-3 that completes 2.5 s).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from brim_cli.cli.main import main
+from brim_cli.model_files import build_model, load_model_file
+from brim_cli.model_files.derive import derive
+from brim_cli.simulation.controllers import SymbolicSignals
+from brim_cli.simulation.run import prepare
+
+MODELS = Path(__file__).resolve().parents[1] / "models"
+
+
+@pytest.fixture(scope="module")
+def whipple_file_run():
+    run = prepare(derive(build_model(load_model_file(MODELS / "whipple_tutorial.yaml"))))
+    grid = run.times()
+    reference = run.simulator.solve(grid[[0, -1]], t_eval=grid, rtol=1e-11, atol=1e-11)
+    return run, grid, reference
+
+
+@pytest.mark.parametrize("solver", ["cvodes", "idas"])
+def test_compiled_solvers_follow_the_scipy_route(whipple_file_run, solver):
+    run, grid, reference = whipple_file_run
+    result = run.simulator.solve(grid[[0, -1]], t_eval=grid, solver=solver, rtol=1e-10,
+                                 atol=1e-10)
+    assert result.complete and result.path == "compiled" and result.solver == solver
+    assert np.max(np.abs(result.x - reference.x)) < 1e-5
+    assert result.max_residual < 1e-10
+    # the inputs come from the integrator: the same as the Python controllers give
+    python = np.array([[f(t, x) for t, x in zip(result.t, result.x.T)]
+                       for f in run.simulator.inputs.values()])
+    assert np.allclose(result.inputs, python, rtol=1e-12, atol=1e-12)
+
+
+def test_the_compiled_fall_event_is_located_like_scipys(tmp_path):
+    text = (MODELS / "benchmark_whipple.yaml").read_text().replace(
+        "duration: 5.0", "duration: 10.0").replace("forward_speed: 5.0", "forward_speed: 1.0")
+    path = tmp_path / "fall.yaml"
+    path.write_text(text)
+    run = prepare(derive(build_model(load_model_file(path))))
+    grid = run.times()
+    scipy_run = run.simulator.solve(grid[[0, -1]], t_eval=grid, rtol=1e-10, atol=1e-10)
+    compiled = run.simulator.solve(grid[[0, -1]], t_eval=grid, solver="cvodes", rtol=1e-10,
+                                   atol=1e-10)
+    assert scipy_run.status == compiled.status == "fell"
+    assert compiled.events[0]["t"] == pytest.approx(scipy_run.events[0]["t"], abs=1e-5)
+    assert compiled.t[-1] == pytest.approx(compiled.events[0]["t"])
+
+
+def test_a_failing_compiled_solver_keeps_what_it_reached(tmp_path):
+    text = (MODELS / "benchmark_whipple.yaml").read_text().replace(
+        "steer_T: {type: constant, value: 0}",
+        "steer_T: {type: expression, expression: 'log(1 - t)'}")
+    path = tmp_path / "fail.yaml"
+    path.write_text(text)
+    run = prepare(derive(build_model(load_model_file(path))))
+    grid = run.times()
+    result = run.simulator.solve(grid[[0, -1]], t_eval=grid, solver="cvodes")
+    assert result.status == "failed" and "cvodes" in result.message
+    assert 0.5 < result.t[-1] <= 1.0 and result.x.shape[1] == len(result.t)
+    assert np.all(np.isfinite(result.x))
+
+
+def _signals(run):
+    import casadi
+
+    numeric = run.simulator.numeric
+    t, x = casadi.MX.sym("t"), casadi.MX.sym("x", numeric.n_q + numeric.n_u)
+    names = [s.func.__name__ for s in numeric.state]
+    functions = {r.func.__name__: f for r, f in run.simulator.inputs.items()}
+    return SymbolicSignals(names, functions, t, x), functions
+
+
+CONTROLLERS = {
+    "constant": {"type": "constant", "value": 1.5},
+    "expression": {"type": "expression", "expression": "2*sin(t) + bicycle_q4**2 - g"},
+    "sine": {"type": "sine", "amplitude": 2.0, "frequency": 1.3, "phase": 0.2, "offset": 0.1},
+    "chirp": {"type": "chirp", "amplitude": 1.0, "f0": 0.5, "f1": 3.0, "duration": 4.0},
+    "step": {"type": "step", "time": 0.7, "value": 3.0, "initial": -1.0},
+    "proportional": {"type": "proportional", "signal": "bicycle_u4", "gain": -50,
+                     "saturation": 10},
+    "lqr": {"type": "lqr", "speed": 5.0, "saturation": 5.0},
+}
+
+
+@pytest.mark.parametrize("kind", sorted(CONTROLLERS))
+def test_every_controller_has_the_same_symbolic_form(tmp_path, kind):
+    import casadi
+
+    entry = json.dumps(CONTROLLERS[kind])
+    text = (MODELS / "benchmark_whipple.yaml").read_text().replace(
+        "steer_T: {type: constant, value: 0}", f"steer_T: {entry}")
+    path = tmp_path / "model.yaml"
+    path.write_text(text)
+    run = prepare(derive(build_model(load_model_file(path))))
+    signals, functions = _signals(run)
+    name = next(n for n in functions if n.endswith("steer_T"))
+    expression = signals.input(name)
+    function = casadi.Function("f", [signals.t, signals.x], [expression])
+    rng = np.random.default_rng(3)
+    x0 = run.simulator.x0
+    for t in (0.0, 0.5, 0.69, 0.71, 2.0):
+        x = x0 + 0.3 * rng.standard_normal(len(x0))
+        assert float(function(t, x)) == pytest.approx(functions[name](t, x), rel=1e-12,
+                                                      abs=1e-12)
+
+
+def test_pid_and_time_series_run_compiled(tmp_path):
+    series = tmp_path / "torque.csv"
+    series.write_text("t,T\n0,0\n0.5,1\n1.0,-1\n1.5,0\n")
+    text = (MODELS / "benchmark_whipple.yaml").read_text().replace(
+        "steer_T: {type: constant, value: 0}",
+        "steer_T: {type: pid, signal: bicycle_q4, rate: bicycle_u4, kp: 20, ki: 5, kd: 2}")
+    text = text.replace("duration: 5.0", "duration: 2.0")
+    path = tmp_path / "pid.yaml"
+    path.write_text(text)
+    run = prepare(derive(build_model(load_model_file(path))))
+    grid = run.times()
+    reference = run.simulator.solve(grid[[0, -1]], t_eval=grid, rtol=1e-11, atol=1e-11)
+    compiled = run.simulator.solve(grid[[0, -1]], t_eval=grid, solver="cvodes", rtol=1e-11,
+                                   atol=1e-11)
+    # this PID (reading the roll) does not hold the bicycle up: both runs see it fall
+    assert compiled.path == "compiled" and compiled.status == reference.status
+    assert compiled.t[-1] == pytest.approx(reference.t[-1], abs=1e-6)
+    n = min(len(compiled.t), len(reference.t)) - 1
+    assert np.max(np.abs(compiled.x[:, :n] - reference.x[:, :n])) < 1e-5
+    ts = text.replace("steer_T: {type: pid, signal: bicycle_q4, rate: bicycle_u4, kp: 20, "
+                      "ki: 5, kd: 2}", "steer_T: {type: time_series, file: torque.csv, "
+                      "column: T}")
+    path.write_text(ts)
+    run = prepare(derive(build_model(load_model_file(path))))
+    reference = run.simulator.solve(grid[[0, -1]], t_eval=grid, rtol=1e-11, atol=1e-11)
+    compiled = run.simulator.solve(grid[[0, -1]], t_eval=grid, solver="cvodes", rtol=1e-11,
+                                   atol=1e-11)
+    assert compiled.path == "compiled"
+    assert np.max(np.abs(compiled.x - reference.x)) < 1e-5
+
+
+def test_a_model_file_can_ask_for_idas_and_metadata_says_what_ran(tmp_path, capsys):
+    text = (MODELS / "whipple_tutorial.yaml").read_text().replace(
+        "  duration: 2.5\n", "  duration: 2.5\n  solver: {method: idas}\n")
+    path = tmp_path / "idas.yaml"
+    path.write_text(text)
+    out = tmp_path / "out"
+    assert main(["simulate", str(path), "-o", str(out), "--no-animation"]) == 0
+    metadata = json.loads((out / "metadata.json").read_text())
+    assert metadata["integration"]["solver"] == "idas"
+    assert metadata["integration"]["path"] == "compiled"
+    assert metadata["max_constraint_residual"] < 1e-8
