@@ -218,7 +218,11 @@ class Simulator:
     def eval_rhs(self, t: float, x: Sequence[float]) -> np.ndarray:
         """State derivative at ``(t, x)`` with the input functions applied."""
         x = np.asarray(x, dtype=float)
-        return self.numeric.rhs(t, x, self._input_values(t, x), self._p)
+        r = self._input_values(t, x)
+        xdot = self.numeric.compiled.rhs(t, x, r, self._p)
+        if not np.all(np.isfinite(xdot)):  # the Python engine says why (a singular KKT)
+            return self.numeric.rhs(t, x, r, self._p)
+        return xdot
 
     def input_history(self, t: np.ndarray, x: np.ndarray) -> np.ndarray:
         """Inputs along a trajectory, shape (n_inputs, n_times)."""
