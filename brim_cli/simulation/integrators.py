@@ -20,11 +20,10 @@ the integrator instead (path ``"python inputs"``: the same solvers, slower).
 
 At the output times IDAS interpolates its steps, which satisfies the
 constraints only to the tolerance; so do the CVODES states. With
-``consistent=True`` (the default) the dependent states of each output are
-solved from the constraints given the integrator's independent ones (a Newton
-solve, for all output times at once). For the DAE this is its own definition
-of the algebraic states; for the ODE it is the projection of the outputs. The
-residuals before (``raw_residual``) and after (``max_residual``) are reported.
+``consistent=True`` (the default) each output is moved onto the constraints by
+least-norm Gauss-Newton steps (the projection of the outputs; the integration
+itself is not changed). The residuals before (``raw_residual``) and after
+(``max_residual``) are reported.
 
 A terminal event (the fall of a bicycle) is located between output times on
 the cubic Hermite interpolant of the states and the state there is integrated
@@ -33,8 +32,11 @@ from the output before.
 
 from __future__ import annotations
 
-import time
-from collections.abc import Callable, Mapping, Sequence
+import contextlib
+import os
+import re
+import tempfile
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -209,9 +211,10 @@ class CompiledIntegration:
         y0 = np.concatenate([np.asarray(x0, dtype=float), np.zeros(self.n_controller_states)])
         status, message, stats = "complete", "", {}
         try:
-            y, stats = self._integrate(grid[0], grid[1:], y0)
+            with _captured_stderr() as printed:
+                y, stats = self._integrate(grid[0], grid[1:], y0)
         except RuntimeError as exc:
-            reached, y = self._last_good(grid, y0)
+            reached, y = self._last_good(grid, y0, _failure_time(printed))
             status = "failed"
             message = (f"the {self.solver} solver failed after t = {grid[reached]:.4f} s: "
                        f"{_solver_message(exc)}")
@@ -248,16 +251,28 @@ class CompiledIntegration:
         mapped = self._inputs_of.map(len(grid))
         return np.asarray(mapped(grid[None, :], x, z, self.p)).reshape(n_inputs, len(grid))
 
-    def _last_good(self, grid: np.ndarray, y0: np.ndarray) -> tuple[int, np.ndarray]:
-        """The last output index reachable, by bisection on shorter grids."""
+    def _last_good(self, grid: np.ndarray, y0: np.ndarray, failed_at: float | None
+                   ) -> tuple[int, np.ndarray]:
+        """The last output index reachable: the output before the time the solver
+        reported, else by bisection on shorter grids (each failing attempt is slow)."""
         good, states = 0, np.zeros((len(y0), 0))
         low, high = 1, len(grid) - 1  # grid[high] failed
-        for _ in range(10):  # a failing attempt is slow: at most 10, ~1/1000 of the grid
+        if failed_at is not None:
+            before = int(np.searchsorted(grid, failed_at, side="left")) - 1
+            if before >= 1:
+                try:
+                    with _captured_stderr():
+                        y, _ = self._integrate(grid[0], grid[1:before + 1], y0)
+                    return before, y
+                except RuntimeError:
+                    high = before
+        for _ in range(6):  # a failing attempt is slow: at most 6
             if low >= high:
                 break
             middle = (low + high) // 2
             try:
-                y, _ = self._integrate(grid[0], grid[1:middle + 1], y0)
+                with _captured_stderr():
+                    y, _ = self._integrate(grid[0], grid[1:middle + 1], y0)
             except RuntimeError:
                 high = middle
             else:
@@ -288,7 +303,8 @@ class CompiledIntegration:
                 break
         t_event = high
         try:
-            y, _ = self._integrate(t0, np.array([t_event]), y0)
+            with _captured_stderr():
+                y, _ = self._integrate(t0, np.array([t_event]), y0)
             return t_event, y[:, 0]
         except RuntimeError:
             return t_event, state(t_event)
@@ -300,6 +316,35 @@ class CompiledIntegration:
             return xdot
         # the controller states' rates are not needed exactly to locate an event
         return np.concatenate([xdot, np.zeros(self.n_controller_states)])
+
+
+@contextlib.contextmanager
+def _captured_stderr() -> Iterator[list[str]]:
+    """SUNDIALS prints its errors to the C stderr; keep them from the terminal and give
+    them to the caller (the lines are in the list after the block)."""
+    lines: list[str] = []
+    try:
+        saved = os.dup(2)
+    except OSError:  # no file descriptor 2 (an embedded interpreter): nothing to capture
+        yield lines
+        return
+    with tempfile.TemporaryFile(mode="w+b") as sink:
+        os.dup2(sink.fileno(), 2)
+        try:
+            yield lines
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            sink.seek(0)
+            lines.extend(sink.read(100_000).decode("utf-8", "replace").splitlines())
+
+
+_FAILED_AT = re.compile(r"At t\s*=\s*([-+0-9.eE]+)")
+
+
+def _failure_time(lines: list[str]) -> float | None:
+    times = [float(m.group(1)) for line in lines for m in [_FAILED_AT.search(line)] if m]
+    return min(times) if times else None
 
 
 def _solver_message(exc: Exception) -> str:
@@ -323,11 +368,6 @@ class _ConsistentOutputs:
         self.n = numeric.n_q + numeric.n_u
         compiled = numeric.compiled
         self._constraints = compiled.function("constraints")
-        if dependent:
-            t, x = compiled.t, compiled.x
-            residual, jacobian = self._constraints(t, x, compiled.p)
-            step = casadi.solve(jacobian[:, dependent], residual)
-            self._step = casadi.Function("newton", [t, x, compiled.p], [step, residual])
 
     def residual(self, grid: np.ndarray, x: np.ndarray, p: np.ndarray) -> float:
         if not self.dependent or not len(grid):
@@ -339,15 +379,21 @@ class _ConsistentOutputs:
 
     def solve(self, grid: np.ndarray, x: np.ndarray, p: np.ndarray,
               tolerance: float = 1e-13, iterations: int = 8) -> np.ndarray:
+        """The nearest consistent states: Gauss-Newton steps of least norm in all
+        states, ``dx = -J^+ c`` (well conditioned wherever the constraints are
+        independent, unlike a solve for the dependent states alone, which is
+        singular where the split of the dependent states is: the rider's arms)."""
         x = np.array(x, dtype=float)
-        mapped = self._step.map(len(grid))
+        mapped = self._constraints.map(len(grid))
         for _ in range(iterations):
-            step, residual = (np.asarray(v) for v in mapped(grid[None, :], x, p))
-            if not np.all(np.isfinite(step)):
+            residual, jacobian = (np.asarray(v) for v in mapped(grid[None, :], x, p))
+            if not np.all(np.isfinite(residual)) or \
+                    np.max(np.abs(residual), initial=0.0) < tolerance:
                 break
-            x[self.dependent] -= step
-            if np.max(np.abs(residual), initial=0.0) < tolerance:
-                break
+            m = residual.shape[0]
+            for k in range(len(grid)):
+                block = jacobian[:, k * self.n:(k + 1) * self.n].reshape(m, self.n)
+                x[:, k] -= np.linalg.lstsq(block, residual[:, k], rcond=None)[0]
         return x
 
 
