@@ -116,10 +116,14 @@ class CompiledModel:
         if nc:
             a = _matrix(parts["A"][:, :n])
             kkt = casadi.blockcat([[mass, a.T], [a, sx(nc, nc)]])
-            solution = casadi.solve(kkt, casadi.vertcat(forcing, -_matrix(parts["c"])))
+            kkt_rhs = casadi.vertcat(forcing, -_matrix(parts["c"]))
+            solution = casadi.solve(kkt, kkt_rhs)
             self.udot, self.multipliers = solution[:n], -solution[n:]
         else:
+            kkt, kkt_rhs = mass, forcing
             self.udot, self.multipliers = casadi.solve(mass, forcing), sx(0, 1)
+        # K [u'; -multipliers] = k: kept for implicit (solve-free) derivatives.
+        self.kkt, self.kkt_rhs = kkt, kkt_rhs
         self.mass_matrix, self.forcing = mass, forcing
         self.xdot = casadi.vertcat(self.qdot, self.udot)
         holonomic = _run_symbolic(sources["holonomic"], "holonomic", t_, q_, p_)
@@ -161,7 +165,8 @@ class CompiledModel:
 
         ``rhs(t, x, r, p) -> xdot``; ``rhs_jacobian(t, x, r, p) -> (xdot, dxdot/dx,
         dxdot/dr)``; ``constraints(t, x, p) -> (residuals, d residuals/dx)``;
-        ``energy(t, x, r, p) -> (kinetic, potential)``; ``multipliers(t, x, r, p)``.
+        ``energy(t, x, r, p) -> (kinetic, potential)``; ``multipliers(t, x, r, p)``;
+        ``linearization(t, x, r, p)``, the pieces of `brim_cli.dynamics.jacobians`.
         """
         if name not in self._functions:
             self._functions[name] = self._make(name)
@@ -185,7 +190,30 @@ class CompiledModel:
                      ["t", "x", "r", "p"], ["kinetic", "potential"])
         if name == "multipliers":
             return f("multipliers", [t, x, r, p], [self.multipliers])
+        if name == "linearization":
+            return self._linearization()
         raise KeyError(name)
+
+    def _linearization(self) -> Any:
+        """``(t, x, r, p) -> (xdot, K, dR/dx, dR/dr, dq'/dx, dq'/dr, c, dc/dx)``.
+
+        ``R(x, r, z) = K z - k`` is the KKT residual at fixed ``z = [u'; -multipliers]``,
+        so ``dz/dx = -K^-1 dR/dx`` (`brim_cli.dynamics.jacobians`): AD through the
+        symbolic solve instead (``rhs_jacobian``) makes a graph ten times as large.
+        """
+        t, x, r, p = self.t, self.x, self.r, self.p
+        z = casadi.SX.sym("z", self.kkt.size1())
+        residual = casadi.mtimes(self.kkt, z) - self.kkt_rhs
+        d_x, d_r = casadi.jacobian(residual, x), casadi.jacobian(residual, r)
+        d_x, d_r = casadi.substitute([d_x, d_r], [z],
+                                     [casadi.vertcat(self.udot, -self.multipliers)])
+        c = self.constraints
+        return casadi.Function(
+            "linearization", [t, x, r, p],
+            [self.xdot, self.kkt, d_x, d_r, casadi.jacobian(self.qdot, x),
+             casadi.jacobian(self.qdot, r), c, casadi.jacobian(c, x)],
+            ["t", "x", "r", "p"], ["xdot", "kkt", "dres_dx", "dres_dr", "dqdot_dx",
+                                   "dqdot_dr", "constraints", "dconstraints_dx"])
 
     # Evaluations on numbers ---------------------------------------------------------------
     def rhs(self, t: float, x: Any, r: Any, p: Any) -> np.ndarray:

@@ -1,9 +1,13 @@
 """Linearization about a steady motion, reduced to the independent states.
 
-Derivatives are taken by complex steps (``f(x + i h e_j)``, ``h = 1e-30``),
-which are exact to rounding error because nothing is subtracted. The
-dependent coordinates and speeds are eliminated with the implicit-function
-theorem on the constraints ``h(q) = 0``, ``A(q) u + b(q) = 0``::
+Derivatives are exact: by default from the compiled core in one call
+(`brim_cli.dynamics.jacobians`, automatic differentiation and the implicit
+KKT derivative), or with ``method="complex_step"`` by complex steps
+(``f(x + i h e_j)``, ``h = 1e-30``, one Python evaluation per state), which are
+exact to rounding error because nothing is subtracted; the two agree to about
+1e-13 relative and the tests cross-check them. The dependent coordinates and
+speeds are eliminated with the implicit-function theorem on the constraints
+``h(q) = 0``, ``A(q) u + b(q) = 0``::
 
     dx_dep/dx_ind = -(dC/dx_dep)^-1 dC/dx_ind
     A_red = df_ind/dx_ind + df_ind/dx_dep dx_dep/dx_ind
@@ -165,23 +169,61 @@ def find_ignorable(matrix: np.ndarray, tolerance: float = 1e-10) -> list[int]:
     return removed
 
 
+METHODS = ("exact", "complex_step")
+
+
 def linearize(numeric: NumericEquationsOfMotion, state: Sequence[float],
               constants: Mapping[sm.Basic, float],
-              inputs: Mapping[sm.Basic, float] | None = None, *, t: float = 0.0
-              ) -> LinearizedModel:
+              inputs: Mapping[sm.Basic, float] | None = None, *, t: float = 0.0,
+              method: str = "exact") -> LinearizedModel:
     """Linearize about a constraint-consistent state (e.g. from `steady_state`).
+
+    ``method`` is ``"exact"`` (the compiled core's Jacobians, one call; complex
+    steps when CasADi is missing) or ``"complex_step"`` (n + 1 evaluations of
+    the Python engine; kept as the cross-check).
 
     Examples
     --------
-    See ``tests/test_linearize.py``: the Whipple bicycle reproduces the
-    benchmark eigenvalues of Meijaard et al. (2007).
+    See ``tests/test_whipple_oracles.py``: the Whipple bicycle reproduces the
+    benchmark eigenvalues of Meijaard et al. (2007), and ``tests/test_jacobians.py``
+    cross-checks the two methods.
     """
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {', '.join(METHODS)}, not {method!r}.")
     p = parameter_vector(numeric, constants)
     r = _input_vector(numeric, inputs)
     x = np.asarray(state, dtype=float)
     nq, n = numeric.n_q, numeric.n_q + numeric.n_u
     dep = _indices(numeric.q, numeric.q_dep) + [nq + i for i in _indices(numeric.u, numeric.u_dep)]
     ind = [i for i in range(n) if i not in dep]
+    if method == "exact":
+        from brim_cli.dynamics import jacobians
+
+        method = "exact" if jacobians.available() else "complex_step"
+    if method == "exact":
+        found = jacobians.exact_jacobians(numeric)(t, x, r, p)
+        f_x, f_r, c_x = found.f_x, found.f_r, found.c_x
+    else:
+        f_x, f_r, c_x = _complex_step_jacobians(numeric, t, x, r, p, bool(dep))
+    if dep:
+        if c_x.shape[0] != len(dep):
+            raise ValueError(f"{c_x.shape[0]} constraints for {len(dep)} dependent states.")
+        dep_of_ind = -np.linalg.solve(c_x[:, dep], c_x[:, ind])
+        a_red = f_x[np.ix_(ind, ind)] + f_x[np.ix_(ind, dep)] @ dep_of_ind
+    else:
+        a_red = f_x[np.ix_(ind, ind)]
+    b_red = f_r[ind, :]
+    states = [numeric.state[i] for i in ind]
+    ignorable = [states[i] for i in find_ignorable(a_red)]
+    return LinearizedModel(a_red, b_red, states, list(numeric.inputs),
+                           dict(zip(numeric.state, x.tolist())), ignorable)
+
+
+def _complex_step_jacobians(numeric: NumericEquationsOfMotion, t: float, x: np.ndarray,
+                            r: np.ndarray, p: np.ndarray, constrained: bool
+                            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``df/dx``, ``df/dr`` and the constraint Jacobian ``dC/dx`` by complex steps."""
+    nq, n = numeric.n_q, numeric.n_q + numeric.n_u
 
     def jacobian(func: Callable[[np.ndarray], np.ndarray], point: np.ndarray) -> np.ndarray:
         columns = []
@@ -204,19 +246,8 @@ def linearize(numeric: NumericEquationsOfMotion, state: Sequence[float],
                                                       complex_step=True)[0])
         return np.concatenate(parts) if parts else np.zeros(0, dtype=complex)
 
-    if dep:
-        c_x = jacobian(constraints, x)
-        if c_x.shape[0] != len(dep):
-            raise ValueError(f"{c_x.shape[0]} constraints for {len(dep)} dependent states.")
-        dep_of_ind = -np.linalg.solve(c_x[:, dep], c_x[:, ind])
-        a_red = f_x[np.ix_(ind, ind)] + f_x[np.ix_(ind, dep)] @ dep_of_ind
-    else:
-        a_red = f_x[np.ix_(ind, ind)]
-    b_red = f_r[ind, :]
-    states = [numeric.state[i] for i in ind]
-    ignorable = [states[i] for i in find_ignorable(a_red)]
-    return LinearizedModel(a_red, b_red, states, list(numeric.inputs),
-                           dict(zip(numeric.state, x.tolist())), ignorable)
+    c_x = jacobian(constraints, x) if constrained else np.zeros((0, n))
+    return f_x, f_r, c_x
 
 
 def critical_speed(eigenvalues_at: Callable[[float], np.ndarray], low: float, high: float,

@@ -1,0 +1,109 @@
+"""CasADi functions of a model kept on disk, so a second run builds no graph.
+
+Building the compiled graph of a model (`brim_cli.dynamics.compiled`) runs the
+engine's programs on CasADi symbols: 0.1 s for a Whipple bicycle, 0.8 s for
+the tutorial bicycle-rider, before any function is made from it. A function
+made once is stored serialized (``Function.serialize``) and read back by later
+runs (the linearization function of the rider: 0.06 s).
+
+Entries live in ``<derivation cache>/casadi/<key>/<name>.casadi``, beside the
+derivations (`brim_cli.model_files.derive.cache_dir`, so ``$BRIM_CACHE_DIR``
+is honoured). The key hashes the engine spec, the parameter count, CasADi's
+version and the source of the modules that build the graph, so a changed
+translation never reads an old entry. Files are written atomically (a
+temporary file in the same folder, then a rename); an unwritable cache only
+costs the rebuild.
+
+Examples
+--------
+>>> from brim_cli.dynamics.function_store import model_function
+>>> # f = model_function(numeric, "linearization")  # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+import weakref
+from pathlib import Path
+from collections.abc import Callable
+from typing import Any
+
+__all__ = ["memo", "model_function", "spec_key", "store_folder", "write_atomically"]
+
+FORMAT = 1
+_MEMO: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def store_folder() -> Path:
+    """``<derivation cache>/casadi``."""
+    from brim_cli.model_files.derive import cache_dir
+
+    return cache_dir() / "casadi"
+
+
+def _translation_source() -> bytes:
+    from brim_cli.dynamics import compiled, runtime
+
+    return Path(compiled.__file__).read_bytes() + Path(runtime.__file__).read_bytes()
+
+
+def spec_key(spec: dict[str, Any], n_parameters: int) -> str:
+    """Hash of what determines a model's CasADi graph."""
+    from brim_cli.dynamics.compiled import casadi
+
+    digest = hashlib.sha256()
+    digest.update(json.dumps({"spec": spec, "n_parameters": n_parameters,
+                              "casadi": casadi.__version__, "format": FORMAT},
+                             sort_keys=True, default=str).encode())
+    digest.update(_translation_source())
+    return digest.hexdigest()[:32]
+
+
+def write_atomically(path: Path, write: Callable[[str], Any]) -> None:
+    """``write(name)`` into a temporary file beside ``path``, then rename it to ``path``."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle, scratch = tempfile.mkstemp(dir=path.parent, prefix=".tmp-")
+    os.close(handle)
+    try:
+        write(scratch)
+        os.replace(scratch, path)
+    finally:
+        if os.path.exists(scratch):
+            os.unlink(scratch)
+
+
+def memo(numeric: Any) -> dict[str, Any]:
+    """Things made from ``numeric`` in this process (not an attribute, so ``numeric``
+    pickles as before and its sweep workers load from the store themselves)."""
+    return _MEMO.setdefault(numeric, {})
+
+
+def model_function(numeric: Any, name: str) -> Any:
+    """``numeric.compiled.function(name)``, from the store when it is there.
+
+    ``numeric`` is a `brim_cli.dynamics.eoms.NumericEquationsOfMotion`. The
+    graph is built (``numeric.compiled``) only when the entry is missing.
+    """
+    from brim_cli.dynamics.compiled import casadi
+
+    functions = memo(numeric)
+    if name in functions:
+        return functions[name]
+    path = store_folder() / spec_key(numeric.spec, len(numeric.parameters)) / f"{name}.casadi"
+    function = None
+    if getattr(numeric, "_compiled", None) is None and path.is_file():
+        try:
+            function = casadi.Function.load(str(path))
+        except (RuntimeError, OSError):  # a damaged entry is rebuilt
+            function = None
+    if function is None:
+        function = numeric.compiled.function(name)
+        try:
+            write_atomically(path, function.save)
+        except (OSError, RuntimeError):  # an unwritable cache costs the rebuild only
+            pass
+    functions[name] = function
+    return function
