@@ -57,7 +57,9 @@ def _input_vector(numeric: NumericEquationsOfMotion,
 
 
 def _indices(all_: Sequence[sm.Basic], some: Sequence[sm.Basic]) -> list[int]:
-    return [list(all_).index(s) for s in some]
+    # A dict, not list.index: comparing sympy functions one by one costs 1 ms a call.
+    where = {s: i for i, s in enumerate(all_)}
+    return [where[s] for s in some]
 
 
 def steady_state(numeric: NumericEquationsOfMotion, guess: Mapping[sm.Basic, float],
@@ -139,7 +141,8 @@ class LinearizedModel:
 
     def reduced(self) -> tuple[np.ndarray, list[sm.Basic]]:
         """``A`` without the ignorable states (see `find_ignorable`), and the rest."""
-        keep = [i for i, s in enumerate(self.states) if s not in self.ignorable]
+        ignorable = set(self.ignorable)
+        keep = [i for i, s in enumerate(self.states) if s not in ignorable]
         return self.A[np.ix_(keep, keep)], [self.states[i] for i in keep]
 
     def eigenvalues(self, drop_ignorable: bool = True) -> np.ndarray:
