@@ -16,8 +16,9 @@ costs the rebuild.
 
 Examples
 --------
->>> from brim_cli.dynamics.function_store import model_function
->>> # f = model_function(numeric, "linearization")  # doctest: +SKIP
+``model_function(numeric, "linearization")`` is what
+`brim_cli.dynamics.jacobians` calls; ``model_function(numeric, "rhs")`` the
+state derivative without building the graph when stored.
 """
 
 from __future__ import annotations

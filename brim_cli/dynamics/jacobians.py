@@ -17,8 +17,9 @@ relative (``tests/test_jacobians.py``).
 
 Examples
 --------
->>> from brim_cli.dynamics.jacobians import exact_jacobians
->>> # rhs, f_x, f_r, c, c_x = exact_jacobians(numeric)(0.0, x, r, p)  # doctest: +SKIP
+``exact_jacobians(numeric)(t, x, r, p)`` returns a `Jacobians` (``xdot``,
+``f_x``, ``f_r``, ``constraints``, ``c_x``); `brim_cli.dynamics.linearize`
+is its user, ``tests/test_jacobians.py`` its cross-check.
 """
 
 from __future__ import annotations
