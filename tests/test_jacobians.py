@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from brim_cli.dynamics import NumericEquationsOfMotion, linearize, parameter_vector, steady_state
+from brim_cli.dynamics import function_store
 from brim_cli.dynamics.jacobians import exact_jacobians
 from brim_cli.dynamics.stability import UprightMotion
 from brim_cli.model_files import build_model, load_model_file
@@ -102,6 +103,7 @@ def test_a_second_copy_reads_the_stored_function_without_building_the_graph(whip
     derived, motion = whipple_file
     values = derived.built.values
     exact_jacobians(derived.numeric)  # stored by now
+    function_store._LOADED.clear()  # as in a fresh process
     copy = NumericEquationsOfMotion.from_dict(derived.numeric.to_dict())
     state = steady_state(copy, motion.guess(copy, 3.0, values), values)
     lin = linearize(copy, state, values)

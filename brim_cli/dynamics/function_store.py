@@ -36,6 +36,7 @@ __all__ = ["memo", "model_function", "spec_key", "store_folder", "write_atomical
 
 FORMAT = 1
 _MEMO: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+_LOADED: dict[str, Any] = {}
 
 
 def store_folder() -> Path:
@@ -94,8 +95,8 @@ def model_function(numeric: Any, name: str) -> Any:
     if name in functions:
         return functions[name]
     path = store_folder() / spec_key(numeric.spec, len(numeric.parameters)) / f"{name}.casadi"
-    function = None
-    if getattr(numeric, "_compiled", None) is None and path.is_file():
+    function = _LOADED.get(str(path))  # another copy of the same equations (a sweep point)
+    if function is None and getattr(numeric, "_compiled", None) is None and path.is_file():
         try:
             function = casadi.Function.load(str(path))
         except (RuntimeError, OSError):  # a damaged entry is rebuilt
@@ -106,5 +107,5 @@ def model_function(numeric: Any, name: str) -> Any:
             write_atomically(path, function.save)
         except (OSError, RuntimeError):  # an unwritable cache costs the rebuild only
             pass
-    functions[name] = function
+    functions[name] = _LOADED[str(path)] = function
     return function
