@@ -119,3 +119,23 @@ def test_an_unknown_method_is_refused(whipple_file):
                          derived.built.values)
     with pytest.raises(ValueError, match="complex_step"):
         linearize(derived.numeric, state, derived.built.values, method="finite")
+
+
+def test_linearize_falls_back_to_complex_steps_when_the_translation_fails(whipple_file,
+                                                                          monkeypatch):
+    from brim_cli.dynamics import jacobians
+
+    derived, motion = whipple_file
+    copy = NumericEquationsOfMotion.from_dict(derived.numeric.to_dict())
+    values = derived.built.values
+
+    def broken(numeric):
+        raise NotImplementedError("no CasADi form of this function")
+
+    monkeypatch.setattr(jacobians, "exact_jacobians", broken)
+    state = steady_state(copy, motion.guess(copy, 3.0, values), values)
+    with pytest.warns(RuntimeWarning, match="using complex steps"):
+        lin = linearize(copy, state, values)
+    monkeypatch.undo()
+    reference = linearize(derived.numeric, state, values)
+    assert _relative(lin.A, reference.A) < 1e-12

@@ -24,12 +24,14 @@ is its user, ``tests/test_jacobians.py`` its cross-check.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-__all__ = ["ExactJacobians", "Jacobians", "available", "exact_jacobians"]
+__all__ = ["ExactJacobians", "Jacobians", "available", "exact_jacobians",
+           "exact_jacobians_or_none"]
 
 
 def available() -> bool:
@@ -77,6 +79,27 @@ class ExactJacobians:
         c = np.asarray(c).reshape(-1)
         return Jacobians(np.asarray(xdot).reshape(-1), f_x, f_r, c,
                          np.asarray(c_x).reshape(len(c), n_x))
+
+
+def exact_jacobians_or_none(numeric: Any) -> ExactJacobians | None:
+    """`exact_jacobians`, or None when CasADi is missing or cannot translate the
+    equations (then callers take complex steps; a warning says why, once per object)."""
+    from brim_cli.dynamics.function_store import memo
+
+    if not available():
+        return None
+    found = memo(numeric)
+    if "exact_jacobians_error" in found:
+        return None
+    if "exact_jacobians" in found:
+        return found["exact_jacobians"]
+    try:
+        return exact_jacobians(numeric)
+    except (NameError, TypeError, ValueError, RuntimeError, NotImplementedError) as exc:
+        found["exact_jacobians_error"] = exc
+        warnings.warn(f"exact Jacobians unavailable ({type(exc).__name__}: {exc}); "
+                      "using complex steps", RuntimeWarning, stacklevel=3)
+        return None
 
 
 def exact_jacobians(numeric: Any) -> ExactJacobians:

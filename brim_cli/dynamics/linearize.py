@@ -182,7 +182,7 @@ def linearize(numeric: NumericEquationsOfMotion, state: Sequence[float],
     """Linearize about a constraint-consistent state (e.g. from `steady_state`).
 
     ``method`` is ``"exact"`` (the compiled core's Jacobians, one call; complex
-    steps when CasADi is missing) or ``"complex_step"`` (n + 1 evaluations of
+    steps, with a warning, when CasADi is missing or cannot translate them) or ``"complex_step"`` (n + 1 evaluations of
     the Python engine; kept as the cross-check).
 
     Examples
@@ -199,12 +199,13 @@ def linearize(numeric: NumericEquationsOfMotion, state: Sequence[float],
     nq, n = numeric.n_q, numeric.n_q + numeric.n_u
     dep = _indices(numeric.q, numeric.q_dep) + [nq + i for i in _indices(numeric.u, numeric.u_dep)]
     ind = [i for i in range(n) if i not in dep]
+    exact = None
     if method == "exact":
-        from brim_cli.dynamics import jacobians
+        from brim_cli.dynamics.jacobians import exact_jacobians_or_none
 
-        method = "exact" if jacobians.available() else "complex_step"
-    if method == "exact":
-        found = jacobians.exact_jacobians(numeric)(t, x, r, p)
+        exact = exact_jacobians_or_none(numeric)
+    if exact is not None:
+        found = exact(t, x, r, p)
         f_x, f_r, c_x = found.f_x, found.f_r, found.c_x
     else:
         f_x, f_r, c_x = _complex_step_jacobians(numeric, t, x, r, p, bool(dep))
