@@ -182,8 +182,8 @@ def linearize(numeric: NumericEquationsOfMotion, state: Sequence[float],
     """Linearize about a constraint-consistent state (e.g. from `steady_state`).
 
     ``method`` is ``"exact"`` (the compiled core's Jacobians, one call; complex
-    steps, with a warning, when CasADi is missing or cannot translate them) or ``"complex_step"`` (n + 1 evaluations of
-    the Python engine; kept as the cross-check).
+    steps, with a warning, when CasADi is missing or cannot translate them) or
+    ``"complex_step"`` (n + 1 evaluations of the Python engine; the cross-check).
 
     Examples
     --------
