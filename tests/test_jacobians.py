@@ -99,10 +99,14 @@ def test_bicycle_rider_jacobians_away_from_equilibrium(rider_file):
     _away_from_equilibrium(*rider_file)
 
 
-def test_a_second_copy_reads_the_stored_function_without_building_the_graph(whipple_file):
+def test_a_second_copy_reads_the_stored_function_without_building_the_graph(
+        whipple_file, tmp_path, monkeypatch):
+    monkeypatch.setenv("BRIM_CACHE_DIR", str(tmp_path))
     derived, motion = whipple_file
     values = derived.built.values
-    exact_jacobians(derived.numeric)  # stored by now
+    first = NumericEquationsOfMotion.from_dict(derived.numeric.to_dict())
+    exact_jacobians(first)  # builds the graph and stores the function
+    assert list((tmp_path / "casadi").glob("*/linearization.casadi"))
     function_store._LOADED.clear()  # as in a fresh process
     copy = NumericEquationsOfMotion.from_dict(derived.numeric.to_dict())
     state = steady_state(copy, motion.guess(copy, 3.0, values), values)
