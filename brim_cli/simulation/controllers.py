@@ -428,7 +428,7 @@ class PID(Controller):
             return _clip(p.kp * error + p.ki * z[0] - p.kd * read_rate(t, x), p.saturation)
 
         def symbolic(s: SymbolicSignals) -> Any:
-            integral = s.new_state(f"{self.input_name}_integral")
+            integral = s.new_state(f"{getattr(self, 'input_name', 'pid')}_integral")
             error = p.reference - s.read(p.signal)
             s.rates.append(error)
             rate = s.read(p.rate) if p.rate else 0.0
