@@ -477,16 +477,19 @@ def main(argv: list[str] | None = None) -> int:
     import signal
     import threading
 
+    from brim_cli import interrupts
+
     argv = list(sys.argv[1:] if argv is None else argv)
+    previous: dict[int, Any] = {}
     if threading.current_thread() is threading.main_thread():
         # A terminated run (kill, a batch system's time limit) cleans up as an
         # interrupted one: no scratch folder left, nothing half moved into place.
-        def terminate(signum: int, frame: Any) -> None:
-            raise KeyboardInterrupt
-
-        previous = signal.signal(signal.SIGTERM, terminate)
-    else:  # pragma: no cover - signals only in the main thread
-        previous = None
+        # Both signals are also recorded (`brim_cli.interrupts`): one that falls
+        # inside a CasADi call would otherwise be lost there.
+        interrupts.reset()
+        for number in (signal.SIGTERM, signal.SIGINT):
+            if signal.getsignal(number) not in (signal.SIG_IGN, None):
+                previous[number] = signal.signal(number, interrupts.handler)
     try:
         app(args=argv, prog_name="brim", standalone_mode=True)
     except SystemExit as exc:
@@ -496,8 +499,8 @@ def main(argv: list[str] | None = None) -> int:
         print("brim: interrupted", file=sys.stderr)
         return 130
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        for number, handler in previous.items():
+            signal.signal(number, handler)
     return 0
 
 

@@ -32,6 +32,7 @@ import numpy as np
 import sympy as sm
 from scipy.integrate import solve_ivp
 
+from brim_cli import interrupts
 from brim_cli.dynamics import (
     NumericEquationsOfMotion, SteadyStateError, form_eoms, parameter_vector, steady_state)
 from brim_cli.simulation.controllers import StatefulInput
@@ -220,6 +221,7 @@ class Simulator:
         x = np.asarray(x, dtype=float)
         r = self._input_values(t, x)
         xdot = self.numeric.compiled.rhs(t, x, r, self._p)
+        interrupts.raise_if_pending()  # a Ctrl-C that fell inside the CasADi call
         if not np.all(np.isfinite(xdot)):  # the Python engine says why (a singular KKT)
             return self.numeric.rhs(t, x, r, self._p)
         return xdot
