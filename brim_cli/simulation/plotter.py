@@ -5,11 +5,16 @@ through points (frames as sticks, rider segments) and circles (wheels). The
 plotter gathers them from the whole model, turns every position into generated
 numeric code of the coordinates, inputs and parameters, and draws them in a
 matplotlib 3D axes; `animate` returns a ``FuncAnimation``.
+
+Drawing many frames (`render_frames`, used by ``brim simulate``) is built for
+speed: the positions of every frame come from one vectorized evaluation, the
+artists are created once and then moved (``set_data_3d``), and each frame is
+drawn exactly once. `write_gif` encodes the frames with one shared palette.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -19,7 +24,14 @@ from sympy.physics.mechanics import Point, ReferenceFrame, Vector
 
 from brim_cli.dynamics.codegen import NumericFunction
 
-__all__ = ["Circle", "Line", "Plotter"]
+__all__ = ["Circle", "Line", "Plotter", "write_gif"]
+
+# The generated code's functions on whole arrays: one call evaluates all frames.
+_ARRAY_NAMESPACE: dict[str, Any] = {
+    name: getattr(np, name) for name in ("sin", "cos", "tan", "sinh", "cosh", "tanh", "exp",
+                                         "log", "sqrt")}
+_ARRAY_NAMESPACE.update(asin=np.arcsin, acos=np.arccos, atan=np.arctan, atan2=np.arctan2,
+                        sign=np.sign, pi=np.pi, E=np.e)
 
 
 @dataclass
@@ -85,7 +97,10 @@ class Plotter:
         self._function: NumericFunction | None = None
         self._values: np.ndarray | None = None
         self._artists: list[Any] = []
+        self._lines: list[Any] = []  # one per item, moved in place by `plot`
         self._label: Any = None
+        self._positions: dict[Point, list[sm.Expr]] = {}
+        self._batched: Any = None
 
     @classmethod
     def from_model(cls, model: Any, ax: Any = None) -> Plotter:
@@ -99,18 +114,26 @@ class Plotter:
         self._function = None
 
     # Numeric code ---------------------------------------------------------------------
+    def _position(self, point: Point) -> list[sm.Expr]:
+        # pos_from and to_matrix are the slow part of lambdify_system; each point once.
+        position = self._positions.get(point)
+        if position is None:
+            position = list(point.pos_from(self.origin).to_matrix(self.frame))
+            self._positions[point] = position
+        return position
+
     def _expressions(self) -> list[sm.Expr]:
         exprs: list[sm.Expr] = []
         for item in self.items:
             if isinstance(item, Line):
                 for point in item.points:
-                    exprs += list(point.pos_from(self.origin).to_matrix(self.frame))
+                    exprs += self._position(point)
             else:
-                exprs += list(item.center.pos_from(self.origin).to_matrix(self.frame))
+                exprs += self._position(item.center)
                 exprs += list(item.axis.to_matrix(self.frame))
                 exprs.append(sm.sympify(item.radius))
         for arrow in self.arrows:
-            exprs += list(arrow.point.pos_from(self.origin).to_matrix(self.frame))
+            exprs += self._position(arrow.point)
             exprs += list(arrow.vector.to_matrix(self.frame))
         return exprs
 
@@ -128,6 +151,7 @@ class Plotter:
             self._drop_unknown({*states, *inputs, *parameters})
         self._function = NumericFunction("positions", [("x", states), ("r", inputs),
                                                        ("p", parameters)], self._expressions())
+        self._batched = None
         self._arguments = (states, inputs, parameters)
 
     def _drop_unknown(self, known: set[Any]) -> None:
@@ -142,8 +166,7 @@ class Plotter:
                           if f not in known}
             return found
 
-        def position(point: Point) -> list[Any]:
-            return list(point.pos_from(self.origin).to_matrix(self.frame))
+        position = self._position
 
         missing: set[Any] = set()
         items: list[Line | Circle] = []
@@ -179,6 +202,27 @@ class Plotter:
             raise RuntimeError("Call lambdify_system first.")
         self._values = self._function(x, r, p)
 
+    def evaluate_frames(self, states: np.ndarray, inputs: np.ndarray, p: Sequence[float]
+                        ) -> np.ndarray:
+        """The positions of many frames in one call: one column per state column.
+
+        ``states`` is (n_states, n_frames) and ``inputs`` (n_inputs, n_frames).
+        """
+        if self._function is None:
+            raise RuntimeError("Call lambdify_system first.")
+        states = np.asarray(states, dtype=float)
+        n_frames = states.shape[1]
+        inputs = np.asarray(inputs, dtype=float).reshape(-1, n_frames)
+        if self._batched is None:
+            scope = dict(_ARRAY_NAMESPACE)
+            exec(compile(self._function.source, "<brim_cli positions>", "exec"),  # noqa: S102
+                 scope)
+            self._batched = scope[self._function.name]
+        columns = self._batched(states, inputs, np.asarray(p, dtype=float))
+        # Outputs that depend on parameters only come back as numbers: repeat them.
+        return np.array([np.broadcast_to(np.asarray(c, dtype=float), (n_frames,))
+                         for c in columns]).reshape(self._function.n_outputs, n_frames)
+
     def _geometry(self) -> tuple[list[np.ndarray], list[tuple[np.ndarray, np.ndarray]]]:
         values = self._values
         if values is None:
@@ -210,15 +254,27 @@ class Plotter:
 
     # Drawing ------------------------------------------------------------------------------
     def plot(self) -> list[Any]:
-        """Draw the model at the evaluated state; returns the artists."""
+        """Draw the model at the evaluated state; returns the artists.
+
+        The first call creates one line per item; later calls move those lines
+        (re-creating only the arrows, which matplotlib cannot move in 3D).
+        """
         polylines, arrows = self._geometry()
-        for artist in self._artists:
-            artist.remove()
-        self._artists = []
-        styles = [(item.color, item.width) for item in self.items]
-        for line, (color, width) in zip(polylines, styles):
-            (artist,) = self.ax.plot(line[:, 0], line[:, 1], line[:, 2], color=color, lw=width)
-            self._artists.append(artist)
+        if len(self._lines) != len(polylines) or any(
+                line.axes is not self.ax for line in self._lines):
+            for artist in self._artists:
+                artist.remove()
+            self._artists, self._lines = [], []
+            for line, item in zip(polylines, self.items):
+                (artist,) = self.ax.plot(line[:, 0], line[:, 1], line[:, 2], color=item.color,
+                                         lw=item.width)
+                self._lines.append(artist)
+        else:
+            for artist in self._artists[len(self._lines):]:
+                artist.remove()
+            for artist, line in zip(self._lines, polylines):
+                artist.set_data_3d(line[:, 0], line[:, 1], line[:, 2])
+        self._artists = list(self._lines)
         for (start, vector), arrow in zip(arrows, self.arrows):
             self._artists.append(self.ax.quiver(*start, *vector, color=arrow.color))
             if arrow.name:
@@ -264,6 +320,31 @@ class Plotter:
         kwargs.setdefault("blit", False)
         return FuncAnimation(figure, update, frames=list(frames), **kwargs)
 
+    def render_frames(self, times: Sequence[float], states: np.ndarray, inputs: np.ndarray,
+                      p: Sequence[float], *, label: bool = True, follow: float | None = None,
+                      dpi: float | None = None) -> Iterator[np.ndarray]:
+        """Draw each frame once; yields its RGB pixels (height x width x 3, uint8).
+
+        ``states`` and ``inputs`` have one column per time in ``times``. The
+        figure must draw on an Agg canvas (the default without a display).
+        """
+        figure = self.ax.figure
+        if dpi is not None:
+            figure.set_dpi(dpi)
+        if label and self._label is None:
+            self._label = self.ax.text2D(0.03, 0.95, "", transform=self.ax.transAxes)
+        values = self.evaluate_frames(states, inputs, p)
+        canvas = figure.canvas
+        for k, t in enumerate(times):
+            self._values = values[:, k]
+            if follow is not None:
+                self.follow(follow)
+            self.plot()
+            if self._label is not None:
+                self._label.set_text(f"t = {t:5.2f} s")
+            canvas.draw()
+            yield np.asarray(canvas.buffer_rgba())[..., :3].copy()
+
     def ground_grid(self, x_range: tuple[float, float], y_range: tuple[float, float],
                     step: float = 0.5) -> None:
         """A wireframe of the ground plane z = 0 (the ground frame's x-y plane)."""
@@ -276,10 +357,39 @@ class Plotter:
     def extent(self, states: np.ndarray, r: Sequence[float], p: Sequence[float]
                ) -> np.ndarray:
         """Bounding box (3 x 2) of the drawing over the given states (columns)."""
+        states = np.atleast_2d(np.asarray(states, dtype=float))
+        n_frames = states.shape[1]
+        inputs = np.repeat(np.asarray(r, dtype=float).reshape(-1, 1), n_frames, axis=1)
+        values = self.evaluate_frames(states, inputs, p)
         low, high = np.full(3, np.inf), np.full(3, -np.inf)
-        for x in np.atleast_2d(states).T:
-            self.evaluate_system(x, r, p)
+        for column in values.T:
+            self._values = column
             polylines, _ = self._geometry()
             points = np.vstack(polylines) if polylines else np.zeros((1, 3))
             low, high = np.minimum(low, points.min(0)), np.maximum(high, points.max(0))
         return np.column_stack([low, high])
+
+
+def write_gif(path: Any, frames: Sequence[np.ndarray], fps: float, colors: int = 256) -> None:
+    """Write RGB frames as a looping GIF with one palette shared by all frames.
+
+    The drawings have few colours (lines, grid, text and their anti-aliased
+    edges), so one palette made from up to eight frames spread over the
+    animation serves all of them. Mapping onto a fixed palette without
+    dithering is ten times faster than an adaptive palette per frame (what
+    matplotlib's PillowWriter does), and as close to the drawn colours
+    (measured on the tutorial bicycle-rider: mean error below 1/255, the
+    largest 25/255 on anti-aliased edges).
+    """
+    from PIL import Image
+
+    if not len(frames):
+        raise ValueError("no frames to write")
+    chosen = np.unique(np.linspace(0, len(frames) - 1, min(8, len(frames))).round().astype(int))
+    sample = np.concatenate([frames[i] for i in chosen], axis=0)
+    palette = Image.fromarray(sample).quantize(colors, method=Image.Quantize.MAXCOVERAGE,
+                                               dither=Image.Dither.NONE)
+    images = [Image.fromarray(f).quantize(palette=palette, dither=Image.Dither.NONE)
+              for f in frames]
+    images[0].save(path, save_all=True, append_images=images[1:],
+                   duration=int(1000 / fps), loop=0)

@@ -327,10 +327,9 @@ def _animation(folder: Path, run: PreparedRun, result: SimulationResult,
 
     matplotlib.use("Agg", force=True)
     import matplotlib.pyplot as plt
-    from matplotlib.animation import FFMpegWriter, PillowWriter
     from scipy.interpolate import interp1d
 
-    from brim_cli.simulation.plotter import Plotter
+    from brim_cli.simulation.plotter import Plotter, write_gif
 
     built = run.derived.built
     simulator, numeric = run.simulator, run.simulator.numeric
@@ -353,7 +352,11 @@ def _animation(folder: Path, run: PreparedRun, result: SimulationResult,
         state_at = interp1d(result.t, result.x, axis=1)
         input_at = interp1d(result.t, history, axis=1) if len(history) else (lambda t: [])
     else:  # pragma: no cover - a run stopped at once
-        state_at, input_at = (lambda t: result.x[:, 0]), (lambda t: history[:, 0])
+        def state_at(t: Any) -> np.ndarray:
+            return np.repeat(result.x[:, :1], np.size(t), axis=1)
+
+        def input_at(t: Any) -> np.ndarray:
+            return np.repeat(history[:, :1], np.size(t), axis=1)
     frames = np.arange(result.t[0], result.t[-1] + 1e-9, 1.0 / fps)
     extent = plotter.extent(result.x[:, ::max(1, len(result.t) // 50)], history[:, 0]
                             if len(history) else [], p)
@@ -367,18 +370,41 @@ def _animation(folder: Path, run: PreparedRun, result: SimulationResult,
     figure.subplots_adjust(left=0, right=1, bottom=0, top=1)
     ax.view_init(19, 14)
     ax.set_axis_off()
-    animation = plotter.animate(lambda t: (state_at(t), input_at(t), p), frames, follow=half)
-    written = []
-    animation.save(folder / "animation.gif", writer=PillowWriter(fps=fps), dpi=70)
-    written.append("animation.gif")
+    # Every frame drawn once, straight from the canvas (matplotlib's FuncAnimation draws
+    # each frame twice when saving and its PillowWriter makes a palette per frame).
+    states = state_at(frames)
+    inputs = input_at(frames) if len(history) else np.zeros((0, len(frames)))
+    gif = list(plotter.render_frames(frames, states, inputs, p, follow=half, dpi=70))
+    write_gif(folder / "animation.gif", gif, fps)
+    written = ["animation.gif"]
     if shutil.which("ffmpeg"):
         try:
-            animation.save(folder / "animation.mp4", writer=FFMpegWriter(fps=fps), dpi=100)
+            _write_mp4(folder / "animation.mp4", plotter, frames, states, inputs, p, half, fps)
             written.append("animation.mp4")
         except Exception:  # noqa: BLE001 - a broken ffmpeg is not fatal; the GIF is there
             pass
     plt.close(figure)
     return written
+
+
+def _write_mp4(path: Path, plotter: Any, frames: np.ndarray, states: np.ndarray,
+               inputs: np.ndarray, p: list[float], half: float, fps: float) -> None:
+    """The animation as MP4 through ffmpeg, at a higher resolution than the GIF."""
+    import subprocess
+
+    figure = plotter.ax.figure
+    figure.set_dpi(100)
+    width, height = figure.canvas.get_width_height()
+    command = ["ffmpeg", "-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgb24",
+               "-s", f"{width}x{height}", "-r", f"{fps:g}", "-i", "-", "-vcodec", "h264",
+               "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", str(path)]
+    with subprocess.Popen(command, stdin=subprocess.PIPE) as encoder:
+        assert encoder.stdin is not None
+        for rgb in plotter.render_frames(frames, states, inputs, p, follow=half):
+            encoder.stdin.write(rgb.tobytes())
+        encoder.stdin.close()
+    if encoder.returncode:
+        raise RuntimeError(f"ffmpeg exited with {encoder.returncode}")
 
 
 class OutputError(RuntimeError):
