@@ -278,6 +278,18 @@ def _csv_text(columns: list[str], table: np.ndarray) -> str:
     return buffer.getvalue()
 
 
+def _margins_in_inches(figure: Any, rows: int, columns: int, *, left: float, right: float,
+                       bottom: float, top: float, between_columns: float,
+                       between_rows: float) -> None:
+    """``subplots_adjust`` with every margin and gap given in inches."""
+    width, height = figure.get_size_inches()
+    axes_width = (width - left - right - (columns - 1) * between_columns) / columns
+    axes_height = (height - bottom - top - (rows - 1) * between_rows) / rows
+    figure.subplots_adjust(left=left / width, right=1 - right / width, bottom=bottom / height,
+                           top=1 - top / height, wspace=between_columns / axes_width,
+                           hspace=between_rows / axes_height)
+
+
 def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun) -> list[str]:
     import matplotlib
 
@@ -314,7 +326,10 @@ def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun
             ax.set_xlabel("time [s]", fontsize=8)
         figure.suptitle(f"{filename[:-4].capitalize()} of {run.derived.built.root.name}",
                         fontsize=10)
-        figure.tight_layout()
+        # Margins in inches instead of tight_layout, which measures every tick label
+        # (half the plotting time) to arrive at nearly the same margins every time.
+        _margins_in_inches(figure, rows, columns_, left=0.62, right=0.12, bottom=0.42,
+                           top=0.5, between_columns=0.72, between_rows=0.4)
         figure.savefig(folder / filename, dpi=90)
         plt.close(figure)
         written.append(filename)
