@@ -6,7 +6,8 @@ from typing import Any
 
 import sympy as sm
 from sympy.physics.mechanics import (
-    Force, PinJoint, Point, ReferenceFrame, System, Vector, WeldJoint, find_dynamicsymbols)
+    Force, PinJoint, Point, ReferenceFrame, System, Vector, WeldJoint, dynamicsymbols,
+    find_dynamicsymbols)
 
 from brim_cli.bicycle.cranks import CranksBase
 from brim_cli.bicycle.front_frames import FrontFrameBase
@@ -152,17 +153,21 @@ def _attachment_constraints(connection: ConnectionBase, pairs: list[tuple[str, P
     it); one that is constant but not zero can never be satisfied by moving,
     which is an error naming the symbols to change.
     """
-    inertial = connection.auxiliary_handler.inertial_frame
     holonomic, velocity = [], []
     for label, body_point, attachment in pairs:
         offset = body_point.pos_from(attachment)
-        relative = body_point.vel(inertial) - attachment.vel(inertial)
-        spin = frame.ang_vel_in(inertial)
         for axis_name, axis in zip("xyz", (frame.x, frame.y, frame.z)):
             constraint = offset.dot(axis)
             if check_zero(constraint):
                 continue
-            rate = relative.dot(axis) + offset.dot(spin.cross(axis))
+            # The rate is the time derivative of the constraint itself, a function of the
+            # few coordinates between the two points (steer and arm angles for a hand).
+            # Written as relative velocity plus the frame's spin instead, the same rate
+            # carries the bicycle's yaw and pitch rates in terms that cancel but are never
+            # cancelled: on the tutorial bicycle-rider 4x the operations, two more
+            # dependent speeds in each hand's rows, and a 30 % slower Cramer solve in
+            # System.form_eoms(constraint_solver="CRAMER") (bench_kane_cramer.py).
+            rate = constraint.diff(dynamicsymbols._t)
             if check_zero(rate):
                 states = find_dynamicsymbols(constraint)
                 value = sm.simplify(constraint.xreplace(dict.fromkeys(states, 0)))
