@@ -422,70 +422,6 @@ def _write_mp4(path: Path, plotter: Any, frames: np.ndarray, states: np.ndarray,
         raise RuntimeError(f"ffmpeg exited with {encoder.returncode}")
 
 
-class _Background:
-    """Run ``make`` in a forked process where one helps (Linux, two or more cores).
-
-    `result` returns what ``make`` returned or raises what it raised (an
-    interruption as KeyboardInterrupt); elsewhere ``make`` runs in `result`
-    itself. Leaving the ``with`` block ends a process still running, so an
-    interrupted run leaves nothing behind.
-    """
-
-    def __init__(self, make: Callable[[], Any]) -> None:
-        self._make = make
-        self._process: Any = None
-        self._receiver: Any = None
-
-    def __enter__(self) -> _Background:
-        import multiprocessing
-        import os
-        import sys
-
-        if sys.platform.startswith("linux") and (os.cpu_count() or 1) >= 2:
-            context = multiprocessing.get_context("fork")
-            self._receiver, sender = context.Pipe(duplex=False)
-            self._process = context.Process(target=self._child, args=(sender,), daemon=True)
-            self._process.start()
-            sender.close()
-        return self
-
-    def _child(self, sender: Any) -> None:
-        try:
-            outcome: tuple[str, Any] = ("ok", self._make())
-        except KeyboardInterrupt:
-            outcome = ("interrupted", None)
-        except Exception as exc:  # noqa: BLE001 - re-raised in the parent
-            outcome = ("error", exc)
-        try:
-            sender.send(outcome)
-        except Exception:  # noqa: BLE001 - an exception that cannot be pickled
-            sender.send(("error", RuntimeError(f"{type(outcome[1]).__name__}: {outcome[1]}")))
-        sender.close()
-
-    def result(self) -> Any:
-        if self._process is None:
-            return self._make()
-        try:
-            kind, value = self._receiver.recv()
-        except EOFError:  # the process died without a word (killed)
-            self._process.join()
-            raise RuntimeError(f"the drawing process ended with code "
-                               f"{self._process.exitcode}") from None
-        self._process.join()
-        if kind == "interrupted":
-            raise KeyboardInterrupt
-        if kind == "error":
-            raise value
-        return value
-
-    def __exit__(self, *exc: Any) -> None:
-        if self._process is not None:
-            if self._process.is_alive():
-                self._process.terminate()
-            self._process.join()
-            self._receiver.close()
-
-
 class OutputError(RuntimeError):
     """Some outputs (plots, animation) could not be made; ``written`` are the others."""
 
@@ -532,21 +468,12 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
             failures.append(f"the {what} could not be made: {type(exc).__name__}: {exc}")
             return []
 
+    if plots:
+        made += optional("plots", lambda: _plots(scratch, columns, table, run))
     settings = run.settings
-    animate = animation and settings.get("animation", {}).get("enabled", True)
-    fps = float(settings.get("animation", {}).get("fps", 25.0))
-    if plots and animate:
-        # The plots and the animation take about the same time and share nothing: the
-        # plots are drawn in a second process meanwhile, where there is one.
-        with _Background(lambda: _plots(scratch, columns, table, run)) as plotting:
-            drawn = optional("animation", lambda: _animation(scratch, run, result, fps, notes))
-            made += optional("plots", plotting.result)
-        made += drawn
-    else:
-        if plots:
-            made += optional("plots", lambda: _plots(scratch, columns, table, run))
-        if animate:
-            made += optional("animation", lambda: _animation(scratch, run, result, fps, notes))
+    if animation and settings.get("animation", {}).get("enabled", True):
+        fps = float(settings.get("animation", {}).get("fps", 25.0))
+        made += optional("animation", lambda: _animation(scratch, run, result, fps, notes))
     notes += failures
     built = run.derived.built
     metadata = {
