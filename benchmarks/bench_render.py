@@ -13,8 +13,6 @@ one state at a time; all artists removed and re-created on every frame;
 matplotlib's ``FuncAnimation`` saved through ``PillowWriter`` (which draws each
 frame twice and makes an adaptive palette per frame).
 
-The new way is timed twice: plots and animation one after the other, and as
-``brim simulate`` runs them (the plots in a forked second process meanwhile).
 Also printed: how far the new GIF's pixels are from the old one's (mean and
 99.9th percentile of the largest channel difference, over all frames).
 
@@ -167,8 +165,7 @@ def main() -> int:
 
     from brim_cli.model_files import build_model, load_model_file
     from brim_cli.model_files.derive import derive
-    from brim_cli.simulation.run import (
-        _animation, _Background, _plots, _trajectory_table, prepare)
+    from brim_cli.simulation.run import _animation, _plots, _trajectory_table, prepare
 
     start = time.perf_counter()
     run = prepare(derive(build_model(load_model_file(str(MODEL)))))
@@ -185,15 +182,9 @@ def main() -> int:
         "new": (lambda folder: _plots(folder, columns, table, run),
                 lambda folder: _animation(folder, run, result, fps, [])),
     }
-    def together(folder: Path) -> None:  # as write_results does it
-        with _Background(lambda: _plots(folder, columns, table, run)) as plotting:
-            _animation(folder, run, result, fps, [])
-            plotting.result()
-
     times: dict[str, dict[str, list[float]]] = {w: {"plots": [], "animation": []} for w in ways}
-    parallel: list[float] = []
     with tempfile.TemporaryDirectory() as scratch:
-        folders = {w: Path(scratch) / w for w in [*ways, "parallel"]}
+        folders = {w: Path(scratch) / w for w in ways}
         for folder in folders.values():
             folder.mkdir()
         for _ in range(repeat):
@@ -202,9 +193,6 @@ def main() -> int:
                     begin = time.perf_counter()
                     make(folders[way])
                     times[way][part].append(time.perf_counter() - begin)
-            begin = time.perf_counter()
-            together(folders["parallel"])
-            parallel.append(time.perf_counter() - begin)
         n_frames, mean, p999 = gif_difference(folders["old"] / "animation.gif",
                                               folders["new"] / "animation.gif")
         sizes = {w: {f.name: f.stat().st_size for f in sorted(folders[w].iterdir())}
@@ -217,8 +205,6 @@ def main() -> int:
     old = min(times["old"]["plots"]) + min(times["old"]["animation"])
     new = min(times["new"]["plots"]) + min(times["new"]["animation"])
     print(f"  {'rendering in all':<26} {old:7.2f} {new:7.2f} {old / new:7.1f}x")
-    print(f"  {'  plots in a 2nd process':<26} {old:7.2f} {min(parallel):7.2f} "
-          f"{old / min(parallel):7.1f}x   (as brim simulate does it)")
     print(f"\nfiles (bytes): old {sizes['old']}\n               new {sizes['new']}")
     print(f"GIF: {n_frames} frames in both; new against old pixels: mean difference "
           f"{mean:.2f}/255, 99.9th percentile {p999:.0f}/255")
