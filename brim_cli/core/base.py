@@ -31,8 +31,7 @@ from typing import Any, ClassVar
 
 import sympy as sm
 from sympy.physics.mechanics import (
-    Particle, Point, ReferenceFrame, RigidBody, System, Vector, dynamicsymbols,
-    find_dynamicsymbols, msubs)
+    Particle, RigidBody, System, dynamicsymbols, find_dynamicsymbols, msubs)
 
 from brim_cli.core.auxiliary import AuxiliaryDataHandler
 from brim_cli.core.registry import REGISTRY
@@ -677,7 +676,6 @@ class ModelBase(BrimBase, abstract=True):
         merged.spring_energy = sm.Add(*(e for comp in self._walk()
                                         for e in comp._spring_energies))
         _apply_dependent_split(merged, self)
-        _compact_velocities(merged)
         return merged
 
     def _dependent_preferences(self) -> tuple[list[sm.Basic], list[sm.Basic]]:
@@ -779,46 +777,6 @@ def _choose(numeric: Any, candidates: list[sm.Basic], columns: list[sm.Basic],
         if len(chosen) == count:
             return [columns[j] for j in chosen]
     return None
-
-
-def _compact_velocities(system: System) -> None:
-    """Give the velocities Kane's method uses with components in fewer frames.
-
-    sympy finds a point's velocity by differentiating its position chain, so
-    a forearm's velocity has components in seven frames (ground, roll, rear
-    frame, pelvis, torso, upper arm, forearm), and every dot product of it with
-    a partial velocity needs a DCM for each pair of frames. Frames fixed to each
-    other (a constant DCM: the rear frame, the pelvis on a fixed seat and the
-    torso welded to it) are one rigid cluster; each component is re-expressed
-    in one frame of its cluster. The vectors are equal, only written with fewer
-    frames; on the tutorial bicycle-rider this makes
-    ``System.form_eoms(constraint_solver="CRAMER")``'s inertia forces about 20 %
-    cheaper (benchmarks/bench_kane_cramer.py).
-    """
-    inertial = system.frame
-    points: list[Point] = []
-    for body in system.bodies:
-        if body.masscenter not in points:
-            points.append(body.masscenter)
-    for load in system.loads:
-        if isinstance(load.location, Point) and load.location not in points:
-            points.append(load.location)
-    velocities = [point.vel(inertial) for point in points]
-    representative: dict[ReferenceFrame, ReferenceFrame] = {}
-    for velocity in velocities:
-        for _, frame in velocity.args:
-            if frame in representative:
-                continue
-            representative[frame] = next(
-                (r for r in dict.fromkeys(representative.values())
-                 if not frame.dcm(r).has(dynamicsymbols._t)), frame)
-    for point, velocity in zip(points, velocities):
-        compact = Vector(0)
-        for components, frame in velocity.args:
-            part = Vector([(components, frame)])
-            target = representative[frame]
-            compact += part if target is frame else part.express(target)
-        point.set_vel(inertial, compact)
 
 
 def _apply_dependent_split(system: System, root: ModelBase) -> None:
