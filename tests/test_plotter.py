@@ -106,3 +106,40 @@ def test_evaluate_before_lambdify_says_what_to_do(rolled_bicycle):
     with pytest.raises(RuntimeError, match="lambdify_system"):
         plotter.evaluate_system([], [], [])
     plt.close(plotter.ax.figure)
+
+
+def test_all_frames_at_once_agree_with_one_state_at_a_time(rolled_bicycle):
+    _, _, sim, _ = rolled_bicycle
+    plotter, p_vals = _plotter(rolled_bicycle)
+    result = sim.solve(np.linspace(0, 0.2, 5))
+    inputs = np.full((1, result.x.shape[1]), 50.0)
+    batched = plotter.evaluate_frames(result.x, inputs, p_vals)
+    for k, x in enumerate(result.x.T):
+        plotter.evaluate_system(x, [50.0], p_vals)
+        assert batched[:, k] == pytest.approx(plotter._values, abs=1e-12)
+    plt.close(plotter.ax.figure)
+
+
+def test_frames_move_the_same_lines_and_make_a_gif(rolled_bicycle, tmp_path):
+    from PIL import Image
+
+    from brim_cli.simulation.plotter import write_gif
+
+    _, _, sim, _ = rolled_bicycle
+    plotter, p_vals = _plotter(rolled_bicycle)
+    first = plotter.plot()
+    result = sim.solve(np.linspace(0, 0.2, 3))
+    frames = list(plotter.render_frames([0.0, 0.1, 0.2], result.x, np.full((1, 3), 50.0),
+                                        p_vals, follow=1.5, dpi=40))
+    lines = [a for a in plotter._artists if isinstance(a, matplotlib.lines.Line2D)]
+    assert lines == [a for a in first if isinstance(a, matplotlib.lines.Line2D)]
+    assert len(frames) == 3 and frames[0].shape == (160, 160, 3)
+    assert plotter._label.get_text() == "t =  0.20 s"
+    write_gif(tmp_path / "bike.gif", frames, fps=10)
+    with Image.open(tmp_path / "bike.gif") as image:
+        assert image.n_frames == 3
+        image.seek(2)
+        drawn = np.asarray(image.convert("RGB"), dtype=int)
+    error = np.abs(drawn - frames[2]).max(axis=-1)  # one palette for all frames
+    assert error.mean() < 5
+    plt.close(plotter.ax.figure)

@@ -218,10 +218,15 @@ class Plotter:
             exec(compile(self._function.source, "<brim_cli positions>", "exec"),  # noqa: S102
                  scope)
             self._batched = scope[self._function.name]
-        columns = self._batched(states, inputs, np.asarray(p, dtype=float))
-        # Outputs that depend on parameters only come back as numbers: repeat them.
-        return np.array([np.broadcast_to(np.asarray(c, dtype=float), (n_frames,))
-                         for c in columns]).reshape(self._function.n_outputs, n_frames)
+        try:
+            columns = self._batched(states, inputs, np.asarray(p, dtype=float))
+            # Outputs that depend on parameters only come back as numbers: repeat them.
+            return np.array([np.broadcast_to(np.asarray(c, dtype=float), (n_frames,))
+                             for c in columns]).reshape(self._function.n_outputs, n_frames)
+        except (TypeError, ValueError):  # a function numpy cannot take on whole arrays
+            return np.column_stack([self._function(x, r, p)
+                                    for x, r in zip(states.T, inputs.T)]).reshape(
+                self._function.n_outputs, n_frames)
 
     def _geometry(self) -> tuple[list[np.ndarray], list[tuple[np.ndarray, np.ndarray]]]:
         values = self._values
