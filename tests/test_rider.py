@@ -336,3 +336,15 @@ def test_registered_load_groups():
         "SteerTorque", "RearWheelDriveTorque", "LateralSaddleForce"}
     assert {c.__name__ for c in bc.REGISTRY.load_groups_for(bc.SideLeanSeat)} == {
         "SideLeanSeatTorque", "SideLeanSeatSpringDamper"}
+
+
+def test_hand_grip_rates_are_the_constraint_derivatives(tutorial):
+    system = tutorial["system"]
+    t = me.dynamicsymbols._t
+    holonomic = list(system.holonomic_constraints)
+    rates = list(system.velocity_constraints)
+    grips = [h for h in holonomic if h.has(tutorial["rider"].left_arm.q[0])
+             or h.has(tutorial["rider"].right_arm.q[0])]
+    assert len(grips) == 6
+    for constraint in grips:
+        assert constraint.diff(t) in rates
