@@ -16,8 +16,7 @@ Flags (any combination; all rows are measured in the same run):
 
 * ``--old``: also brim_cli's System as it was exported before (hand-grip and
   pedal velocity constraints written as relative velocity plus the grip
-  frame's spin; velocities left with components in every frame of the position
-  chain), to show what the two changes are worth;
+  frame's spin), to show what the change is worth;
 * ``--reference``: also the reference library (SymBRiM) in its own environment,
   made by ``../shared/reference/run.sh`` (``$BRIM_REFERENCE_VENV``, default
   ``~/.cache/brim-reference-venv``); it is never imported into this project;
@@ -152,10 +151,7 @@ def child(library: str, which: str) -> None:
 
         PinElbowTorque = sb.PinElbowTorque
         if library == "old":
-            from brim_cli.core import base
-
             connections._attachment_constraints = _old_attachment_constraints
-            base._compact_velocities = lambda system: None
     start = time.perf_counter()
     system = _tutorial_system(sb, PinElbowTorque, which)
     t_build = time.perf_counter() - start
