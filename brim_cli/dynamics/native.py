@@ -182,7 +182,9 @@ def _note(reason: str, say: Callable[[str], None] | None) -> None:
 def _load(function: Any, path: Path) -> Any:
     import casadi
 
-    return casadi.external(function.name(), str(path))
+    # the library has no derivative code: where a solver asks for one (a Newton
+    # iteration's Jacobian) CasADi takes finite differences of the native function
+    return casadi.external(function.name(), str(path), {"enable_fd": True})
 
 
 def _generate(function: Any, folder: Path) -> Path:

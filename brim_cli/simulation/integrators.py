@@ -25,6 +25,16 @@ least-norm Gauss-Newton steps (the projection of the outputs; the integration
 itself is not changed). The residuals before (``raw_residual``) and after
 (``max_residual``) are reported.
 
+Native code: on the compiled path the ODE of CVODES is one SX function, which
+`brim_cli.dynamics.native` compiles to C (cached by its hash; 0.8 s of gcc for
+the Whipple, 6-9 s for the tutorial bicycle-rider). A cached library is always
+used; one worth building for this run is built now; otherwise it is built in
+the background for the next run of the same model (``BRIM_NATIVE=0`` turns
+native code off, ``BRIM_NATIVE=1`` builds before the run,
+``BRIM_NATIVE_BACKGROUND=0`` stops background builds). Measured on the
+tutorial files: 2.5 s of the Whipple in 5 ms native against 29 ms in CasADi's
+virtual machine; the bicycle-rider in 70 ms against 565 ms.
+
 A terminal event (the fall of a bicycle) is located between output times on
 the cubic Hermite interpolant of the states and the state there is integrated
 from the output before.
@@ -133,9 +143,12 @@ class CompiledIntegration:
         self.independent = [i for i in range(n) if i not in dependent]
         self._inputs_of = casadi.Function("inputs", [t, x, z, p_sym], [r])
         self._rhs_of = casadi.Function("xdot", [t, x, z, p_sym], [xdot])
+        self.native = False
         if solver == "cvodes" or not dependent:
             y = casadi.vertcat(x, z)
             self._dae = {"x": y, "t": t, "p": p_sym, "ode": casadi.vertcat(xdot, z_rate)}
+            if self.path == "compiled":
+                self._ode = self._native_ode()
         else:
             ind = self.independent
             xd = casadi.MX.sym("xd", len(ind))
@@ -152,6 +165,29 @@ class CompiledIntegration:
                          "ode": ode, "alg": casadi.substitute(residual, x, full)}
         self._consistent = _ConsistentOutputs(numeric, dependent, len(self.p))
         self.stiff = False  # set when the non-stiff method had to give way
+
+    def _native_ode(self, outputs: int = 250) -> Any:
+        """The ODE as a native function (see the module docstring), or None."""
+        import casadi
+
+        from brim_cli.dynamics import native
+
+        dae, empty = self._dae, casadi.MX(0, 1)
+        try:
+            ode = casadi.Function("brim_ode", [dae["t"], dae["x"], empty, dae["p"], empty],
+                                  [dae["ode"], empty, empty, empty], casadi.dyn_in(),
+                                  casadi.dyn_out()).expand()
+        except RuntimeError:  # a part without an SX form: the VM evaluates the MX graph
+            return None
+        notes: list[str] = []
+        function = native.compiled_function(ode, evaluations=10 * outputs,
+                                            progress=notes.append)
+        if function is not ode:
+            self.native = True
+            return function
+        if os.environ.get("BRIM_NATIVE_BACKGROUND", "1").strip() != "0":
+            native.build_in_background(ode)
+        return None
 
     # One integrator per output grid ---------------------------------------------------
     def _options(self, stiff: bool) -> dict[str, Any]:
@@ -184,9 +220,13 @@ class CompiledIntegration:
         import casadi
 
         plugin = "idas" if "alg" in self._dae else "cvodes"
+        problem = self._dae if getattr(self, "_ode", None) is None else self._ode
+        options = self._options(stiff)
+        if problem is not self._dae:
+            options.pop("expand", None)  # already one native function
         try:
-            integrator = casadi.integrator("simulation", plugin, self._dae, float(t0),
-                                           [float(v) for v in times], self._options(stiff))
+            integrator = casadi.integrator("simulation", plugin, problem, float(t0),
+                                           [float(v) for v in times], options)
         except RuntimeError as exc:  # not a failure of the integration: say so
             raise ValueError(f"cannot set up the {plugin} integrator: "
                              f"{_solver_message(exc)}") from None
@@ -390,10 +430,16 @@ class _ConsistentOutputs:
             if not np.all(np.isfinite(residual)) or \
                     np.max(np.abs(residual), initial=0.0) < tolerance:
                 break
-            m = residual.shape[0]
-            for k in range(len(grid)):
-                block = jacobian[:, k * self.n:(k + 1) * self.n].reshape(m, self.n)
-                x[:, k] -= np.linalg.lstsq(block, residual[:, k], rcond=None)[0]
+            m, count = residual.shape[0], len(grid)
+            # every output at once: dx = -J^T (J J^T)^-1 c
+            blocks = jacobian.reshape(m, count, self.n).transpose(1, 0, 2)
+            gram = blocks @ blocks.transpose(0, 2, 1)
+            try:
+                weights = np.linalg.solve(gram, residual.T[:, :, None])
+            except np.linalg.LinAlgError:  # dependent constraints somewhere: one by one
+                weights = np.stack([np.linalg.lstsq(g, c, rcond=None)[0][:, None]
+                                    for g, c in zip(gram, residual.T)])
+            x -= (blocks.transpose(0, 2, 1) @ weights)[:, :, 0].T
         return x
 
 

@@ -496,7 +496,7 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
         "parameters": {str(k): v for k, v in sorted(built.values.items(), key=str)},
         "inputs": settings.get("inputs", {}),
         "integration": {"solver": result.solver, "path": result.path,
-                        "steps": result.steps, "note": result.note,
+                        "steps": result.steps, "note": result.note, "native": result.native,
                         "constraint_residual_before_consistent_outputs": result.raw_residual},
         "rhs_evaluations": result.evaluations, "max_constraint_residual": result.max_residual,
         "wall_time_s": {"simulation": round(result.wall_time, 3),

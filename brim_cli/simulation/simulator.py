@@ -67,6 +67,7 @@ class SimulationResult:
     inputs: np.ndarray | None = None  # (n_inputs, n_times) when the integrator gave them
     steps: int = 0
     note: str = ""
+    native: bool = False  # the integrator evaluated native (C) code
 
     @property
     def complete(self) -> bool:
@@ -415,7 +416,7 @@ class Simulator:
             time.perf_counter() - start, outcome.evaluations, outcome.max_residual,
             outcome.events, solver=solver, path=integration.path,
             raw_residual=outcome.raw_residual, inputs=outcome.inputs, steps=outcome.steps,
-            note=integration.note)
+            note=integration.note, native=integration.native)
         self._result = result
         return result
 
