@@ -23,6 +23,9 @@ def _private_cache(tmp_path_factory):
     folder = tmp_path_factory.mktemp("brim_cache")
     previous = os.environ.get("BRIM_CACHE_DIR")
     os.environ["BRIM_CACHE_DIR"] = str(folder)
+    # No background C compilers behind the tests' many one-off models (the native
+    # path is tested on its own, in test_native.py and test_integrators.py).
+    os.environ.setdefault("BRIM_NATIVE_BACKGROUND", "0")
     yield folder
     if previous is None:
         os.environ.pop("BRIM_CACHE_DIR", None)

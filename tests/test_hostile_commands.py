@@ -179,14 +179,15 @@ def test_a_controller_reading_its_own_input(capsys, tmp_path, earlier):
     assert snapshot(earlier) == before
 
 
-def test_a_state_that_becomes_nan_writes_nothing(capsys, tmp_path, earlier):
+def test_a_state_that_becomes_nan_keeps_the_trajectory_it_reached(capsys, tmp_path, earlier):
+    # issue 12: a solver failure keeps the partial trajectory, marked, with exit code 2
     path = _model(tmp_path, WHIPPLE, lambda s: s.replace(
         "steer_T: {type: constant, value: 0}",
         "steer_T: {type: expression, expression: 'log(1 - t)'}"))
-    before = snapshot(earlier)
     refused(capsys, ["simulate", str(path), "-o", str(earlier), "--no-animation"], 2,
-            "the solver failed", "nothing was written", str(earlier))
-    assert snapshot(earlier) == before
+            "the solver failed", "marked failed in metadata.json")
+    metadata = json.loads((earlier / "metadata.json").read_text())
+    assert metadata["status"] == "failed" and metadata["t_end"] < 1.0 + 1e-9
     assert [p.name for p in earlier.parent.iterdir() if p.name.startswith(".")] == []
 
 

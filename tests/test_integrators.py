@@ -160,3 +160,26 @@ def test_a_model_file_can_ask_for_idas_and_metadata_says_what_ran(tmp_path, caps
     assert metadata["integration"]["solver"] == "idas"
     assert metadata["integration"]["path"] == "compiled"
     assert metadata["max_constraint_residual"] < 1e-8
+
+
+def test_cvodes_runs_native_code_once_it_is_built(whipple_file_run, monkeypatch, tmp_path):
+    from brim_cli.dynamics import native
+
+    if native.compiler() is None:
+        pytest.skip("no C compiler on this machine")
+    monkeypatch.setenv("BRIM_CACHE_DIR", str(tmp_path))
+    run, grid, reference = whipple_file_run
+    vm = run.simulator.solve(grid[[0, -1]], t_eval=grid, solver="cvodes", rtol=1e-10,
+                             atol=1e-10)
+    assert not vm.native
+    monkeypatch.setenv("BRIM_NATIVE", "1")  # build before the run
+    built = run.simulator.solve(grid[[0, -1]], t_eval=grid, solver="cvodes", rtol=1e-10,
+                                atol=1e-10)
+    assert built.native and built.complete
+    monkeypatch.delenv("BRIM_NATIVE")
+    cached = run.simulator.solve(grid[[0, -1]], t_eval=grid, solver="cvodes", rtol=1e-10,
+                                 atol=1e-10)
+    assert cached.native
+    # the same arithmetic in C as in CasADi's virtual machine
+    assert np.max(np.abs(cached.x - vm.x)) < 1e-12
+    assert np.max(np.abs(cached.x - reference.x)) < 1e-5

@@ -279,15 +279,31 @@ def test_a_run_that_cannot_start_writes_nothing(tmp_path, capsys):
     assert not out.exists()
 
 
-def test_a_failing_solver_exits_2_and_writes_nothing(tmp_path, capsys):
+def test_a_failing_solver_exits_2_and_keeps_what_it_reached(tmp_path, capsys):
     path = _write_model(tmp_path, "benchmark_whipple.yaml", lambda s: s.replace(
         "steer_T: {type: constant, value: 0}",
         "steer_T: {type: expression, expression: 'log(1 - t)'}"))
     out = tmp_path / "out"
     assert main(["simulate", str(path), "-o", str(out), "--no-animation"]) == 2
     err = capsys.readouterr().err
+    assert "the solver failed" in err and "marked failed in metadata.json" in err
+    metadata = json.loads((out / "metadata.json").read_text())
+    assert metadata["status"] == "failed" and metadata["complete"] is False
+    assert 0.5 < metadata["t_end"] <= 1.0  # log(1 - t) has no value from t = 1 on
+    rows = np.loadtxt(out / "trajectory.csv", delimiter=",", skiprows=1)
+    assert rows[-1, 0] == pytest.approx(metadata["t_end"]) and np.all(np.isfinite(rows))
+    assert not any(p.name.startswith(".") for p in tmp_path.iterdir())
+
+
+def test_a_solver_failing_at_the_start_writes_nothing(tmp_path, capsys):
+    path = _write_model(tmp_path, "benchmark_whipple.yaml", lambda s: s.replace(
+        "steer_T: {type: constant, value: 0}",
+        "steer_T: {type: expression, expression: 'log(0.001 - t)'}"))
+    out = tmp_path / "out"
+    assert main(["simulate", str(path), "-o", str(out), "--no-animation"]) == 2
+    err = capsys.readouterr().err
     assert "the solver failed" in err and "nothing was written" in err
-    assert not out.exists() and not any(p.name.startswith(".") for p in tmp_path.iterdir())
+    assert not out.exists()
 
 
 def test_simulate_writes_every_output(tmp_path, capsys):

@@ -202,8 +202,9 @@ def simulate(
     the run has produced them, so a run that fails leaves earlier results
     there untouched. Exit codes: 0 complete; 1 stopped by an event (the
     bicycle fell: the trajectory up to then is written, marked incomplete) or
-    an invalid file; 2 the run cannot start or the solver failed (nothing is
-    written); 3 complete, but the plots or the animation could not be made
+    an invalid file; 2 the run cannot start (nothing is written) or the solver
+    failed (the trajectory it reached is written, marked ``"status": "failed"``
+    in metadata.json; nothing when it failed at the start); 3 complete, but the plots or the animation could not be made
     (the rest is written); 130 interrupted (nothing is written).
     """
     from brim_cli.model_files import FileError
@@ -249,7 +250,7 @@ def simulate(
     progress(f"{result.status}: t = {result.t[-1]:.3f} s of {end:g} s, "
              f"{result.evaluations} evaluations in {result.wall_time:.1f} s, largest "
              f"constraint residual {result.max_residual:.1e}")
-    if result.status == "failed":
+    if result.status == "failed" and len(result.t) < 2:
         raise SimulationStopped(f"the solver failed: {result.message}; {unchanged} (earlier "
                                 "results there are unchanged)", 2)
     with StagedOutputs(output) as outputs:
@@ -268,6 +269,10 @@ def simulate(
         progress(f"wrote {path}")
     if as_json:
         print(metadata, end="")
+    if result.status == "failed":
+        raise SimulationStopped(f"the solver failed: {result.message}; the trajectory up to "
+                                f"t = {result.t[-1]:.4f} s is written, marked failed in "
+                                "metadata.json", 2)
     if not result.complete:
         raise SimulationStopped(f"stopped early: {result.message} (the bicycle fell); the "
                                 "trajectory up to then is written, marked in metadata.json", 1)
