@@ -1,10 +1,11 @@
 """Simulation solvers on the tutorial's two model files, measured in one process.
 
 For each file (derivation from the cache): the previous path (scipy's DOP853 with
-projection, every state derivative from the Python engine), the projection route as it
-is now (the compiled state derivative), and CVODES / IDAS inside CasADi, each with the
-file's tolerances; wall time, ratio to the previous path, largest constraint residual
-and largest difference from a tight (rtol 1e-11) projection run.
+projection at rtol 1e-8, every state derivative from the Python engine), the projection
+route as it is now (the compiled state derivative), and CVODES / IDAS inside CasADi at
+their default rtol 1e-10, CVODES in CasADi's virtual machine and as native C (compiled
+once before it is timed); wall time, ratio to the previous path, largest constraint
+residual and largest difference from a tight (rtol 1e-11) projection run.
 
     python benchmarks/bench_integrators.py [--repeat N]
 """
@@ -31,6 +32,8 @@ def _python_engine_rhs(self: Simulator, t: float, x: np.ndarray) -> np.ndarray:
 
 
 def measure(path: Path, repeat: int) -> None:
+    import os
+
     run = prepare(derive(build_model(load_model_file(path))))
     sim, grid = run.simulator, run.times()
     tol = run.solver["rtol"], run.solver["atol"]
@@ -40,11 +43,12 @@ def measure(path: Path, repeat: int) -> None:
           f"{time.perf_counter() - start:.2f} s")
     reference = sim.solve(grid[[0, -1]], t_eval=grid, rtol=1e-11, atol=1e-11)
 
-    def timed(label: str, **options) -> float:
+    def timed(label: str, tolerance: float = 1e-8, **options) -> float:
         best, result = np.inf, None
         for _ in range(repeat):
             begin = time.perf_counter()
-            result = sim.solve(grid[[0, -1]], t_eval=grid, rtol=tol[0], atol=tol[1], **options)
+            result = sim.solve(grid[[0, -1]], t_eval=grid, rtol=tolerance, atol=tolerance,
+                               **options)
             best = min(best, time.perf_counter() - begin)
         n = min(result.x.shape[1], reference.x.shape[1])
         error = np.max(np.abs(result.x[:, :n] - reference.x[:, :n]))
@@ -59,9 +63,23 @@ def measure(path: Path, repeat: int) -> None:
     finally:
         Simulator.eval_rhs = original
     print()
-    for label, options in [("DOP853 + projection, compiled rhs", {}),
-                           ("cvodes (CasADi)", {"solver": "cvodes"}),
-                           ("idas (CasADi, index-1 DAE)", {"solver": "idas"})]:
+    os.environ["BRIM_NATIVE"] = "0"
+    os.environ["BRIM_NATIVE_BACKGROUND"] = "0"
+    rows = [("DOP853 + projection, compiled rhs", {}),
+            ("cvodes, VM, rtol 1e-10", {"solver": "cvodes", "tolerance": 1e-10}),
+            ("idas, VM, rtol 1e-10", {"solver": "idas", "tolerance": 1e-10}),
+            ("cvodes, native C, rtol 1e-10", {"solver": "cvodes", "tolerance": 1e-10})]
+    for label, options in rows:
+        if "idas" in label and "rider" in path.name:
+            # IDAS fails on the rider where its dependent split is singular (0.26 s),
+            # after minutes: see docs/architecture.md
+            print(f"  {label:34s} skipped: fails at 0.26 s (singular dependent split)")
+            continue
+        if "native" in label:
+            os.environ["BRIM_NATIVE"] = "1"  # build (once, untimed) and use the library
+            sim.solve(grid[[0, -1]], t_eval=grid[:3], solver="cvodes", rtol=1e-10,
+                      atol=1e-10)
+            os.environ.pop("BRIM_NATIVE")
         seconds = timed(label, **options)
         print(f"  {baseline / seconds:6.1f}x")
 

@@ -220,13 +220,16 @@ ParameterEntry = Annotated[
 
 
 class SolverSettings(Strict):
-    """How to integrate: scipy's methods on the Python engine, or ``cvodes`` / ``idas``
-    inside CasADi on the compiled equations (no Python in the loop)."""
+    """How to integrate: ``cvodes`` (the default) or ``idas`` inside CasADi on the compiled
+    equations (no Python in the loop), or scipy's methods with the Python engine."""
 
-    method: Literal["DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA", "cvodes", "idas"] = \
-        "DOP853"
-    rtol: FiniteFloat = Field(default=1e-8, gt=0)
-    atol: FiniteFloat = Field(default=1e-8, gt=0)
+    method: Literal["cvodes", "idas", "DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA"] = \
+        "cvodes"
+    rtol: FiniteFloat | None = Field(default=None, gt=0, description="Relative tolerance; "
+                                     "default 1e-10 for cvodes and idas (as accurate as "
+                                     "DOP853 at 1e-8 with projection), 1e-8 for scipy's.")
+    atol: FiniteFloat | None = Field(default=None, gt=0, description="Absolute tolerance; "
+                                     "defaults as rtol.")
     projection: StrictBool = Field(default=True, description="scipy's methods: project onto "
                              "the constraints at every output time (keeps the residuals at "
                              "1e-12). cvodes and idas solve the dependent states of every "

@@ -46,6 +46,7 @@ import contextlib
 import os
 import re
 import tempfile
+import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -53,6 +54,7 @@ from typing import Any
 import numpy as np
 import sympy as sm
 
+from brim_cli import interrupts
 from brim_cli.simulation.controllers import NotSymbolic, StatefulInput, SymbolicSignals
 
 __all__ = ["COMPILED_SOLVERS", "CompiledIntegration", "IntegrationOutcome"]
@@ -167,7 +169,8 @@ class CompiledIntegration:
         self.stiff = False  # set when the non-stiff method had to give way
 
     def _native_ode(self, outputs: int = 250) -> Any:
-        """The ODE as a native function (see the module docstring), or None."""
+        """The ODE as one function: native (see the module docstring) or expanded SX
+        for the virtual machine; None where it has no SX form."""
         import casadi
 
         from brim_cli.dynamics import native
@@ -187,7 +190,7 @@ class CompiledIntegration:
             return function
         if os.environ.get("BRIM_NATIVE_BACKGROUND", "1").strip() != "0":
             native.build_in_background(ode)
-        return None
+        return ode
 
     # One integrator per output grid ---------------------------------------------------
     def _options(self, stiff: bool) -> dict[str, Any]:
@@ -245,33 +248,65 @@ class CompiledIntegration:
 
     def run(self, grid: np.ndarray, x0: np.ndarray,
             events: Sequence[tuple[str, Callable[[float, np.ndarray], float]]] = (),
-            consistent: bool = True) -> IntegrationOutcome:
-        """Integrate from ``x0`` at ``grid[0]`` over the output times ``grid``."""
+            consistent: bool = True, progress: Callable[[float], None] | None = None
+            ) -> IntegrationOutcome:
+        """Integrate from ``x0`` at ``grid[0]`` over the output times ``grid``.
+
+        The grid is integrated in blocks of output times, each one call of the
+        integrator taking a fraction of a second, so that Ctrl-C is acted on, the
+        progress is reported and a fall stops the run between blocks.
+        """
         grid = np.asarray(grid, dtype=float)
         y0 = np.concatenate([np.asarray(x0, dtype=float), np.zeros(self.n_controller_states)])
-        status, message, stats = "complete", "", {}
-        try:
-            with _captured_stderr() as printed:
-                y, stats = self._integrate(grid[0], grid[1:], y0)
-        except RuntimeError as exc:
-            reached, y = self._last_good(grid, y0, _failure_time(printed))
-            status = "failed"
-            message = (f"the {self.solver} solver failed after t = {grid[reached]:.4f} s: "
-                       f"{_solver_message(exc)}")
-            grid = grid[:reached + 1]
-        y = np.concatenate([y0[:, None], y], axis=1)
+        status, message, steps, evaluations = "complete", "", 0, 0
+        columns, reached = [y0[:, None]], 0
         fired: list[dict[str, Any]] = []
-        for name, function in events:
-            values = np.array([function(ti, yi[:self.n]) for ti, yi in zip(grid, y.T)])
-            crossed = np.flatnonzero(values <= 0)
-            if len(crossed) and crossed[0] > 0:
-                k = int(crossed[0])
-                t_event, y_event = self._locate(function, grid[k - 1], y[:, k - 1],
-                                                grid[k], y[:, k])
-                grid = np.append(grid[:k], t_event)
-                y = np.concatenate([y[:, :k], y_event[:, None]], axis=1)
-                status, message = name, f"event '{name}' at t = {t_event:.4f} s"
-                fired = [{"name": name, "t": float(t_event)}]
+        size = 50
+        while reached < len(grid) - 1 and status == "complete":
+            stop = min(reached + size, len(grid) - 1)
+            block = grid[reached:stop + 1]
+            began = time.perf_counter()
+            failure = ""
+            try:
+                with _captured_stderr() as printed:
+                    y, stats = self._integrate(block[0], block[1:], columns[-1][:, -1])
+            except RuntimeError as exc:  # keep what was reached; an event before it wins
+                good, y = self._last_good(block, columns[-1][:, -1], _failure_time(printed))
+                stats, stop, block = {}, reached + good, block[:good + 1]
+                failure = (f"the {self.solver} solver failed after t = {grid[stop]:.4f} s: "
+                           f"{_solver_message(exc)}")
+            interrupts.raise_if_pending()
+            steps += int(stats.get("nsteps", 0))
+            evaluations += int(stats.get("nfevals", stats.get("nres", 0)))
+            previous = columns[-1][:, -1]
+            for name, function in events:
+                values = np.array([function(ti, yi[:self.n]) for ti, yi in zip(block[1:], y.T)])
+                crossed = np.flatnonzero(values <= 0)
+                if len(crossed):
+                    k = int(crossed[0])
+                    before = previous if k == 0 else y[:, k - 1]
+                    t_event, y_event = self._locate(function, block[k], before, block[k + 1],
+                                                    y[:, k])
+                    y = np.concatenate([y[:, :k], y_event[:, None]], axis=1)
+                    grid = np.append(grid[:reached + k + 1], t_event)
+                    status, message = name, f"event '{name}' at t = {t_event:.4f} s"
+                    fired = [{"name": name, "t": float(t_event)}]
+                    stop = reached + k + 1
+                    break
+            columns.append(y)
+            reached = stop
+            if failure and status == "complete":
+                status, message = "failed", failure
+            if progress is not None:
+                progress(float(grid[reached]))
+            # blocks of about a quarter of a second of wall time
+            elapsed = time.perf_counter() - began
+            if elapsed < 0.1:
+                size = min(2 * size, 5000)
+            elif elapsed > 0.5:
+                size = max(size // 2, 1)
+        y = np.concatenate(columns, axis=1)
+        grid = grid[:y.shape[1]]
         x = y[:self.n]
         raw = self._consistent.residual(grid, x, self.p)
         if consistent and self.dependent:
@@ -280,9 +315,8 @@ class CompiledIntegration:
         inputs = self._input_history(grid, x, y[self.n:])
         if not np.all(np.isfinite(x)) and status == "complete":
             status, message = "failed", "the state is not finite"
-        return IntegrationOutcome(
-            grid, x, inputs, status, message, raw, final, int(stats.get("nsteps", 0)),
-            int(stats.get("nfevals", stats.get("nres", 0))), fired)
+        return IntegrationOutcome(grid, x, inputs, status, message, raw, final, steps,
+                                  evaluations, fired)
 
     def _input_history(self, grid: np.ndarray, x: np.ndarray, z: np.ndarray) -> np.ndarray:
         n_inputs = len(self.numeric.inputs)

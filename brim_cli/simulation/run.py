@@ -49,7 +49,15 @@ class PreparedRun:
         """The solver settings of the file, defaults filled in."""
         from brim_cli.model_files.schema import SolverSettings
 
-        return SolverSettings(**(self.settings.get("solver") or {})).model_dump()
+        settings = SolverSettings(**(self.settings.get("solver") or {})).model_dump()
+        # CasADi's multistep methods control the local error less tightly than DOP853:
+        # at 1e-10 they are as accurate as DOP853 at 1e-8 with projection (measured in
+        # benchmarks/bench_integrators.py on both tutorial files)
+        default = 1e-10 if settings["method"] in ("cvodes", "idas") else 1e-8
+        for key in ("rtol", "atol"):
+            if settings[key] is None:
+                settings[key] = default
+        return settings
 
     def times(self, duration: float | None = None, max_rows: int | None = None
               ) -> np.ndarray:

@@ -408,9 +408,7 @@ class Simulator:
         start = time.perf_counter()
         integration = CompiledIntegration(self.numeric, self._p, self._inputs, solver, rtol,
                                           atol, max_step)
-        outcome = integration.run(grid, self._x0, self.events)
-        if progress is not None and len(outcome.t):
-            progress(float(outcome.t[-1]))
+        outcome = integration.run(grid, self._x0, self.events, progress=progress)
         result = SimulationResult(
             outcome.t, outcome.x, outcome.status, outcome.message,
             time.perf_counter() - start, outcome.evaluations, outcome.max_residual,
