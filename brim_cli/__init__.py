@@ -38,7 +38,6 @@ from brim_cli.other import *  # noqa: F403
 from brim_cli.parameters import (
     BicycleParameterError, available_bicycles, available_riders, load_bicycle)
 from brim_cli.rider import *  # noqa: F403
-from brim_cli.simulation import Plotter, Simulator
 
 __version__ = "0.1.0"
 
@@ -50,3 +49,21 @@ __all__ = sorted({
     "Plotter", "Simulator", "__version__",
 })
 del _bicycle, _brim, _core, _other, _parameters, _rider
+
+# The simulation (scipy's integrators, matplotlib through the plotter) loads on first use:
+# ``brim eig`` and ``brim validate`` never pay for it.
+_LAZY = {"Plotter": "brim_cli.simulation", "Simulator": "brim_cli.simulation"}
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'brim_cli' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_LAZY})

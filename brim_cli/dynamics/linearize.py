@@ -20,7 +20,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import sympy as sm
-from scipy.optimize import brentq
 
 from brim_cli.dynamics.eoms import NumericEquationsOfMotion
 
@@ -261,6 +260,8 @@ def critical_speed(eigenvalues_at: Callable[[float], np.ndarray], low: float, hi
     ``mode="weave"`` follows the largest real part of the oscillatory
     eigenvalues, ``mode="capsize"`` the largest real eigenvalue.
     """
+    from scipy.optimize import brentq  # 0.5 s to import: only where a speed is bracketed
+
     if mode not in ("weave", "capsize"):
         raise ValueError(f"mode must be 'weave' or 'capsize', not {mode!r}.")
 
