@@ -18,6 +18,7 @@ scratch folder is removed.
 
 from __future__ import annotations
 
+import contextlib
 import errno
 import functools
 import math
@@ -32,8 +33,8 @@ from typing import Annotated, Any
 import typer
 
 __all__ = ["Findings", "SimulationStopped", "StagedOutputs", "UsageError", "app",
-           "check_input_file", "check_output_folder", "finite", "handle_errors",
-           "load_and_build", "parse_speeds", "progress", "write_outputs"]
+           "check_input_file", "check_output_folder", "file_problems", "finite",
+           "handle_errors", "load_and_build", "load_file", "parse_speeds", "progress", "write_outputs"]
 
 app = typer.Typer(
     name="brim", help="Symbolic bicycle-rider models: equations of motion, stability.",
@@ -185,12 +186,29 @@ def check_input_file(path: str, what: str = "model file") -> None:
 
 def load_and_build(path: str, with_parameters: bool = True):
     """Load and build a model file; problems as `UsageError` (unreadable) or `Findings`."""
-    from brim_cli.model_files import FileError, build_model, load_model_file
+    from brim_cli.model_files.build import build_model
+
+    loaded = load_file(path)
+    with file_problems(path):
+        return build_model(loaded, with_parameters=with_parameters)
+
+
+def load_file(path: str):
+    """Read and validate a model file (the schema, no model built); problems as in
+    `load_and_build`."""
+    from brim_cli.model_files.loader import load_model_file
 
     check_input_file(path)
+    with file_problems(path):
+        return load_model_file(path)
+
+
+@contextlib.contextmanager
+def file_problems(path: str):
+    from brim_cli.model_files.sources import FileError
+
     try:
-        loaded = load_model_file(path)
-        return build_model(loaded, with_parameters=with_parameters)
+        yield
     except FileNotFoundError:
         raise UsageError(f"{path}: no such file") from None
     except IsADirectoryError:

@@ -69,7 +69,12 @@ def _versions() -> dict[str, str]:
 
 def cache_key(built: BuiltModel) -> str:
     """Hash of what determines the equations of motion of a model file."""
-    data = {k: v for k, v in built.file.data.items()
+    return derivation_key(built.file.data)
+
+
+def derivation_key(data: dict[str, Any]) -> str:
+    """`cache_key` from a loaded file's data, before (or without) building the model."""
+    data = {k: v for k, v in data.items()
             if k not in ("parameters", "description", "simulation", "sweep")}
     if isinstance(data.get("gravity"), dict):
         data["gravity"] = {k: v for k, v in data["gravity"].items() if k != "value"}
@@ -114,8 +119,16 @@ def _read_cache(folder: Path) -> tuple[dict, dict[str, str]] | None:
     try:
         record = json.loads((folder / "numeric.json").read_text(encoding="utf-8"))
         exports = {p.name: p.read_text(encoding="utf-8") for p in folder.iterdir()
-                   if p.name != "numeric.json"}
+                   if p.name != "numeric.json" and not p.is_dir()}  # prepared/: not an export
         return record, exports
+    except (OSError, ValueError):
+        return None
+
+
+def read_numeric(folder: Path) -> dict | None:
+    """The numeric equations' record of a cache entry, or None."""
+    try:
+        return json.loads((folder / "numeric.json").read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return None
 

@@ -1,10 +1,31 @@
-"""Simulation: the Simulator, named controllers, and the 3D plotter."""
+"""Simulation: the Simulator, named controllers, and the 3D plotter.
+
+The controllers load with the package (the model-file schema reads their
+parameters); the Simulator (scipy's integrators) and the Plotter on first use.
+"""
 
 from brim_cli.simulation.controllers import (
     CONTROLLERS, Controller, ControllerError, SignalContext, bind_inputs, controller_from_dict)
-from brim_cli.simulation.plotter import Plotter
-from brim_cli.simulation.simulator import InitializationError, SimulationResult, Simulator
 
 __all__ = ["CONTROLLERS", "Controller", "ControllerError", "InitializationError",
            "Plotter", "SignalContext", "SimulationResult", "Simulator", "bind_inputs",
            "controller_from_dict"]
+
+_LAZY = {"Plotter": "brim_cli.simulation.plotter",
+         "InitializationError": "brim_cli.simulation.simulator",
+         "SimulationResult": "brim_cli.simulation.simulator",
+         "Simulator": "brim_cli.simulation.simulator"}
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'brim_cli.simulation' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_LAZY})
