@@ -50,6 +50,14 @@ class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
 
+class _DeferredStrict(Strict):
+    """`Strict`, its validator built only as part of the model that holds it: the
+    component entries are built once, inside the file's model, not each on its own
+    and again inside their parents (0.3 s of every command)."""
+
+    model_config = ConfigDict(defer_build=True)
+
+
 class Include(Strict):
     """Use the model of another file here (a path relative to this file)."""
 
@@ -119,7 +127,7 @@ def entry_model(cls: type, for_schema: bool = False) -> type[BaseModel]:
                 default=None, description=f"{slot.description} ({slot.type_names}"
                 f"{'' if slot.required else ', optional'})."))
     return create_model(f"{cls.__name__}{'Schema' if for_schema else ''}Entry",
-                        __base__=Strict, **fields)
+                        __base__=_DeferredStrict, **fields)
 
 
 def _root_union(for_schema: bool) -> Any:
