@@ -30,7 +30,6 @@ import os
 import re
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -118,37 +117,11 @@ def _jacobians(name: str) -> dict[str, float]:
     return figures
 
 
-def _eig_command(checkout: Path) -> tuple[float, float]:
-    """Wall time of ``brim eig`` (second of two runs: the derivation cached) and the
-    sweep's own time from its progress line."""
-    command = [sys.executable, "-m", "brim_cli", "eig", "models/bicycle_rider_tutorial.yaml",
-               "--speeds", "0:10:0.1"]
-    environment = {**os.environ, "PYTHONPATH": str(checkout)}
-    subprocess.run(command, cwd=checkout, env=environment, capture_output=True, check=True)
-    start = time.perf_counter()
-    done = subprocess.run(command, cwd=checkout, env=environment, capture_output=True,
-                          text=True, check=True)
-    wall = time.perf_counter() - start
-    found = re.search(r"linearized at \d+ speed\(s\) \(([\d.]+) s\)", done.stderr)
-    return wall, float(found.group(1)) if found else float("nan")
-
-
 def _eig(old: str) -> None:
-    with tempfile.TemporaryDirectory(prefix="brim-old-") as scratch:
-        tree = Path(scratch) / "old"
-        subprocess.run(["git", "worktree", "add", "--detach", str(tree), old], cwd=ROOT,
-                       check=True, capture_output=True)
-        try:
-            old_wall, old_sweep = _eig_command(tree)
-            new_wall, new_sweep = _eig_command(ROOT)
-        finally:
-            subprocess.run(["git", "worktree", "remove", "--force", str(tree)], cwd=ROOT,
-                           capture_output=True)
-    print("\nbrim eig models/bicycle_rider_tutorial.yaml --speeds 0:10:0.1 (derivation cached)")
-    print(f"  {'':18s}{old:>12s}{'this':>12s}{'ratio':>8s}")
-    print(f"  {'whole command':18s}{old_wall:11.2f}s{new_wall:11.2f}s{old_wall / new_wall:7.1f}x")
-    print(f"  {'the sweep itself':18s}{old_sweep:11.2f}s{new_sweep:11.2f}s"
-          f"{old_sweep / new_sweep:7.1f}x")
+    from bench_eig import compare  # alternated runs, best of 3, outputs compared
+
+    print()
+    compare(old, 3)
 
 
 def main() -> None:

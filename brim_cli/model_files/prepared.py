@@ -17,7 +17,7 @@ can only be the result of the same work:
 * the limits in effect (output rows, sweep points, speeds), which the checks of
   the simulation and sweep sections use;
 * the contents of every parameter set and BicycleParameters data folder the
-  file names, the versions of bicycleparameters, yeadon and dtk that read them,
+  file names, the installed bicycleparameters, yeadon and dtk that read them,
   and the kind (regular file or not) of every time series file.
 
 Only successes are recorded: a file with any problem takes the whole path
@@ -78,6 +78,19 @@ def _file_kind(path: Path) -> str:
         return f"error {exc.errno}"
 
 
+def _installed(package: str) -> str:
+    """Where a package is installed and when, without importing it (importlib.metadata
+    costs 30 ms, importing bicycleparameters 1 s): a new version changes its files."""
+    from importlib.util import find_spec
+
+    try:
+        spec = find_spec(package)
+        info = os.stat(spec.origin)
+        return f"{package} {spec.origin} {info.st_size} {info.st_mtime_ns}\0"
+    except (ImportError, AttributeError, TypeError, ValueError, OSError):
+        return f"{package} none\0"
+
+
 def record_key(loaded: LoadedFile, derivation_key: str) -> str:
     """Hash of everything that building and checking ``loaded`` reads."""
     base = loaded.path.resolve().parent
@@ -94,16 +107,11 @@ def record_key(loaded: LoadedFile, derivation_key: str) -> str:
             continue
         if "bicycle" in entry:
             if bundled is None:
-                from importlib.metadata import PackageNotFoundError, version
-
                 from brim_cli.parameters import data_path
 
                 bundled = data_path()
-                for package in ("bicycleparameters", "yeadon", "DynamicistToolKit"):
-                    try:
-                        digest.update(f"{package} {version(package)}\0".encode())
-                    except PackageNotFoundError:
-                        digest.update(f"{package} none\0".encode())
+                for package in ("bicycleparameters", "yeadon", "dtk"):
+                    digest.update(_installed(package).encode())
             _fingerprint_tree(base / entry["data"] if entry.get("data") else bundled, digest)
         elif "parameter_set" in entry:
             _fingerprint_file(base / str(entry["parameter_set"]), digest)
