@@ -26,9 +26,6 @@ Run: ``python benchmarks/bench_numeric.py [--eig-old 8ab5701] [--no-native]``
 from __future__ import annotations
 
 import argparse
-import os
-import re
-import subprocess
 import sys
 import time
 from pathlib import Path
