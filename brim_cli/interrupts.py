@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["handler", "raise_if_pending", "reset"]
+__all__ = ["handler", "pending", "raise_if_pending", "reset"]
 
 _pending = False
 
@@ -22,6 +22,12 @@ def handler(signum: int, frame: Any) -> None:
     global _pending
     _pending = True
     raise KeyboardInterrupt
+
+
+def pending() -> bool:
+    """Whether a signal arrived (an error raised after it may be its disguise: CasADi
+    turns a KeyboardInterrupt inside its argument conversion into a SystemError)."""
+    return _pending
 
 
 def raise_if_pending() -> None:

@@ -120,6 +120,11 @@ def handle_errors(command: Any) -> Any:
             _say(f"brim {name}: error: out of memory; the input asks for too much")
             raise typer.Exit(2) from None
         except Exception as exc:
+            from brim_cli import interrupts
+
+            if interrupts.pending():  # an interrupt that CasADi turned into another error
+                _say(f"brim {name}: interrupted; no output of this run was written")
+                raise typer.Exit(130) from None
             if STATE["debug"]:
                 raise
             _say(f"brim {name}: internal error: {type(exc).__name__}: {exc} (for the "

@@ -274,7 +274,7 @@ class CompiledIntegration:
                 good, y = self._last_good(block, columns[-1][:, -1], _failure_time(printed))
                 stats, stop, block = {}, reached + good, block[:good + 1]
                 failure = (f"the {self.solver} solver failed after t = {grid[stop]:.4f} s: "
-                           f"{_solver_message(exc)}")
+                           f"{_solver_message(exc)}{self._why(grid, stop, y, columns)}")
             interrupts.raise_if_pending()
             steps += int(stats.get("nsteps", 0))
             evaluations += int(stats.get("nfevals", stats.get("nres", 0)))
@@ -317,6 +317,19 @@ class CompiledIntegration:
             status, message = "failed", "the state is not finite"
         return IntegrationOutcome(grid, x, inputs, status, message, raw, final, steps,
                                   evaluations, fired)
+
+    def _why(self, grid: np.ndarray, stop: int, y: np.ndarray, columns: list) -> str:
+        """Why the equations stopped, when it is that they cannot be evaluated beyond
+        the last output: their value a little later is not finite."""
+        last = y[:, -1] if y.shape[1] else columns[-1][:, -1]
+        step = grid[stop + 1] - grid[stop] if stop + 1 < len(grid) else 1e-3
+        with np.errstate(all="ignore"):
+            for fraction in (0.5, 1.0):
+                t = grid[stop] + fraction * step
+                if not np.all(np.isfinite(self._rates(t, last))):
+                    return (f" (the equations could not be evaluated: they are not finite at "
+                            f"t = {t:.4f} s)")
+        return ""
 
     def _input_history(self, grid: np.ndarray, x: np.ndarray, z: np.ndarray) -> np.ndarray:
         n_inputs = len(self.numeric.inputs)
