@@ -313,8 +313,14 @@ class CompiledIntegration:
             x = self._consistent.solve(grid, x, self.p)
         final = self._consistent.residual(grid, x, self.p)
         inputs = self._input_history(grid, x, y[self.n:])
-        if not np.all(np.isfinite(x)) and status == "complete":
-            status, message = "failed", "the state is not finite"
+        finite = np.all(np.isfinite(x), axis=0) & np.all(np.isfinite(inputs), axis=0)
+        if not np.all(finite):
+            if status == "complete":
+                status, message = "failed", "the state or an input is not finite"
+            # outputs up to the first that is not finite (the start is kept: a run that
+            # cannot take one step has one row, and brim simulate writes nothing)
+            keep = max(int(np.argmin(finite)), 1)
+            grid, x, inputs = grid[:keep], x[:, :keep], inputs[:, :keep]
         return IntegrationOutcome(grid, x, inputs, status, message, raw, final, steps,
                                   evaluations, fired)
 
