@@ -146,11 +146,10 @@ class CompiledIntegration:
         self._inputs_of = casadi.Function("inputs", [t, x, z, p_sym], [r])
         self._rhs_of = casadi.Function("xdot", [t, x, z, p_sym], [xdot])
         self.native = False
+        self._ode = None
         if solver == "cvodes" or not dependent:
             y = casadi.vertcat(x, z)
             self._dae = {"x": y, "t": t, "p": p_sym, "ode": casadi.vertcat(xdot, z_rate)}
-            if self.path == "compiled":
-                self._ode = self._native_ode()
         else:
             ind = self.independent
             xd = casadi.MX.sym("xd", len(ind))
@@ -165,8 +164,18 @@ class CompiledIntegration:
             ode = casadi.substitute(casadi.vertcat(xdot[ind], z_rate), x, full)
             self._dae = {"x": casadi.vertcat(xd, z), "z": xa, "t": t, "p": p_sym,
                          "ode": ode, "alg": casadi.substitute(residual, x, full)}
+        # Blocks of output times share integrators: time from the block's start,
+        # tau = t - t0, with t0 a parameter after p.
+        tau, start = casadi.MX.sym("tau"), casadi.MX.sym("t0")
+        shifted = dict(self._dae, t=tau, p=casadi.vertcat(p_sym, start))
+        for key in ("ode", "alg"):
+            if key in shifted:
+                shifted[key] = casadi.substitute(shifted[key], t, tau + start)
+        self._dae = shifted
+        if self.path == "compiled" and "alg" not in self._dae:
+            self._ode = self._native_ode()
         self._consistent = _ConsistentOutputs(numeric, dependent, len(self.p))
-        self.stiff = False  # set when the non-stiff method had to give way
+        self._integrators: dict[tuple, Any] = {}
 
     def _native_ode(self, outputs: int = 250) -> Any:
         """The ODE as one function: native (see the module docstring) or expanded SX
@@ -209,13 +218,15 @@ class CompiledIntegration:
 
     def _integrate(self, t0: float, times: np.ndarray, y0: np.ndarray
                    ) -> tuple[np.ndarray, dict[str, Any]]:
-        """States (with controller states) at ``times``; raises RuntimeError on failure."""
+        """States (with controller states) at ``times``; raises RuntimeError on failure.
+
+        Adams with functional iterations first; where it gives up (stiff springs, a
+        near-singular configuration), this block again with BDF and Newton."""
         try:
-            return self._integrate_with(t0, times, y0, stiff=self.stiff)
+            return self._integrate_with(t0, times, y0, stiff=False)
         except RuntimeError:
-            if self.stiff:
-                raise
-            self.stiff = True  # the Adams method with functional iterations gave up
+            if "alg" in self._dae:
+                raise  # IDAS has one method
             return self._integrate_with(t0, times, y0, stiff=True)
 
     def _integrate_with(self, t0: float, times: np.ndarray, y0: np.ndarray, stiff: bool
@@ -223,27 +234,36 @@ class CompiledIntegration:
         import casadi
 
         plugin = "idas" if "alg" in self._dae else "cvodes"
-        problem = self._dae if getattr(self, "_ode", None) is None else self._ode
-        options = self._options(stiff)
-        if problem is not self._dae:
-            options.pop("expand", None)  # already one native function
-        try:
-            integrator = casadi.integrator("simulation", plugin, problem, float(t0),
-                                           [float(v) for v in times], options)
-        except RuntimeError as exc:  # not a failure of the integration: say so
-            raise ValueError(f"cannot set up the {plugin} integrator: "
-                             f"{_solver_message(exc)}") from None
+        relative = np.asarray(times, dtype=float) - float(t0)
+        key = (stiff, tuple(np.round(relative, 12)))
+        integrator = self._integrators.get(key)
+        if integrator is None:
+            problem = self._dae if self._ode is None else self._ode
+            options = self._options(stiff)
+            if problem is not self._dae:
+                options.pop("expand", None)  # already one function
+            try:
+                integrator = casadi.integrator("simulation", plugin, problem, 0.0,
+                                               [float(v) for v in relative], options)
+            except RuntimeError as exc:  # not a failure of the integration: say so
+                raise ValueError(f"cannot set up the {plugin} integrator: "
+                                 f"{_solver_message(exc)}") from None
+            if len(self._integrators) < 16:
+                self._integrators[key] = integrator
         n, nz = self.n, self.n_controller_states
+        p = np.append(self.p, float(t0))
+        began = time.perf_counter()
         if plugin == "cvodes":
-            out = integrator(x0=y0, p=self.p)
+            out = integrator(x0=y0, p=p)
             y = np.asarray(out["xf"]).reshape(n + nz, len(times))
         else:
             ind, dep = self.independent, self.dependent
-            out = integrator(x0=np.concatenate([y0[ind], y0[n:]]), z0=y0[dep], p=self.p)
+            out = integrator(x0=np.concatenate([y0[ind], y0[n:]]), z0=y0[dep], p=p)
             xf = np.asarray(out["xf"]).reshape(len(ind) + nz, len(times))
             y = np.empty((n + nz, len(times)))
             y[ind], y[n:] = xf[:len(ind)], xf[len(ind):]
             y[dep] = np.asarray(out["zf"]).reshape(len(dep), len(times))
+        self._call_seconds = time.perf_counter() - began  # without setting it up
         return y, integrator.stats()
 
     def run(self, grid: np.ndarray, x0: np.ndarray,
@@ -265,7 +285,6 @@ class CompiledIntegration:
         while reached < len(grid) - 1 and status == "complete":
             stop = min(reached + size, len(grid) - 1)
             block = grid[reached:stop + 1]
-            began = time.perf_counter()
             failure = ""
             try:
                 with _captured_stderr() as printed:
@@ -299,12 +318,17 @@ class CompiledIntegration:
                 status, message = "failed", failure
             if progress is not None:
                 progress(float(grid[reached]))
-            # blocks of about a quarter of a second of wall time
-            elapsed = time.perf_counter() - began
-            if elapsed < 0.1:
-                size = min(2 * size, 5000)
-            elif elapsed > 0.5:
-                size = max(size // 2, 1)
+            # Blocks of about half a second of integration; setting up an integrator
+            # costs up to 0.6 s (the rider in the VM), so few sizes: the rest at once
+            # when it takes under a second, else a power-of-two multiple of 50.
+            per_output = getattr(self, "_call_seconds", 0.0) / max(len(block) - 1, 1)
+            remaining = len(grid) - 1 - reached
+            if remaining * per_output < 1.0:
+                size = remaining
+            else:
+                size = 50
+                while size < 5000 and 2 * size * per_output < 0.5:
+                    size *= 2
         y = np.concatenate(columns, axis=1)
         grid = grid[:y.shape[1]]
         x = y[:self.n]
