@@ -266,9 +266,9 @@ class Simulator:
             "projection" (default) integrates between output times and projects
             onto the constraints there; "solve_ivp" integrates once without
             projection (the constraints drift by the integration error);
-            "cvodes" and "idas" (or "dae") integrate inside CasADi, the dependent
-            states of the outputs solved from the constraints (see the module
-            docstring).
+            "cvodes" and "idas" (or "dae") integrate inside CasADi, each output
+            moved onto the constraints by least-norm steps (see
+            `brim_cli.simulation.integrators`).
         method
             scipy's method for "projection" and "solve_ivp".
         rtol, atol, max_step
