@@ -46,7 +46,6 @@ import contextlib
 import os
 import re
 import tempfile
-import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -58,6 +57,8 @@ from brim_cli import interrupts
 from brim_cli.simulation.controllers import NotSymbolic, StatefulInput, SymbolicSignals
 
 __all__ = ["COMPILED_SOLVERS", "CompiledIntegration", "IntegrationOutcome"]
+
+_FIRST_BLOCK, _BLOCK = 50, 200  # output times per integrator call
 
 COMPILED_SOLVERS = ("cvodes", "idas")
 
@@ -225,6 +226,7 @@ class CompiledIntegration:
         try:
             return self._integrate_with(t0, times, y0, stiff=False)
         except RuntimeError:
+            interrupts.raise_if_pending()
             if "alg" in self._dae:
                 raise  # IDAS has one method
             return self._integrate_with(t0, times, y0, stiff=True)
@@ -252,7 +254,6 @@ class CompiledIntegration:
                 self._integrators[key] = integrator
         n, nz = self.n, self.n_controller_states
         p = np.append(self.p, float(t0))
-        began = time.perf_counter()
         if plugin == "cvodes":
             out = integrator(x0=y0, p=p)
             y = np.asarray(out["xf"]).reshape(n + nz, len(times))
@@ -263,7 +264,6 @@ class CompiledIntegration:
             y = np.empty((n + nz, len(times)))
             y[ind], y[n:] = xf[:len(ind)], xf[len(ind):]
             y[dep] = np.asarray(out["zf"]).reshape(len(dep), len(times))
-        self._call_seconds = time.perf_counter() - began  # without setting it up
         return y, integrator.stats()
 
     def run(self, grid: np.ndarray, x0: np.ndarray,
@@ -281,7 +281,7 @@ class CompiledIntegration:
         status, message, steps, evaluations = "complete", "", 0, 0
         columns, reached = [y0[:, None]], 0
         fired: list[dict[str, Any]] = []
-        size = 50
+        size = _FIRST_BLOCK
         while reached < len(grid) - 1 and status == "complete":
             stop = min(reached + size, len(grid) - 1)
             block = grid[reached:stop + 1]
@@ -290,6 +290,7 @@ class CompiledIntegration:
                 with _captured_stderr() as printed:
                     y, stats = self._integrate(block[0], block[1:], columns[-1][:, -1])
             except RuntimeError as exc:  # keep what was reached; an event before it wins
+                interrupts.raise_if_pending()  # CasADi may report an interrupt as an error
                 good, y = self._last_good(block, columns[-1][:, -1], _failure_time(printed))
                 stats, stop, block = {}, reached + good, block[:good + 1]
                 failure = (f"the {self.solver} solver failed after t = {grid[stop]:.4f} s: "
@@ -318,17 +319,11 @@ class CompiledIntegration:
                 status, message = "failed", failure
             if progress is not None:
                 progress(float(grid[reached]))
-            # Blocks of about half a second of integration; setting up an integrator
-            # costs up to 0.6 s (the rider in the VM), so few sizes: the rest at once
-            # when it takes under a second, else a power-of-two multiple of 50.
-            per_output = getattr(self, "_call_seconds", 0.0) / max(len(block) - 1, 1)
-            remaining = len(grid) - 1 - reached
-            if remaining * per_output < 1.0:
-                size = remaining
-            else:
-                size = 50
-                while size < 5000 and 2 * size * per_output < 0.5:
-                    size *= 2
+            # The blocks depend on the grid only, never on timings, so that a run
+            # gives the same numbers every time (a sweep's points on any worker):
+            # 50 outputs, then 200 at a time (one integrator set up for each size;
+            # the tutorial rider's 200 outputs take 1.5 s in the VM, 0.2 s native).
+            size = _BLOCK
         y = np.concatenate(columns, axis=1)
         grid = grid[:y.shape[1]]
         x = y[:self.n]
@@ -475,12 +470,11 @@ def _solver_message(exc: Exception) -> str:
 
 
 class _ConsistentOutputs:
-    """Constraint residuals of many states at once, and the dependent states solved
-    from them (Newton's method, every output time in one mapped evaluation)."""
+    """Constraint residuals of many states at once, and the states moved onto the
+    constraints (least-norm Gauss-Newton steps, every output time in one mapped
+    evaluation)."""
 
     def __init__(self, numeric: Any, dependent: list[int], n_parameters: int) -> None:
-        import casadi
-
         self.dependent = dependent
         self.n = numeric.n_q + numeric.n_u
         compiled = numeric.compiled
