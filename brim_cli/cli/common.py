@@ -356,6 +356,9 @@ class StagedOutputs:
 
     def commit(self, names: list[str] | None = None) -> list[str]:
         """Move the outputs (those made, or ``names``) into the output folder."""
+        from brim_cli import interrupts
+
+        interrupts.raise_if_pending()  # an interrupt swallowed on the way: commit nothing
         try:
             self.target.mkdir(parents=True, exist_ok=True)
         except OSError as exc:

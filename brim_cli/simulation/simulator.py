@@ -409,6 +409,7 @@ class Simulator:
         integration = CompiledIntegration(self.numeric, self._p, self._inputs, solver, rtol,
                                           atol, max_step)
         outcome = integration.run(grid, self._x0, self.events, progress=progress)
+        interrupts.raise_if_pending()
         result = SimulationResult(
             outcome.t, outcome.x, outcome.status, outcome.message,
             time.perf_counter() - start, outcome.evaluations, outcome.max_residual,
