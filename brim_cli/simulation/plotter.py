@@ -338,9 +338,12 @@ class Plotter:
             figure.set_dpi(dpi)
         if label and self._label is None:
             self._label = self.ax.text2D(0.03, 0.95, "", transform=self.ax.transAxes)
+        from brim_cli import interrupts
+
         values = self.evaluate_frames(states, inputs, p)
         canvas = figure.canvas
         for k, t in enumerate(times):
+            interrupts.raise_if_pending()  # a Ctrl-C lost in a library call stops here
             self._values = values[:, k]
             if follow is not None:
                 self.follow(follow)
