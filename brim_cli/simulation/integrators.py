@@ -139,9 +139,7 @@ class CompiledIntegration:
         z = casadi.vertcat(*signals.states) if signals.states else casadi.MX(0, 1)
         z_rate = casadi.vertcat(*signals.rates) if signals.rates else casadi.MX(0, 1)
         xdot = compiled.function("rhs")(t, x, r, p_sym)
-        nq = numeric.n_q
-        dependent = [numeric.q.index(s) for s in numeric.q_dep] + \
-            [nq + numeric.u.index(s) for s in numeric.u_dep]
+        dependent = compiled.dependent
         self.dependent = dependent
         self.independent = [i for i in range(n) if i not in dependent]
         self._inputs_of = casadi.Function("inputs", [t, x, z, p_sym], [r])
@@ -175,7 +173,7 @@ class CompiledIntegration:
         self._dae = shifted
         if self.path == "compiled" and "alg" not in self._dae:
             self._ode = self._native_ode()
-        self._consistent = _ConsistentOutputs(numeric, dependent, len(self.p))
+        self._consistent = _ConsistentOutputs(numeric, dependent)
         self._integrators: dict[tuple, Any] = {}
 
     def _native_ode(self, outputs: int = 250) -> Any:
@@ -474,7 +472,7 @@ class _ConsistentOutputs:
     constraints (least-norm Gauss-Newton steps, every output time in one mapped
     evaluation)."""
 
-    def __init__(self, numeric: Any, dependent: list[int], n_parameters: int) -> None:
+    def __init__(self, numeric: Any, dependent: list[int]) -> None:
         self.dependent = dependent
         self.n = numeric.n_q + numeric.n_u
         compiled = numeric.compiled
