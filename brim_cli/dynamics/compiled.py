@@ -44,8 +44,18 @@ def available() -> bool:
 
 def _namespace() -> dict[str, Any]:
     scope: dict[str, Any] = {name: getattr(casadi, name) for name in FUNCTIONS}
-    scope.update(atan2=casadi.atan2, sign=casadi.sign, pi=float(np.pi), E=float(np.e))
+    scope.update(atan2=casadi.atan2, sign=casadi.sign, pi=float(np.pi), E=float(np.e),
+                 fabs=casadi.fabs, min=_fold(casadi.fmin), max=_fold(casadi.fmax))
     return scope
+
+
+def _fold(pairwise: Any) -> Any:
+    """``min``/``max`` of any number of CasADi values (sympy prints ``Min`` as ``min``)."""
+    def folded(first: Any, *rest: Any) -> Any:
+        for value in rest:
+            first = pairwise(first, value)
+        return first
+    return folded
 
 
 def run_program(source: str, name: str, *args: Any) -> list[Any]:
@@ -93,6 +103,12 @@ class CompiledModel:
     holonomic, velocity : casadi.SX
         Holonomic constraint residuals ``h(q)`` and velocity constraint
         residuals ``A u + b`` (speeds only, auxiliary speeds zero).
+    mass_matrix, forcing, qdot : casadi.SX
+        ``M(q)``, ``F(t, x, r)`` and the coordinates' rates ``q'(q, u)``.
+    velocity_jacobian, acceleration_bias : casadi.SX
+        ``A`` and ``c`` of the differentiated velocity constraints ``A u' + c = 0``;
+        with the multipliers, ``M u' + A^T z - F = 0`` is the implicit form of the
+        dynamics that `brim_cli.optimal_control` collocates (no solve in the graph).
     """
 
     def __init__(self, spec: dict[str, Any], n_parameters: int) -> None:
@@ -119,8 +135,11 @@ class CompiledModel:
         mass = _matrix(parts["M"][:n, :n])
         forcing = _matrix(parts["F"][:n])
         self.qdot = _matrix(parts["qdot"])
+        # A u' + c = 0: the velocity constraints differentiated once (implicit forms).
+        self.velocity_jacobian = _matrix(parts["A"][:, :n]) if nc else sx(0, n)
+        self.acceleration_bias = _matrix(parts["c"]) if nc else sx(0, 1)
         if nc:
-            a = _matrix(parts["A"][:, :n])
+            a = self.velocity_jacobian
             kkt = casadi.blockcat([[mass, a.T], [a, sx(nc, nc)]])
             kkt_rhs = casadi.vertcat(forcing, -_matrix(parts["c"]))
             solution = casadi.solve(kkt, kkt_rhs)

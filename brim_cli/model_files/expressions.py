@@ -20,11 +20,18 @@ from sympy.physics.mechanics import dynamicsymbols
 
 __all__ = ["ExpressionError", "FUNCTIONS", "evaluate", "parse_expression", "names_in"]
 
+def lane_change(x: Any, start: Any, end: Any, offset: Any) -> sm.Expr:
+    """A lane change along ``x``: 0 before ``start``, ``offset`` after ``end`` and a
+    half cosine between, ``offset/2 (1 - cos(pi (x - start)/(end - start)))``."""
+    fraction = sm.Min(sm.Max((x - start) / (end - start), 0), 1)
+    return offset / 2 * (1 - sm.cos(sm.pi * fraction))
+
+
 FUNCTIONS: dict[str, Any] = {
     "sin": sm.sin, "cos": sm.cos, "tan": sm.tan, "asin": sm.asin, "acos": sm.acos,
     "atan": sm.atan, "atan2": sm.atan2, "sinh": sm.sinh, "cosh": sm.cosh, "tanh": sm.tanh,
     "exp": sm.exp, "log": sm.log, "sqrt": sm.sqrt, "abs": sm.Abs, "sign": sm.sign,
-    "min": sm.Min, "max": sm.Max,
+    "min": sm.Min, "max": sm.Max, "lane_change": lane_change,
 }
 CONSTANTS: dict[str, Any] = {"pi": sm.pi, "e": sm.E}
 MAX_LENGTH = 2000
@@ -184,7 +191,12 @@ def parse_expression(text: str | int | float, resolve: Callable[[str], Any] | No
                                       f"{allowed})")
             if node.keywords or any(isinstance(a, ast.Starred) for a in node.args):
                 raise ExpressionError("functions take positional arguments only")
-            return FUNCTIONS[node.func.id](*[convert(a, depth + 1) for a in node.args])
+            arguments = [convert(a, depth + 1) for a in node.args]
+            try:
+                return FUNCTIONS[node.func.id](*arguments)
+            except TypeError:
+                raise ExpressionError(f"{node.func.id}() cannot take {len(arguments)} "
+                                      "argument(s)") from None
         if isinstance(node, ast.BinOp):
             raise ExpressionError(f"operator {type(node.op).__name__} is not allowed "
                                   "(allowed: + - * / **)")

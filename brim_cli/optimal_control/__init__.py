@@ -1,0 +1,1 @@
+"""Optimal control by direct collocation (see `brim_cli.optimal_control.problem`)."""
