@@ -474,6 +474,7 @@ def list_components(
 # import only `brim_cli.cli.common`, and importing them registers them on `app`.
 from brim_cli.cli import check as _check  # noqa: E402,F401
 from brim_cli.cli import linear as _linear  # noqa: E402,F401
+from brim_cli.cli import optimize as _optimize  # noqa: E402,F401
 from brim_cli.cli import sweep as _sweep  # noqa: E402,F401
 
 

@@ -1,0 +1,204 @@
+"""``brim optimize``: trajectory optimization of a model file's ``optimization:`` section."""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from typing import Annotated, Any
+
+import numpy as np
+import typer
+
+from brim_cli.cli.common import (
+    Findings, SimulationStopped, StagedOutputs, app, check_input_file,
+    check_output_folder, handle_errors, load_and_build, progress)
+
+__all__ = ["optimize"]
+
+
+def _csv(columns: list[str], rows: np.ndarray) -> str:
+    lines = [",".join(columns)]
+    lines += [",".join(repr(float(v)) for v in row) for row in rows]
+    return "\n".join(lines) + "\n"
+
+
+def _finite(value: float) -> float | None:
+    return float(value) if math.isfinite(value) else None
+
+
+def solution_tables(solution: Any) -> dict[str, str]:
+    """``solution.csv`` (t, states, inputs, the constraint residual) and ``inputs.csv``
+    (t and the optimized inputs, readable by a time_series controller)."""
+    t = solution.t[:, None]
+    columns = ["t", *solution.state_names, *solution.input_names, "constraint_residual"]
+    table = np.hstack([t, solution.x.T, solution.r.T, solution.residuals[:, None]])
+    free = [solution.input_names.index(n) for n in solution.free_inputs]
+    inputs = np.hstack([t, solution.r[free].T])
+    return {"solution.csv": _csv(columns, table),
+            "inputs.csv": _csv(["t", *solution.free_inputs], inputs)}
+
+
+def solution_metadata(file: str, fp: Any, solution: Any, timings: dict[str, float],
+                      guess: Any, replay: dict[str, Any] | None) -> dict[str, Any]:
+    problem = fp.problem
+    duration = float(solution.t[-1])
+    # backward Euler without a consistent start imposes nothing at node 0 (as opty)
+    first = int(problem.collocation == "backward_euler" and not problem.consistent_start)
+    tracking = {}
+    for entry in fp.tracking:
+        integral = solution.integrals[entry["name"]]
+        tracking[entry["name"]] = {
+            "signal": entry["signal"], "integral": integral,
+            "rms_error": math.sqrt(max(integral, 0.0) / duration)}
+    return {
+        "file": file,
+        "status": solution.status,
+        "objective": solution.objective,
+        "objective_terms": solution.objective_terms,
+        "integrals": solution.integrals,
+        "tracking": tracking,
+        "iterations": solution.iterations,
+        "max_constraint_violation": solution.max_violation,
+        "max_constraint_residual": float(np.max(solution.residuals[first:], initial=0.0)),
+        "first_node_constraint_residual": float(solution.residuals[0]),
+        "ipopt_message": solution.message,
+        "duration": duration,
+        "nodes": problem.nodes,
+        "collocation": problem.collocation,
+        "consistent_start": problem.consistent_start,
+        "hessian": problem.hessian,
+        "free_inputs": solution.free_inputs,
+        "initial_guess": guess.source,
+        "wall_times": {k: round(v, 4) for k, v in timings.items()},
+        "replay": replay,
+        "units": "SI (m, rad, s, N, N m)",
+    }
+
+
+@app.command()
+@handle_errors
+def optimize(
+    file: Annotated[str, typer.Argument(help="Model file with an 'optimization' section.")],
+    output: Annotated[str, typer.Option("--output", "-o", help="Folder for the results.")],
+    replay: Annotated[bool, typer.Option("--replay", help="Simulate the optimal inputs "
+                                         "forward and report the departure.")] = False,
+    no_cache: Annotated[bool, typer.Option("--no-cache", help="Derive the equations again.")]
+    = False,
+    no_animation: Annotated[bool, typer.Option("--no-animation", help="Skip the 3D "
+                                               "animation.")] = False,
+    no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the PNG plots.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the metadata as JSON.")]
+    = False,
+) -> None:
+    """Solve a model file's optimal control problem with IPOPT (direct collocation).
+
+    Writes solution.csv, inputs.csv, metadata.json, plots and an animation. Exit
+    codes: 0 solved; 1 an invalid file, or IPOPT did not converge or found the
+    problem infeasible (what it reached is written, marked in metadata.json);
+    2 the problem cannot start (nothing is written); 130 interrupted.
+    """
+    from brim_cli.model_files import FileError
+    from brim_cli.model_files.derive import derive as derive_model
+    from brim_cli.optimal_control.model_file import problem_from_file
+    from brim_cli.optimal_control.problem import ProblemError
+
+    check_input_file(file)
+    check_output_folder(output, inputs=(file,))
+    timings: dict[str, float] = {}
+    start = time.perf_counter()
+    built = load_and_build(file)
+    derived = derive_model(built, use_cache=not no_cache, progress=progress)
+    timings["model"] = time.perf_counter() - start
+    unchanged = f"nothing was written to {output}"
+    try:
+        start = time.perf_counter()
+        fp = problem_from_file(derived)
+        guess = fp.make_guess()
+        timings["initial_guess"] = time.perf_counter() - start
+    except FileError as exc:
+        for diagnostic in exc.diagnostics:
+            print(diagnostic)
+        raise Findings(f"{file}: {len(exc.diagnostics)} problem(s); {unchanged}") from None
+    problem = fp.problem
+    progress(f"{problem.nodes} nodes, {problem.collocation}, inputs "
+             f"{', '.join(problem.free_inputs) or 'none'}; guess from {guess.source}")
+
+    def report(iteration: int, objective: float, infeasibility: float) -> None:
+        progress(f"iteration {iteration:4d}  objective {objective:.6e}  "
+                 f"infeasibility {infeasibility:.2e}")
+
+    try:
+        solution = problem.solve(guess, progress=report)
+    except ProblemError as exc:
+        raise SimulationStopped(f"{file}: the problem cannot start: {exc}; {unchanged}", 2) \
+            from None
+    for key in ("compile", "transcription", "nlp_setup", "ipopt", "results"):
+        if key in problem.timings:
+            timings[key] = problem.timings[key]
+    progress(f"{solution.status} ({solution.message}) after {solution.iterations} "
+             f"iterations: objective {solution.objective:.6e}, largest violation "
+             f"{solution.max_violation:.1e}, {timings['ipopt']:.1f} s in IPOPT")
+    replayed = None
+    if replay:
+        from brim_cli.optimal_control.replay import replay as run_replay
+
+        start = time.perf_counter()
+        result = run_replay(derived.numeric, derived.built.values, solution)
+        timings["replay"] = time.perf_counter() - start
+        replayed = result.summary() if hasattr(result, "summary") else {
+            "status": result.status, "max_deviation": result.max_deviation,
+            "final_deviation": result.final_deviation, "deviation": result.deviation}
+        progress(f"replay: {replayed['status']}, largest departure "
+                 f"{replayed['max_deviation']}")
+    with StagedOutputs(output) as outputs:
+        for name, text in solution_tables(solution).items():
+            outputs.add(name, text)
+        notes: list[str] = []
+        if not (no_plots and no_animation):
+            from brim_cli.optimal_control.outputs import write_figures
+
+            tracking = [{"name": e["name"], "signal": e["signal"],
+                         "target": _target_values(problem, solution, e["target"]),
+                         "against": e["against"]} for e in fp.tracking]
+            start = time.perf_counter()
+            try:
+                made, notes = write_figures(outputs.scratch, solution, derived.built,
+                                            derived.numeric, tracking,
+                                            plots=not no_plots, animation=not no_animation)
+                for name in made:
+                    outputs.path(name)
+            except Exception as exc:  # noqa: BLE001 - the solution is written regardless
+                notes.append(f"the figures could not be made: {type(exc).__name__}: {exc}")
+            timings["figures"] = time.perf_counter() - start
+        metadata = solution_metadata(file, fp, solution, timings, guess, replayed)
+        metadata["notes"] = notes
+        text = json.dumps(metadata, indent=2, default=_finite) + "\n"
+        outputs.add("metadata.json", text)
+        written = outputs.commit()
+    for path in written:
+        progress(f"wrote {path}")
+    if as_json:
+        print(text, end="")
+    if solution.status != "solved":
+        raise SimulationStopped(f"IPOPT did not solve the problem ({solution.message}); what "
+                                "it reached is written, marked in metadata.json", 1)
+
+
+def _target_values(problem: Any, solution: Any, target: Any) -> np.ndarray:
+    """A tracking target at the nodes of a solution."""
+    import casadi as ca
+
+    from brim_cli.optimal_control.problem import Signals
+
+    t = ca.SX.sym("t")
+    x = ca.SX.sym("x", len(problem.state_names))
+    r = ca.SX.sym("r", len(problem.input_names))
+    signals = Signals({"t": t, **{n: x[i] for i, n in enumerate(problem.state_names)},
+                       **{n: r[i] for i, n in enumerate(problem.input_names)}})
+    function = ca.Function("target", [t, x, r], [ca.SX(target(signals))])
+    values = function.map(len(solution.t))(solution.t[None, :], solution.x, solution.r)
+    return np.asarray(values, dtype=float).reshape(-1)
+
+
+
