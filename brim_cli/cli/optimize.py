@@ -131,8 +131,8 @@ def optimize(
     try:
         solution = problem.solve(guess, progress=report)
     except ProblemError as exc:
-        raise SimulationStopped(f"{file}: the problem cannot start: {exc}; {unchanged}", 2) \
-            from None
+        print(derived.built.file.diagnostic(("optimization", *exc.key), str(exc)))
+        raise SimulationStopped(f"{file}: the problem cannot start; {unchanged}", 2) from None
     for key in ("compile", "transcription", "nlp_setup", "ipopt", "results"):
         if key in problem.timings:
             timings[key] = problem.timings[key]

@@ -381,6 +381,7 @@ def build_model(loaded: LoadedFile, *, with_parameters: bool = True) -> BuiltMod
     _apply_split(loaded, system, out)
     vectors = _check_simulation(loaded, root, system, components, extra, out)
     _check_sweep(loaded, root, system, gravity_symbol, out)
+    _check_optimization(loaded, root, system, extra, out)
     out.check()
     built = BuiltModel(loaded, root, system, components, paths, ParameterValues(),
                        gravity_symbol, extra, vectors)
@@ -529,6 +530,23 @@ def _check_simulation(loaded: LoadedFile, root: ModelBase, system: System,
                             "color": entry.get("color", "tab:red"),
                             "scale": float(entry.get("scale", 1.0))})
     return vectors
+
+
+def _check_optimization(loaded: LoadedFile, root: ModelBase, system: System,
+                        extra: list[sm.Basic], out: _Collector) -> None:
+    """Names of the optimization section (the rest is checked by `brim optimize`)."""
+    data = loaded.data.get("optimization")
+    if not data:
+        return
+    from brim_cli.optimal_control.model_file import check_section
+
+    states = [_name(s) for s in [*system.q, *system.u]]
+    known = _known_symbols(root, extra)
+    dynamic = [n for n, s in known.items() if _is_input(s)]
+    constants = [n for n, s in known.items() if not isinstance(
+        s, sm.core.function.AppliedUndef)]
+    check_section(data, states, states + [n for n in dynamic if n not in states], constants,
+                  lambda key, message: out.add(("optimization", *key), message))
 
 
 def _check_output_rows(settings: dict[str, Any], out: _Collector) -> None:

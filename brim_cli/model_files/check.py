@@ -12,7 +12,7 @@ how they were formed:
   the state derivatives there;
 * ``eigenvalues`` of upright motion at a few speeds, when the model moves
   forward;
-* ``simulation``: the file's simulation section as data.
+* ``simulation`` and ``optimization``: the file's sections as data.
 
 Comparing evaluates the *current* equations at the samples stored in the
 golden file, so a change of the dependent/independent split or of the
@@ -192,7 +192,13 @@ def fingerprint(derived: Derived) -> dict[str, Any]:
         "samples": samples,
         "eigenvalues": _eigenvalues(derived),
         "simulation": json.loads(json.dumps(simulation, default=str)) if simulation else None,
+        "optimization": _section(derived, "optimization"),
     }
+
+
+def _section(derived: Derived, name: str) -> Any:
+    data = derived.built.file.data.get(name)
+    return json.loads(json.dumps(data, default=str)) if data else None
 
 
 @dataclass
@@ -423,6 +429,8 @@ def compare(golden: dict[str, Any], derived: Derived) -> list[Difference]:
     _compare_data(golden.get("simulation"),
                   json.loads(json.dumps(simulation, default=str)) if simulation else None,
                   "simulation", out)
+    _compare_data(golden.get("optimization"), _section(derived, "optimization"),
+                  "optimization", out)
     return out
 
 

@@ -412,8 +412,8 @@ def optimization_class() -> type[BaseModel]:
     return create_model(
         "Optimization", __base__=Strict,
         __doc__="A trajectory optimization for 'brim optimize' (docs/optimal_control.md).",
-        duration=(FiniteFloat | FreeDuration, Field(description="Fixed duration in s (> 0), "
-                                                    "or {min, max, guess}.")),
+        duration=(Annotated[FiniteFloat, Field(gt=0)] | FreeDuration, Field(
+            description="Fixed duration in s (> 0), or {min, max, guess}.")),
         nodes=(StrictInt, Field(ge=2, le=100_000, description="Number of nodes.")),
         collocation=(Literal["backward_euler", "trapezoidal", "hermite_simpson"],
                      "backward_euler"),
@@ -431,7 +431,7 @@ def optimization_class() -> type[BaseModel]:
             description="State or input name -> [low, high] (null: unbounded).")),
         constraints=(list[InstanceConstraintEntry], Field(default_factory=list,
                                                           max_length=MAX_ITEMS)),
-        initial_guess=(guess, Field(default_factory=lambda: {"type": "simulation"})),
+        initial_guess=(guess, Field(default_factory=simulation_guess)),
         solver=(OptimizerSettings, Field(default_factory=OptimizerSettings)),
     )
 

@@ -373,3 +373,85 @@ def _csv_guess(path: Path, problem: OptimalControlProblem, times: np.ndarray | N
     if not (math.isfinite(duration) and duration > 0):
         raise locate(key, f"{path}: the times span no duration")
     return Guess(x, r, duration, label)
+
+
+def check_section(data: dict[str, Any], states: list[str], signals: list[str],
+                  constants: list[str], locate: Callable[[tuple, str], None]) -> None:
+    """Checks of an optimization section that need only the model's names (for
+    ``brim validate``): ``states``, all ``signals`` (states and inputs) and the
+    parameter names; each problem reported by ``locate(key, message)`` relative
+    to the section."""
+    from brim_cli.model_files.expressions import ExpressionError, parse_expression
+
+    def known(name: Any, key: tuple, choices: list[str], what: str) -> None:
+        if isinstance(name, str) and name not in choices:
+            locate(key, f"{name!r} is not {what} of the model{suggest(name, choices)}")
+
+    def expression(text: Any, key: tuple) -> None:
+        def resolve(name: str) -> sm.Basic:
+            if name == "t" or name in signals or name in constants:
+                return sm.Symbol(name)
+            raise KeyError(f"unknown name {name!r}{suggest(name, signals + constants)}: "
+                           "expressions read t, states, inputs and parameters")
+        try:
+            parse_expression(text, resolve)
+        except ExpressionError as exc:
+            locate(key, str(exc))
+
+    inputs = [n for n in signals if n not in states]
+    for i, name in enumerate(data.get("inputs") or []):
+        known(name, ("inputs", i), inputs, "an input")
+    for name in data.get("fixed_inputs") or {}:
+        known(name, ("fixed_inputs", name), inputs, "an input")
+    for i, term in enumerate(data.get("objective") or []):
+        if not isinstance(term, dict):
+            continue
+        key = ("objective", i)
+        known(term.get("signal"), (*key, "signal"), signals, "a state or input")
+        for j, name in enumerate(term.get("inputs") or []):
+            known(name, (*key, "inputs", j), inputs, "an input")
+        for part in ("target", "integrand"):
+            if part in term:
+                expression(term[part], (*key, part))
+    for name, pair in (data.get("bounds") or {}).items():
+        known(name, ("bounds", name), signals, "a state or input")
+        if isinstance(pair, list | tuple) and len(pair) == 2 and all(
+                isinstance(v, int | float) for v in pair) and pair[0] > pair[1]:
+            locate(("bounds", name), f"the lower bound {pair[0]:g} is above the upper bound "
+                                     f"{pair[1]:g}")
+    nodes = data.get("nodes")
+    for i, entry in enumerate(data.get("constraints") or []):
+        if not isinstance(entry, dict):
+            continue
+        key = ("constraints", i)
+        for name in entry.get("values") or {}:
+            known(name, (*key, "values", name), signals, "a state or input")
+        for j, name in enumerate(entry.get("periodic") or []):
+            known(name, (*key, "periodic", j), signals, "a state or input")
+        given = [k for k in ("node", "at", "time") if entry.get(k) is not None]
+        if len(given) > 1:
+            locate(key, f"give one of node, at and time, not {' and '.join(given)}")
+        elif entry.get("values") and not given:
+            locate(key, "values need a node, at: start|end, or a time")
+        node = entry.get("node")
+        if isinstance(node, int) and isinstance(nodes, int) and not -nodes <= node < nodes:
+            locate((*key, "node"), f"node {node} is outside the {nodes} nodes (0 to "
+                                   f"{nodes - 1}, or negative from the end)")
+        time_ = entry.get("time")
+        duration = data.get("duration")
+        if isinstance(time_, int | float) and isinstance(duration, int | float) and \
+                time_ > duration:
+            locate((*key, "time"), f"time {time_:g} s is after the end, {duration:g} s")
+    duration = data.get("duration")
+    if isinstance(duration, dict) and isinstance(duration.get("min"), int | float) and \
+            isinstance(duration.get("max"), int | float) and duration["min"] > duration["max"]:
+        locate(("duration",), f"min {duration['min']:g} s is above max {duration['max']:g} s")
+    guess = data.get("initial_guess") or {}
+    if isinstance(guess, dict):
+        for name in guess.get("initial_conditions") or {}:
+            if name != "forward_speed":
+                known(name, ("initial_guess", "initial_conditions", name), states, "a state")
+        for name in guess.get("inputs") or {}:
+            known(name, ("initial_guess", "inputs", name), inputs, "an input")
+        for name in guess.get("values") or {}:
+            known(name, ("initial_guess", "values", name), signals, "a state or input")

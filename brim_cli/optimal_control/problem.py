@@ -456,6 +456,46 @@ class OptimalControlProblem:
             parts["mid"] = np.hstack([parts["mid"], np.zeros((lay.n_mid, 1))])
         return lay.pack(parts, guess.duration)
 
+    def check_constraints(self, guess: Guess) -> None:
+        """Refuse instance constraints that the holonomic constraints cannot satisfy
+        (e.g. a dependent coordinate fixed at an impossible value): at each such node,
+        the free coordinates are fitted by Gauss-Newton from the guess."""
+        import casadi as ca
+
+        compiled = self.compiled
+        nq = compiled.n_q
+        if not compiled.holonomic.size1():
+            return
+        q = compiled.x[:nq]
+        h = ca.Function("h", [compiled.x, compiled.p],
+                        [compiled.holonomic, ca.jacobian(compiled.holonomic, q)])
+        fixed_duration = None if isinstance(self.duration, tuple) else float(self.duration)
+        for c in self.constraints:
+            fixed = {self.state_names.index(n): v for n, v in c.values.items()
+                     if n in self.state_names and self.state_names.index(n) < nq}
+            if not fixed:
+                continue
+            k = c.node_index(self.nodes, fixed_duration)
+            x = np.array(guess.x[:, k], dtype=float)
+            for i, v in fixed.items():
+                x[i] = v
+            free = [i for i in range(nq) if i not in fixed]
+            for _ in range(30):
+                residual, jac = (np.asarray(a, dtype=float) for a in h(x, self.p))
+                residual = residual.reshape(-1)
+                if np.abs(residual).max() < 1e-12 or not free:
+                    break
+                step = np.linalg.lstsq(jac.reshape(len(residual), nq)[:, free], -residual,
+                                       rcond=None)[0]
+                x[free] += step
+            residual = np.asarray(h(x, self.p)[0], dtype=float).reshape(-1)
+            if np.abs(residual).max() > 1e-8:
+                names = ", ".join(f"{self.state_names[i]} = {v:g}" for i, v in fixed.items())
+                raise ProblemError(f"at node {k} the values {names} cannot satisfy the "
+                                   f"holonomic constraints (residual {np.abs(residual).max():.2g}"
+                                   " after fitting the other coordinates): leave the dependent "
+                                   "coordinates free", (*c.key, "values"))
+
     # Solving ----------------------------------------------------------------------------
     def solve(self, guess: Guess, *, progress: Callable[[int, float, float], None] | None = None
               ) -> OptimalControlSolution:
@@ -465,6 +505,7 @@ class OptimalControlProblem:
 
         from brim_cli import interrupts
 
+        self.check_constraints(guess)
         tr = self.transcription()
         start = time.perf_counter()
         nlp = tr.nlp(self._periodic(tr))
