@@ -43,8 +43,10 @@ def solution_metadata(file: str, fp: Any, solution: Any, timings: dict[str, floa
                       guess: Any, replay: dict[str, Any] | None) -> dict[str, Any]:
     problem = fp.problem
     duration = float(solution.t[-1])
-    # backward Euler without a consistent start imposes nothing at node 0 (as opty)
-    first = int(problem.collocation == "backward_euler" and not problem.consistent_start)
+    # backward Euler without a consistent start (as opty) imposes nothing at node 0, and
+    # node 1's dependent rates are differences from node 0: both are reported apart
+    first = 2 if problem.collocation == "backward_euler" and not problem.consistent_start \
+        else 0
     tracking = {}
     for entry in fp.tracking:
         integral = solution.integrals[entry["name"]]
@@ -61,7 +63,9 @@ def solution_metadata(file: str, fp: Any, solution: Any, timings: dict[str, floa
         "iterations": solution.iterations,
         "max_constraint_violation": solution.max_violation,
         "max_constraint_residual": float(np.max(solution.residuals[first:], initial=0.0)),
-        "first_node_constraint_residual": float(solution.residuals[0]),
+        "max_imposed_constraint_residual": float(np.max(solution.imposed_residuals[first:],
+                                                        initial=0.0)),
+        "start_constraint_residual": float(np.max(solution.residuals[:max(first, 1)])),
         "ipopt_message": solution.message,
         "duration": duration,
         "nodes": problem.nodes,

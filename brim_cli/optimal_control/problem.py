@@ -175,6 +175,10 @@ class OptimalControlSolution:
     """Largest equality-constraint residual (collocation defects and constraints)."""
     residuals: np.ndarray
     """Per node: the largest holonomic and velocity-constraint residual, (N,)."""
+    imposed_residuals: np.ndarray
+    """Per node: the largest residual of the constraints the transcription imposes there
+    (backward Euler: the holonomic ones and the velocity constraints that are not their
+    derivatives; the rest hold to O(h)), (N,)."""
     timings: dict[str, float]
     multipliers: np.ndarray
     collocation: str
@@ -554,14 +558,23 @@ class OptimalControlProblem:
             objective=float(out["f"]), objective_terms=terms, integrals=integrals,
             iterations=int(stats.get("iter_count", 0)),
             max_violation=float(np.abs(gsol).max(initial=0.0)),
-            residuals=self.node_residuals(x), timings=dict(self.timings),
+            residuals=self.node_residuals(x),
+            imposed_residuals=self.node_residuals(x, tr.functions.constraints
+                                                  if self.collocation == "backward_euler"
+                                                  else None),
+            timings=dict(self.timings),
             multipliers=parts["z"], collocation=self.collocation, history=history)
 
-    def node_residuals(self, x: np.ndarray) -> np.ndarray:
-        """The largest holonomic and velocity-constraint residual at each node."""
+    def node_residuals(self, x: np.ndarray, function: Any = None) -> np.ndarray:
+        """The largest holonomic and velocity-constraint residual at each node (or of
+        ``function(t, x, p)``)."""
         compiled = self.compiled
-        c = compiled.function("constraints").map(x.shape[1])
-        residual = np.asarray(c(np.zeros(x.shape[1]), x, self.p)[0], dtype=float)
+        if function is None:
+            c = compiled.function("constraints").map(x.shape[1])
+            residual = np.asarray(c(np.zeros(x.shape[1]), x, self.p)[0], dtype=float)
+        else:
+            residual = np.asarray(function.map(x.shape[1])(np.zeros(x.shape[1]), x, self.p),
+                                  dtype=float)
         return np.abs(residual).max(axis=0, initial=0.0) if residual.size else \
             np.zeros(x.shape[1])
 
