@@ -33,7 +33,9 @@ class SeatBase(ConnectionBase, abstract=True):
 
     The pelvis is attached at ``pelvis_interpoint``: by default midway between
     the hip points; set it (a Point fixed in the pelvis, or a Vector from the
-    pelvis mass centre) before define_kinematics to change it.
+    pelvis segment's mass centre, `PelvisBase.segment_mass_center`, which is the
+    pelvis's mass centre unless the legs are lumped in) before
+    define_kinematics to change it.
     """
 
     rear_frame = ModelSlot(RearFrameBase, "Rear frame with the saddle.")
@@ -54,11 +56,11 @@ class SeatBase(ConnectionBase, abstract=True):
         if isinstance(value, Point):
             return value
         pelvis = self.pelvis
-        com = pelvis.body.masscenter
+        center = pelvis.segment_mass_center
         if value is None:
-            value = (pelvis.left_hip_point.pos_from(com)
-                     + pelvis.right_hip_point.pos_from(com)) / 2
-        point = com.locatenew(f"{self.name}_pelvis_interpoint", value)
+            value = (pelvis.left_hip_point.pos_from(center)
+                     + pelvis.right_hip_point.pos_from(center)) / 2
+        point = center.locatenew(f"{self.name}_pelvis_interpoint", value)
         point.set_vel(pelvis.frame, 0)
         self._pelvis_interpoint = point
         return point

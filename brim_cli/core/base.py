@@ -47,7 +47,17 @@ _t = dynamicsymbols._t
 
 
 class DefinitionError(ValueError):
-    """A model cannot be defined as configured; the message lists every problem."""
+    """A model cannot be defined as configured; the message lists every problem.
+
+    ``component`` and ``option``, when given, say where the problem is (a model
+    file reports it at that component's option).
+    """
+
+    def __init__(self, message: str, *, component: BrimBase | None = None,
+                 option: str | None = None) -> None:
+        super().__init__(message)
+        self.component = component
+        self.option = option
 
 
 @dataclass(frozen=True)

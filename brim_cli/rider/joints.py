@@ -43,7 +43,9 @@ class FixedSacrum(SacrumBase):
 
     @property
     def torso_wrt_pelvis(self) -> Vector:
-        """Torso mass centre from the pelvis mass centre (default ``-d_p_t * pelvis.z``)."""
+        """Torso mass centre from the pelvis segment's mass centre (default
+        ``-d_p_t * pelvis.z``; the segment's is the pelvis's mass centre unless the
+        legs are lumped into the pelvis)."""
         if self._torso_wrt_pelvis is None:
             return -self.symbols["d_p_t"] * self.pelvis.z
         return self._torso_wrt_pelvis
@@ -56,14 +58,19 @@ class FixedSacrum(SacrumBase):
 
     def _define_kinematics(self) -> None:
         super()._define_kinematics()
-        joint = WeldJoint(f"{self.name}_joint", self.pelvis.body, self.torso.body,
-                          parent_point=self.torso_wrt_pelvis, child_point=self.torso.body.masscenter)
+        pelvis = self.pelvis
+        parent_point = self.torso_wrt_pelvis
+        if pelvis.segment_mass_center is not pelvis.body.masscenter:  # lumped legs
+            parent_point = pelvis.segment_mass_center.pos_from(pelvis.body.masscenter) \
+                + parent_point
+        joint = WeldJoint(f"{self.name}_joint", pelvis.body, self.torso.body,
+                          parent_point=parent_point, child_point=self.torso.body.masscenter)
         self.system.add_joints(joint)
 
     def _plot_items(self) -> list:
         from brim_cli.simulation.plotter import Line
 
-        return [Line([self.pelvis.body.masscenter, self.torso.body.masscenter],
+        return [Line([self.pelvis.segment_mass_center, self.torso.body.masscenter],
                      color="tab:blue")]
 
     def get_param_values(self, bicycle_parameters: Any, **options: Any) -> dict:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from sympy.physics.mechanics import System
 
-from brim_cli.core import ConnectionSlot, ModelBase, ModelSlot
+from brim_cli.core import ConnectionSlot, DefinitionError, ModelBase, ModelSlot
 from brim_cli.rider.joints import LeftHipBase, LeftShoulderBase, RightHipBase, \
     RightShoulderBase, SacrumBase
 from brim_cli.rider.segments import (
@@ -38,6 +38,15 @@ class Rider(ModelBase):
 
     def _define_connections(self) -> None:
         super()._define_connections()
+        if self.pelvis is not None and self.pelvis.lumped_legs:
+            modelled = [key for key in ("left_leg", "right_leg", "left_hip", "right_hip")
+                        if getattr(self, key) is not None]
+            if modelled:
+                raise DefinitionError(
+                    f"{type(self.pelvis).__name__} {self.pelvis.name!r} has the legs lumped "
+                    f"in (lumped_legs), so rider {self.name!r} cannot also model them: remove "
+                    f"{', '.join(modelled)}, or give the pelvis lumped_legs: false",
+                    component=self.pelvis, option="lumped_legs")
         if self.sacrum is not None:
             self.sacrum.pelvis = self.pelvis
             self.sacrum.torso = self.torso

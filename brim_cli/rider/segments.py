@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
 import sympy as sm
 from sympy.physics.mechanics import PinJoint, Point, ReferenceFrame, RigidBody, System
 
@@ -15,6 +16,7 @@ from brim_cli.core import ModelBase, NewtonianBodyMixin
 from brim_cli.core.base import inertia_entries
 from brim_cli.parameters.rider_values import (
     combined, distance, human_of, inertia_values, segment_inertia)
+from brim_cli.parameters.values import ParameterValues
 
 __all__ = [
     "ArmBase", "LeftArmBase", "LegBase", "LeftLegBase", "PelvisBase", "PinElbowStickLeftArm",
@@ -31,13 +33,74 @@ def _body_values(body: RigidBody, mass: float, inertia: Any) -> dict[sm.Basic, f
 
 
 # Pelvis ---------------------------------------------------------------------------
+_LUMPED_REASON = ("pelvis {name!r} has the legs lumped in (lumped_legs=True): its mass, "
+                  "inertia and mass-centre offset come from posing the legs on a bicycle, "
+                  "which only a BicycleRider's get_param_values does")
+
+
 class PelvisBase(NewtonianBodyMixin, ModelBase, abstract=True):
-    """Base class of pelves: a body with a left and a right hip point."""
+    """Base class of pelves: a body with a left and a right hip point.
+
+    Parameters
+    ----------
+    name : str
+        Name of the pelvis.
+    lumped_legs : bool, optional
+        The legs are not modelled as bodies but lumped rigidly into the pelvis
+        (the bicycle-rider of Stienstra et al. 2023, problems 5 and 6): the body
+        is then the pelvis with both legs, whose mass centre lies
+        ``com_offset_x``, ``com_offset_y``, ``com_offset_z`` (pelvis axes) from
+        the pelvis segment's own mass centre, `segment_mass_center`, from which
+        the hips (and, through the sacrum, the torso) are located. A
+        `brim_cli.BicycleRider` gives the values of the combined body, with the
+        legs posed so that the feet rest on the bottom bracket. The rider
+        cannot then have leg models. Default False.
+    """
+
+    def __init__(self, name: str, *, lumped_legs: bool = False) -> None:
+        super().__init__(name)
+        if not isinstance(lumped_legs, bool):
+            raise TypeError(f"lumped_legs of {type(self).__name__} {name!r} must be True or "
+                            f"False, not {lumped_legs!r}.")
+        self._lumped_legs = lumped_legs
+
+    @property
+    def lumped_legs(self) -> bool:
+        """Whether the legs are lumped into the pelvis body."""
+        return self._lumped_legs
 
     def _define_objects(self) -> None:
         super()._define_objects()
         self._left_hip_point = Point(f"{self.name}_LHP")
         self._right_hip_point = Point(f"{self.name}_RHP")
+        if self._lumped_legs:
+            self._bodies[-1] = (self._body, f"{self.name.replace('_', ' ')} with the legs "
+                                "lumped in")
+            self._segment_mass_center = Point(f"{self.name}_segment_masscenter")
+            for axis in "xyz":
+                self._add_symbol(f"com_offset_{axis}", f"Distance along the {axis} axis from "
+                                 "the pelvis segment's mass centre to the mass centre of the "
+                                 "pelvis with the lumped legs.")
+        else:
+            self._segment_mass_center = self._body.masscenter
+
+    def _define_kinematics(self) -> None:
+        super()._define_kinematics()
+        if self._lumped_legs:
+            s = self.symbols
+            offset = (s["com_offset_x"] * self.x + s["com_offset_y"] * self.y
+                      + s["com_offset_z"] * self.z)
+            self._segment_mass_center.set_pos(self.body.masscenter, -offset)
+            self._segment_mass_center.set_vel(self.frame, 0)
+
+    @property
+    def segment_mass_center(self) -> Point:
+        """Mass centre of the pelvis segment alone, fixed in the pelvis.
+
+        The hip points are located from it, and the sacrum locates the torso
+        from it. It is the body's mass centre unless the legs are lumped in.
+        """
+        return self._segment_mass_center
 
     @property
     def left_hip_point(self) -> Point:
@@ -52,13 +115,33 @@ class PelvisBase(NewtonianBodyMixin, ModelBase, abstract=True):
     def _plot_items(self) -> list:
         from brim_cli.simulation.plotter import Line
 
-        com = self.body.masscenter
-        return [Line([self.left_hip_point, com, self.right_hip_point, self.left_hip_point],
+        center = self.segment_mass_center
+        return [Line([self.left_hip_point, center, self.right_hip_point, self.left_hip_point],
                      color="tab:blue")]
 
-    def get_param_values(self, bicycle_parameters: Any, **options: Any) -> dict:
+    def segment_parameters(self, bicycle_parameters: Any) -> tuple[float, np.ndarray]:
+        """Mass and central inertia (pelvis axes) of the pelvis segment alone, from yeadon."""
         human = human_of(bicycle_parameters, f"Pelvis {self.name!r}")
-        return _body_values(self.body, human.P.mass, segment_inertia(human.P))
+        return float(human.P.mass), segment_inertia(human.P)
+
+    def lumped_symbols(self) -> list[sm.Symbol]:
+        """The symbols a lumped-legs pelvis gets from posing the legs: mass, inertia,
+        mass-centre offset (empty without lumped legs)."""
+        if not self._lumped_legs:
+            return []
+        inertia = [v for v in inertia_entries(self.body).values() if isinstance(v, sm.Symbol)]
+        return [self.body.mass, *inertia,
+                *(self.symbols[f"com_offset_{axis}"] for axis in "xyz")]
+
+    def get_param_values(self, bicycle_parameters: Any, **options: Any) -> ParameterValues:
+        mass, inertia = self.segment_parameters(bicycle_parameters)
+        if not self._lumped_legs:
+            return ParameterValues(_body_values(self.body, mass, inertia))
+        values = ParameterValues()
+        for symbol in self.lumped_symbols():
+            if isinstance(symbol, sm.Symbol):
+                values.unavailable[symbol] = _LUMPED_REASON.format(name=self.name)
+        return values
 
 
 class PlanarPelvis(PelvisBase):
@@ -67,21 +150,27 @@ class PlanarPelvis(PelvisBase):
     def _define_objects(self) -> None:
         super()._define_objects()
         self._add_symbol("hip_width", "Distance between the left and right hip points.")
-        self._add_symbol("com_height", "Distance along the z axis between the center of "
-                         "mass and the hip joints.")
+        if self.lumped_legs:
+            self._add_symbol("com_height", "Distance along the z axis between the pelvis "
+                             "segment's center of mass and the hip joints.")
+        else:
+            self._add_symbol("com_height", "Distance along the z axis between the center of "
+                             "mass and the hip joints.")
 
     def _define_kinematics(self) -> None:
         super()._define_kinematics()
-        s, com = self.symbols, self.body.masscenter
-        self._left_hip_point.set_pos(com, -s["hip_width"] / 2 * self.y + s["com_height"] * self.z)
-        self._right_hip_point.set_pos(com, s["hip_width"] / 2 * self.y + s["com_height"] * self.z)
+        s, center = self.symbols, self.segment_mass_center
+        self._left_hip_point.set_pos(center,
+                                     -s["hip_width"] / 2 * self.y + s["com_height"] * self.z)
+        self._right_hip_point.set_pos(center,
+                                      s["hip_width"] / 2 * self.y + s["com_height"] * self.z)
 
-    def get_param_values(self, bicycle_parameters: Any, **options: Any) -> dict:
+    def get_param_values(self, bicycle_parameters: Any, **options: Any) -> ParameterValues:
         values = super().get_param_values(bicycle_parameters, **options)
         human = human_of(bicycle_parameters)
         values[self.symbols["com_height"]] = float(human.P.rel_center_of_mass[2, 0])
         values[self.symbols["hip_width"]] = distance(human.J1.pos, human.K1.pos)
-        return {k: v for k, v in values.items() if isinstance(k, sm.Symbol)}
+        return values.symbols_only()
 
 
 # Torso ------------------------------------------------------------------------------
