@@ -189,6 +189,35 @@ class _ParameterSet:
 
 
 def _parameter_values(built: BuiltModel, out: _Collector) -> None:
+    """The values of the parameter entries, later entries overriding earlier ones.
+
+    A model whose values depend on others (``root.param_values_use_known``: a
+    pelvis with the legs lumped in is posed with the seat's angles, which a later
+    entry may give) has its entries read twice: the second time every bundled
+    entry gets the values of the first reading as ``known_values``, so it poses
+    with the final geometry whatever the order of the entries; only the second
+    reading's values and diagnostics are kept.
+    """
+    if not getattr(built.root, "param_values_use_known", False):
+        _read_parameter_entries(built, out)
+        return
+    values, start = built.values, built.values.copy()
+    sources, origins, problems = dict(built.sources), dict(built.origins), len(out.problems)
+    bicycles: dict[int, Any] = {}  # loaded once, read twice
+    _read_parameter_entries(built, out, bicycles=bicycles)
+    known = dict(values)
+    dict.clear(values)
+    dict.update(values, start)
+    values.unavailable = dict(start.unavailable)
+    built.sources, built.origins = sources, origins
+    del out.problems[problems:]
+    _read_parameter_entries(built, out, known_values=known, bicycles=bicycles)
+
+
+def _read_parameter_entries(built: BuiltModel, out: _Collector, *,
+                            known_values: dict | None = None,
+                            bicycles: dict[int, Any] | None = None) -> None:
+    loaded_bicycles = {} if bicycles is None else bicycles
     loaded, root = built.file, built.root
     base = loaded.path.parent
     values = built.values
@@ -212,13 +241,18 @@ def _parameter_values(built: BuiltModel, out: _Collector) -> None:
         if "bicycle" in entry:
             data = entry.get("data")
             try:
-                bicycle = load_bicycle(entry["bicycle"], rider=entry.get("rider"),
-                                       path=(base / data) if data else None)
+                if i not in loaded_bicycles:
+                    loaded_bicycles[i] = load_bicycle(
+                        entry["bicycle"], rider=entry.get("rider"),
+                        path=(base / data) if data else None)
+                bicycle = loaded_bicycles[i]
                 source = f"bicycle {entry['bicycle']}" + (
                     f" with rider {entry['rider']}" if entry.get("rider") else "")
-                take(root.get_param_values(
-                    bicycle, include_rider=bool(entry.get("include_rider", False))),
-                    source, (*path, "bicycle"), bicycle)
+                options = {"include_rider": bool(entry.get("include_rider", False))}
+                if known_values is not None:
+                    options["known_values"] = known_values
+                take(root.get_param_values(bicycle, **options), source, (*path, "bicycle"),
+                     bicycle)
             except BicycleParameterError as exc:
                 key = "bicycle"
                 if "rider" in str(exc) and "rider" in entry:
@@ -345,7 +379,7 @@ def build_model(loaded: LoadedFile, *, with_parameters: bool = True) -> BuiltMod
         root.define_connections()
         root.define_objects()
     except Exception as exc:  # noqa: BLE001 - reported with its location
-        out.add(("model",), f"{type(exc).__name__}: {exc}")
+        out.add(_definition_error_path(exc, paths), f"{type(exc).__name__}: {exc}")
         out.check()
     known = _known_symbols(root)
     for obj, path, entry in made:
@@ -369,7 +403,7 @@ def build_model(loaded: LoadedFile, *, with_parameters: bool = True) -> BuiltMod
             root.define_constraints()
             system = root.to_system()
     except Exception as exc:  # noqa: BLE001 - modelling errors, reported at the model
-        out.add(("model",), f"{type(exc).__name__}: {exc}")
+        out.add(_definition_error_path(exc, paths), f"{type(exc).__name__}: {exc}")
         out.check()
     if not system.q and not system.u:
         out.add(("model", "type"), f"{type(root).__name__} {root.name!r} has no coordinates "
@@ -397,6 +431,16 @@ def build_model(loaded: LoadedFile, *, with_parameters: bool = True) -> BuiltMod
             _parameter_values(built, out)
         out.check()
     return built
+
+
+def _definition_error_path(exc: Exception, paths: dict[str, KeyPath]) -> KeyPath:
+    """Where a definition error is: the component (and option) it names, else the model."""
+    component = getattr(exc, "component", None)
+    path = paths.get(getattr(component, "name", None)) if component is not None else None
+    if path is None:
+        return ("model",)
+    option = getattr(exc, "option", None)
+    return (*path, option) if option else path
 
 
 def _apply_gravity(loaded: LoadedFile, root: ModelBase, system: System,
