@@ -12,10 +12,11 @@ about it (parallel-axis theorem), in the pelvis frame. The pelvis (created with
 ``lumped_legs=True``) carries that body; its hips and the torso stay located
 from the pelvis segment's own mass centre.
 
-The paper added the legs to the *rear frame* instead, keeping the rear frame's
-mass centre where it was (see the report of this feature); with a fixed seat
-the two bodies are welded together, so lumping into either is the same
-physics when done exactly, as here.
+The paper (its ``src/model.py``) added the legs to the *rear frame* instead: their
+mass to the rear frame's, their inertia about the rear frame's mass centre, which
+it left where it was; so the legs' mass acted at the rear frame's mass centre. With
+a fixed seat pelvis and rear frame are welded together, so lumping into either is
+the same physics when the mass centre moves with the mass, as here.
 """
 
 from __future__ import annotations
@@ -31,17 +32,18 @@ import sympy as sm
 from brim_cli.core.base import inertia_matrix
 from brim_cli.parameters.values import BicycleParameterError, ParameterValues
 
-__all__ = ["LegPose", "LumpedLegs", "MissingGeometry", "lump_legs", "lumped_legs_values"]
+__all__ = ["LegPose", "LumpedLegs", "MissingGeometry", "combine", "lump_legs",
+           "lumped_legs_values"]
 
 
 class MissingGeometry(BicycleParameterError):
     """Posing the legs needs values that are not known (e.g. the seat's pitch)."""
 
-    def __init__(self, symbols: list[sm.Basic], describe: Any) -> None:
+    def __init__(self, symbols: list[sm.Basic]) -> None:
         self.symbols = sorted(symbols, key=str)
-        names = ", ".join(f"{s} ({describe(s).rstrip('.')})" if describe(s) else str(s)
-                          for s in self.symbols)
-        super().__init__(f"posing the lumped legs needs the values of {names}")
+        names = ", ".join(map(str, self.symbols))
+        have = "has" if len(self.symbols) == 1 else "have"
+        super().__init__(f"the lumped legs are posed with {names}, which {have} no value")
 
 
 @dataclass(frozen=True)
@@ -162,11 +164,11 @@ def combine(bodies: list[tuple[float, np.ndarray, np.ndarray]]
     return mass, centre, inertia
 
 
-def _numbers(expressions: Any, values: Mapping, describe: Any, fixed: dict) -> np.ndarray:
+def _numbers(expressions: Any, values: Mapping, fixed: dict) -> np.ndarray:
     matrix = sm.Matrix(expressions).xreplace(fixed)
     missing = {s for s in matrix.free_symbols if s not in values}
     if missing:
-        raise MissingGeometry(sorted(missing, key=str), describe)
+        raise MissingGeometry(sorted(missing, key=str))
     return np.array(matrix.xreplace(dict(values)).evalf().tolist(), dtype=float)
 
 
@@ -216,7 +218,6 @@ def lump_legs(model: Any, bicycle_parameters: Any, values: Mapping) -> LumpedLeg
         raise BicycleParameterError(f"{model!r} has no rider whose pelvis could carry the legs")
     pelvis, rear = rider.pelvis, model.bicycle.rear_frame
     frame, origin = rear.wheel_hub.frame, rear.wheel_hub.point
-    describe = model.get_description
     fixed = {q: 0 for q in (model.seat.q if model.seat is not None else [])}
     try:
         expressions = [*pelvis.left_hip_point.pos_from(origin).to_matrix(frame),
@@ -228,7 +229,7 @@ def lump_legs(model: Any, bicycle_parameters: Any, values: Mapping) -> LumpedLeg
         raise BicycleParameterError(
             f"the pelvis of {model!r} is not located on the rear frame ({exc}); the legs "
             "are posed from the hips to the bottom bracket, which needs a seat") from None
-    geometry = _numbers(expressions, values, describe, fixed).ravel()
+    geometry = _numbers(expressions, values, fixed).ravel()
     left_hip, right_hip, segment, bottom_bracket = (geometry[3 * k:3 * k + 3]
                                                     for k in range(4))
     to_rear = geometry[12:].reshape(3, 3)  # rear components = to_rear @ pelvis components
@@ -261,8 +262,6 @@ def lumped_legs_values(model: Any, bicycle_parameters: Any, values: Mapping
         return lump_legs(model, bicycle_parameters, values).values(pelvis)
     except MissingGeometry as exc:
         out = ParameterValues()
-        hint = ("give them (BicycleRider.get_param_values(bp, known_values={...}), or in a "
-                "values entry of a model file)")
         for symbol in pelvis.lumped_symbols():
-            out.unavailable[symbol] = f"{exc}: {hint}"
+            out.unavailable[symbol] = str(exc)
         return out
