@@ -14,7 +14,6 @@ builds problems from a model file's ``optimization:`` section.
 from __future__ import annotations
 
 import math
-import os
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -252,6 +251,9 @@ class OptimalControlProblem:
         self.tolerance = float(tolerance)
         self.max_iterations = int(max_iterations)
         self.ipopt_options = dict(ipopt_options or {})
+        self.derivatives = "blocks"
+        """``"blocks"``: Jacobian and Hessian assembled from the blocks' derivatives;
+        ``"graph"``: CasADi's AD of the whole NLP (the baseline of bench_optimize.py)."""
         fixed = dict(fixed_inputs or {})
         if free_inputs is None:
             free_inputs = [n for n in self.input_names if n not in fixed]
@@ -519,7 +521,8 @@ class OptimalControlProblem:
                    "ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
                    "ipopt.nlp_scaling_method": "gradient-based",
                    "ipopt.hessian_approximation": self.hessian}
-        options.update(nlp.options())
+        if self.derivatives == "blocks":
+            options.update(nlp.options())
         history: list[tuple[int, float, float]] = []
         callback = _Progress(w.size1(), g.size1(), history, progress, lower, upper)
         options["iteration_callback"] = callback
@@ -534,8 +537,6 @@ class OptimalControlProblem:
         interrupts.raise_if_pending()
         self.timings["ipopt"] = time.perf_counter() - start
         stats = solver.stats()
-        if os.environ.get("BRIM_OC_DEBUG"):
-            print({k: v for k, v in stats.items() if k.startswith("t_wall")})
         start = time.perf_counter()
         wsol = np.asarray(out["x"], dtype=float).reshape(-1)
         gsol = np.asarray(out["g"], dtype=float).reshape(-1)
