@@ -1,0 +1,116 @@
+"""The SymBRiM paper's six lane changes with `brim optimize`, beside the published table.
+
+Each problem runs in a fresh process with an empty derivation cache (cold: the
+model, its equations, the guess, IPOPT and the outputs but the figures), and
+prints the optimal cost, the tracking and input costs, the mean tracking error,
+the iterations, the time in IPOPT, the whole wall time and the peak memory,
+each beside the paper's Table 1 (Intel i9-13900K).
+
+The baseline measured in the same run (``--baseline``, problem 1 only): the same
+NLP with CasADi's automatic differentiation of the whole graph instead of the
+block-assembled Jacobian and Hessian (`OptimalControlProblem.derivatives`).
+
+    python benchmarks/bench_optimize.py [--problems 1 2 ...] [--baseline]
+
+The paper's own pipeline (SymBRiM + opty + IPOPT) needs opty and a system IPOPT,
+which brim_cli does not install; its figures on this machine are in
+``../shared/spec/optimal_control.md`` (43-46 s for problem 1, 479 s for problem 5).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+TABLE = {  # cost, tracking, input, mean tracking error, iterations, IPOPT s
+    1: (1.579e-03, 3.267e-04, 5.011e-01, 9.526e-03, 47, 1.2),
+    2: (1.434e-03, 8.676e-05, 5.392e-01, 4.909e-03, 76, 2.3),
+    3: (1.276e-03, 9.468e-05, 4.726e-01, 5.128e-03, 74, 1.9),
+    4: (1.288e-03, 9.494e-05, 4.772e-01, 5.135e-03, 77, 2.4),
+    5: (1.253e-02, 5.175e-03, 2.948e+00, 3.792e-02, 25, 3.5),
+    6: (1.656e-02, 6.864e-03, 3.883e+00, 4.367e-02, 23, 2.5),
+}
+
+_BASELINE = """
+import json, sys, time
+from brim_cli.cli.common import load_and_build
+from brim_cli.model_files.derive import derive
+from brim_cli.optimal_control.model_file import problem_from_file
+fp = problem_from_file(derive(load_and_build(sys.argv[1])))
+fp.problem.derivatives = sys.argv[2]
+solution = fp.problem.solve(fp.make_guess())
+print(json.dumps({"objective": solution.objective, "iterations": solution.iterations,
+                  "ipopt": fp.problem.timings["ipopt"]}))
+"""
+
+
+def cold(problem: int) -> dict:
+    """One cold `brim optimize` in a fresh process with its own cache."""
+    model = ROOT / "models" / f"paper_lane_change_{problem}.yaml"
+    with tempfile.TemporaryDirectory() as folder:
+        env = {**os.environ, "BRIM_CACHE_DIR": str(Path(folder) / "cache"),
+               "BRIM_NATIVE_BACKGROUND": "0"}
+        before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+        start = time.perf_counter()
+        done = subprocess.run([sys.executable, "-m", "brim_cli", "optimize", str(model), "-o",
+                               str(Path(folder) / "out"), "--no-plots", "--no-animation"],
+                              capture_output=True, text=True, env=env)
+        wall = time.perf_counter() - start
+        peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+        if done.returncode not in (0, 1):
+            raise SystemExit(f"problem {problem}: brim optimize failed:\n{done.stderr[-2000:]}")
+        metadata = json.loads((Path(folder) / "out" / "metadata.json").read_text())
+    metadata["wall"] = wall
+    metadata["peak_mb"] = max(peak, before) / 1024  # kB on Linux
+    return metadata
+
+
+def baseline(problem: int) -> None:
+    model = ROOT / "models" / f"paper_lane_change_{problem}.yaml"
+    results = {}
+    for mode in ("graph", "blocks"):
+        done = subprocess.run([sys.executable, "-c", _BASELINE, str(model), mode],
+                              capture_output=True, text=True, check=True)
+        results[mode] = json.loads(done.stdout.strip().splitlines()[-1])
+    graph, blocks = results["graph"], results["blocks"]
+    print(f"\nproblem {problem}, time in IPOPT: whole-graph AD {graph['ipopt']:.2f} s "
+          f"({graph['iterations']} iterations), blocks {blocks['ipopt']:.2f} s "
+          f"({blocks['iterations']}): {graph['ipopt'] / blocks['ipopt']:.1f}x; objectives "
+          f"{graph['objective']:.6e} and {blocks['objective']:.6e}")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--problems", type=int, nargs="*", default=list(TABLE))
+    parser.add_argument("--baseline", action="store_true")
+    args = parser.parse_args()
+    print(f"{'#':>2} {'cost (table)':>24} {'tracking':>20} {'input':>16} {'error (m)':>20} "
+          f"{'iter':>8} {'IPOPT s':>12} {'all s':>6} {'peak MB':>8}")
+    for number in args.problems:
+        m = cold(number)
+        cost, tracking, effort, error, iterations, ipopt = TABLE[number]
+        path = m["integrals"]["path"]
+        rms = m["tracking"]["path"]["rms_error"]
+
+        def pair(ours: float, theirs: float) -> str:
+            return f"{ours:.4e} ({100 * (ours / theirs - 1):+.1f}%)"
+
+        print(f"{number:>2} {pair(m['objective'], cost):>24} {pair(path, tracking):>20} "
+              f"{m['integrals']['inputs']:>8.4f} ({100 * (m['integrals']['inputs'] / effort - 1):+.1f}%) "
+              f"{pair(rms, error):>20} {m['iterations']:>3} ({iterations:>2}) "
+              f"{m['wall_times']['ipopt']:>5.1f} ({ipopt:>3.1f}) {m['wall']:>6.1f} "
+              f"{m['peak_mb']:>8.0f}  {m['status']}")
+    if args.baseline:
+        baseline(1)
+
+
+if __name__ == "__main__":
+    main()
