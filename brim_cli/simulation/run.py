@@ -30,7 +30,7 @@ from brim_cli.simulation.controllers import (
     ControllerError, SignalContext, bind_inputs, controller_from_dict)
 from brim_cli.simulation.simulator import InitializationError, SimulationResult, Simulator
 
-__all__ = ["PreparedRun", "prepare", "write_results"]
+__all__ = ["PreparedRun", "prepare", "write_animation", "write_results"]
 
 
 
@@ -350,6 +350,21 @@ def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun
 
 def _animation(folder: Path, run: PreparedRun, result: SimulationResult,
                fps: float, notes: list[str]) -> list[str]:
+    history = run.simulator.input_history(result.t, result.x)
+    return write_animation(folder, run.derived.built, run.simulator.numeric, result.t,
+                           result.x, history, fps, notes)
+
+
+def write_animation(folder: Path, built: Any, numeric: Any, t: np.ndarray, x: np.ndarray,
+                    inputs: np.ndarray, fps: float, notes: list[str]) -> list[str]:
+    """The 3D animation of a trajectory: ``animation.gif`` (and ``animation.mp4``
+    with ffmpeg) in ``folder``; returns the file names.
+
+    ``built`` is the `BuiltModel` (drawing and parameter values), ``t`` the
+    times (n_t,), ``x`` the states (n_states, n_t) and ``inputs`` the inputs
+    (n_inputs, n_t), both interpolated linearly between the times. Notes on
+    what could not be drawn are appended to ``notes``.
+    """
     import matplotlib
 
     matplotlib.use("Agg", force=True)
@@ -358,8 +373,6 @@ def _animation(folder: Path, run: PreparedRun, result: SimulationResult,
 
     from brim_cli.simulation.plotter import Plotter, write_gif
 
-    built = run.derived.built
-    simulator, numeric = run.simulator, run.simulator.numeric
     values = built.values
     parameters = sorted(values, key=str)
     p = [values[s] for s in parameters]
@@ -374,18 +387,18 @@ def _animation(folder: Path, run: PreparedRun, result: SimulationResult,
     if plotter.skipped:
         notes.append("animation: parts that need values for "
                      f"{', '.join(plotter.skipped)} are not drawn")
-    history = simulator.input_history(result.t, result.x)
-    if len(result.t) > 1:
-        state_at = interp1d(result.t, result.x, axis=1)
-        input_at = interp1d(result.t, history, axis=1) if len(history) else (lambda t: [])
+    history = np.asarray(inputs, dtype=float).reshape(len(numeric.inputs), len(t))
+    if len(t) > 1:
+        state_at = interp1d(t, x, axis=1)
+        input_at = interp1d(t, history, axis=1) if len(history) else (lambda t: [])
     else:  # pragma: no cover - a run stopped at once
         def state_at(t: Any) -> np.ndarray:
-            return np.repeat(result.x[:, :1], np.size(t), axis=1)
+            return np.repeat(x[:, :1], np.size(t), axis=1)
 
         def input_at(t: Any) -> np.ndarray:
             return np.repeat(history[:, :1], np.size(t), axis=1)
-    frames = np.arange(result.t[0], result.t[-1] + 1e-9, 1.0 / fps)
-    extent = plotter.extent(result.x[:, ::max(1, len(result.t) // 50)], history[:, 0]
+    frames = np.arange(t[0], t[-1] + 1e-9, 1.0 / fps)
+    extent = plotter.extent(x[:, ::max(1, len(t) // 50)], history[:, 0]
                             if len(history) else [], p)
     # The view follows the model; the ground grid covers the whole path.
     size = float(np.max(np.abs(extent[2])))
@@ -400,13 +413,13 @@ def _animation(folder: Path, run: PreparedRun, result: SimulationResult,
     # Every frame drawn once, straight from the canvas (matplotlib's FuncAnimation draws
     # each frame twice when saving and its PillowWriter makes a palette per frame).
     states = state_at(frames)
-    inputs = input_at(frames) if len(history) else np.zeros((0, len(frames)))
-    gif = list(plotter.render_frames(frames, states, inputs, p, follow=half, dpi=70))
+    drawn = input_at(frames) if len(history) else np.zeros((0, len(frames)))
+    gif = list(plotter.render_frames(frames, states, drawn, p, follow=half, dpi=70))
     write_gif(folder / "animation.gif", gif, fps)
     written = ["animation.gif"]
     if shutil.which("ffmpeg"):
         try:
-            _write_mp4(folder / "animation.mp4", plotter, frames, states, inputs, p, half, fps)
+            _write_mp4(folder / "animation.mp4", plotter, frames, states, drawn, p, half, fps)
             written.append("animation.mp4")
         except Exception:  # noqa: BLE001 - a broken ffmpeg is not fatal; the GIF is there
             pass
