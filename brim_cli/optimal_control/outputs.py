@@ -1,0 +1,286 @@
+"""Figures and the animation of an optimal control, in the style of ``brim simulate``.
+
+`write_figures` makes, in a folder:
+
+``states.png``
+    Every state over time: the coordinates, then (from a new row) the speeds,
+    one small panel each with its own scale (``brim simulate``'s layout).
+``inputs.png``
+    The inputs as the collocation applies them: under backward Euler the input
+    at node ``k`` acts on the interval ending at node ``k``, so it is drawn as a
+    step held over ``(t_{k-1}, t_k]`` (``r_0`` acts on nothing and is not drawn);
+    the other collocations interpolate the inputs linearly between nodes.
+``path.png``
+    For each tracking term, the signal and its target over time and, when the
+    target is a function of a state (``against``, e.g. the lane change's lateral
+    position as a function of the forward one), the signal against that state
+    with the target curve.
+``animation.gif``
+    The 3D animation of ``brim simulate`` (`brim_cli.simulation.run.write_animation`).
+
+With a `brim_cli.optimal_control.replay.Replay`, the states and paths also show
+the open-loop simulation (dashed).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = ["write_figures"]
+
+_SOLUTION = {"lw": 1.2, "color": "C0"}
+_TARGET = {"lw": 1.0, "color": "C3", "ls": ":"}
+_REPLAY = {"lw": 1.0, "color": "0.35", "ls": "--"}
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _panels(rows: int, columns: int, *, width: float = 3.2, height: float = 1.9,
+            sharex: bool = True) -> tuple[Any, np.ndarray]:
+    plt = _pyplot()
+    return plt.subplots(rows, columns, figsize=(width * columns, height * rows + 0.6),
+                        sharex=sharex, squeeze=False)
+
+
+def _style(ax: Any, title: str, ylabel: str, xlabel: str | None = None) -> None:
+    ax.set_title(title, fontsize=8)
+    ax.set_ylabel(ylabel, fontsize=7)
+    if xlabel:
+        ax.set_xlabel(xlabel, fontsize=8)
+    ax.tick_params(labelsize=7)
+    ax.grid(alpha=0.3)
+
+
+def _save(figure: Any, path: Path, rows: int, columns: int) -> None:
+    from brim_cli.simulation.run import _margins_in_inches
+
+    # brim simulate's margins (in inches, not tight_layout: see _plots there)
+    _margins_in_inches(figure, rows, columns, left=0.62, right=0.12, bottom=0.42, top=0.5,
+                       between_columns=0.72, between_rows=0.45)
+    figure.savefig(path, dpi=90)
+
+
+def _unit_label(units: dict[str, str | None], name: str) -> str:
+    from brim_cli.simulation.units import UNKNOWN
+
+    return f"[{units.get(name) or UNKNOWN}]"
+
+
+def _states(path: Path, solution: Any, numeric: Any, units: dict[str, str | None],
+            title: str, replay: Any) -> None:
+    plt = _pyplot()
+    n_q = numeric.n_q
+    names = list(solution.state_names)
+    groups = [names[:n_q], names[n_q:]]
+    columns = min(4, max(len(g) for g in groups))
+    rows_of = [-(-len(g) // columns) for g in groups]
+    rows = sum(rows_of)
+    figure, axes = _panels(rows, columns)
+    try:
+        for ax in axes.flat:
+            ax.set_axis_off()
+        row = 0
+        legend = True
+        for group, group_rows in zip(groups, rows_of):
+            for i, name in enumerate(group):
+                ax = axes[row + i // columns, i % columns]
+                ax.set_axis_on()
+                ax.plot(solution.t, solution.trajectory(name), label="optimal", **_SOLUTION)
+                if replay is not None and len(replay.t):
+                    ax.plot(replay.t, replay.trajectory(name), label="open-loop replay",
+                            **_REPLAY)
+                    if legend:
+                        ax.legend(fontsize=6, loc="best")
+                        legend = False
+                _style(ax, name, _unit_label(units, name))
+            row += group_rows
+        for column in range(columns):  # the lowest panel drawn in each column
+            drawn = [r for r in range(rows) if axes[r, column].axison]
+            if drawn:
+                axes[drawn[-1], column].set_xlabel("time [s]", fontsize=8)
+                axes[drawn[-1], column].xaxis.set_tick_params(labelbottom=True)
+        figure.suptitle(f"States of {title}: coordinates, then speeds", fontsize=10)
+        _save(figure, path, rows, columns)
+    finally:
+        plt.close(figure)
+
+
+def _held(solution: Any) -> tuple[np.ndarray, np.ndarray, str | None]:
+    """Times, inputs and matplotlib's drawstyle for the inputs as they act."""
+    t, r = np.asarray(solution.t), np.asarray(solution.r)
+    if solution.collocation == "backward_euler" and len(t) > 1:
+        # steps-pre joins (t_{k-1}, r_k) to (t_k, r_k); the first point carries r_1
+        return t, np.concatenate([r[:, 1:2], r[:, 1:]], axis=1), "steps-pre"
+    return t, r, None
+
+
+def _inputs(path: Path, solution: Any, units: dict[str, str | None], title: str) -> bool:
+    names = list(solution.input_names)
+    if not names:
+        return False
+    plt = _pyplot()
+    t, r, drawstyle = _held(solution)
+    columns = min(4, len(names))
+    rows = -(-len(names) // columns)
+    figure, axes = _panels(rows, columns)
+    try:
+        for ax, (j, name) in zip(axes.flat, enumerate(names)):
+            kind = "" if name in solution.free_inputs else " (fixed)"
+            ax.plot(t, r[j], drawstyle=drawstyle or "default", **_SOLUTION)
+            _style(ax, name + kind, _unit_label(units, name))
+        for ax in axes.flat[len(names):]:
+            ax.set_axis_off()
+        for ax in axes[-1]:
+            ax.set_xlabel("time [s]", fontsize=8)
+        how = "held over each interval (backward Euler)" if drawstyle else \
+            "linear between nodes"
+        figure.suptitle(f"Inputs of {title}, {how}", fontsize=10)
+        _save(figure, path, rows, columns)
+    finally:
+        plt.close(figure)
+    return True
+
+
+def _path(path: Path, solution: Any, tracking: Sequence[dict[str, Any]],
+          units: dict[str, str | None], title: str, replay: Any, notes: list[str]) -> bool:
+    plt = _pyplot()
+    terms = []
+    for term in tracking:
+        name, signal = term.get("name", "?"), term.get("signal")
+        target = np.asarray(term.get("target"), dtype=float)
+        against = term.get("against")
+        known = [*solution.state_names, *solution.input_names]
+        if signal not in known or (against is not None and against not in known):
+            notes.append(f"path.png: the tracking term {name!r} reads "
+                         f"{signal if signal not in known else against!r}, which is not a "
+                         "state or input; not drawn")
+            continue
+        if target.shape != np.shape(solution.t):
+            notes.append(f"path.png: the target of {name!r} has shape {target.shape}, not "
+                         f"one value per node {np.shape(solution.t)}; not drawn")
+            continue
+        terms.append((name, signal, target, against))
+    if not terms:
+        return False
+    columns = 2 if any(against for *_, against in terms) else 1
+    figure, axes = _panels(len(terms), columns, width=4.6, height=2.4, sharex=False)
+    try:
+        for row, (name, signal, target, against) in enumerate(terms):
+            ax = axes[row, 0]
+            ax.plot(solution.t, solution.trajectory(signal), label=signal, **_SOLUTION)
+            ax.plot(solution.t, target, label="target", **_TARGET)
+            replayed = replay is not None and len(replay.t) and \
+                signal in replay.state_names
+            if replayed:
+                ax.plot(replay.t, replay.trajectory(signal), label="open-loop replay",
+                        **_REPLAY)
+            ax.legend(fontsize=6, loc="best")
+            _style(ax, f"{name}: {signal}", _unit_label(units, signal), "time [s]")
+            if columns == 1:
+                continue
+            ax = axes[row, 1]
+            if against is None:
+                ax.set_axis_off()
+                continue
+            ax.plot(solution.trajectory(against), solution.trajectory(signal), label=signal,
+                    **_SOLUTION)
+            ax.plot(solution.trajectory(against), target, label="target", **_TARGET)
+            if replayed and against in replay.state_names:
+                ax.plot(replay.trajectory(against), replay.trajectory(signal),
+                        label="open-loop replay", **_REPLAY)
+            _style(ax, f"{name}: {signal} against {against}",
+                   f"{signal} {_unit_label(units, signal)}",
+                   f"{against} {_unit_label(units, against)}")
+        figure.suptitle(f"Tracking of {title}", fontsize=10)
+        # the second column has its own x label: more room below each row
+        from brim_cli.simulation.run import _margins_in_inches
+
+        _margins_in_inches(figure, len(terms), columns, left=0.62, right=0.15, bottom=0.45,
+                           top=0.5, between_columns=0.75, between_rows=0.7)
+        figure.savefig(path, dpi=90)
+    finally:
+        plt.close(figure)
+    return True
+
+
+def write_figures(folder: str | Path, solution: Any, built: Any, numeric: Any,
+                  tracking: Sequence[dict[str, Any]], *, replay: Any = None,
+                  animation: bool = True, fps: float = 25.0
+                  ) -> tuple[list[str], list[str]]:
+    """Make the figures (and the animation) of a solution in ``folder``.
+
+    Parameters
+    ----------
+    folder : path
+        Made if missing.
+    solution : OptimalControlSolution
+    built : BuiltModel
+        The model built from its file (the animation draws it).
+    numeric : NumericEquationsOfMotion
+    tracking : list of dict
+        One per tracking term: ``name``, ``signal`` (a state or input name),
+        ``target`` (its target at the nodes, shape (N,)) and ``against`` (the
+        name of the state the target is a function of, or None).
+    replay : Replay, optional
+        Drawn beside the optimal states and paths.
+    animation : bool
+        Also make ``animation.gif``.
+    fps : float
+        Frames per second of the animation.
+
+    Returns
+    -------
+    (files, notes)
+        The file names written, and notes: what was left out and why; a figure
+        that could not be made is one note ``the <file> could not be made: ...``
+        (the others are still made).
+
+    Examples
+    --------
+    See ``tests/test_optimize_outputs.py``.
+    """
+    from brim_cli.dynamics import parameter_vector
+    from brim_cli.simulation.units import signal_units
+
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    notes: list[str] = []
+    written: list[str] = []
+    units = signal_units(numeric, parameter_vector(numeric, built.values))
+    title = getattr(built.root, "name", "the model")
+
+    def make(filename: str, draw: Callable[[], bool | None]) -> None:
+        # a figure is worth less than the solution: a failure to draw keeps the others
+        try:
+            if draw() is not False:
+                written.append(filename)
+        except Exception as exc:  # noqa: BLE001 - reported in the notes
+            notes.append(f"the {filename} could not be made: {type(exc).__name__}: {exc}")
+
+    make("states.png", lambda: _states(folder / "states.png", solution, numeric, units,
+                                       title, replay))
+    make("inputs.png", lambda: _inputs(folder / "inputs.png", solution, units, title))
+    make("path.png", lambda: _path(folder / "path.png", solution, tracking, units, title,
+                                   replay, notes))
+    if animation:
+        def animate() -> bool:
+            from brim_cli.simulation.run import write_animation
+
+            t, r, _ = _held(solution)
+            written.extend(write_animation(folder, built, numeric, t, solution.x, r, fps,
+                                           notes))
+            return False  # write_animation names its files
+
+        make("animation", animate)
+    return written, notes
