@@ -143,18 +143,18 @@ def optimize(
     progress(f"{solution.status} ({solution.message}) after {solution.iterations} "
              f"iterations: objective {solution.objective:.6e}, largest violation "
              f"{solution.max_violation:.1e}, {timings['ipopt']:.1f} s in IPOPT")
-    replayed = None
+    replayed, replay_result = None, None
     if replay:
         from brim_cli.optimal_control.replay import replay as run_replay
 
         start = time.perf_counter()
-        result = run_replay(derived.numeric, derived.built.values, solution)
+        replay_result = run_replay(derived.numeric, derived.built.values, solution)
         timings["replay"] = time.perf_counter() - start
-        replayed = result.summary() if hasattr(result, "summary") else {
-            "status": result.status, "max_deviation": result.max_deviation,
-            "final_deviation": result.final_deviation, "deviation": result.deviation}
-        progress(f"replay: {replayed['status']}, largest departure "
-                 f"{replayed['max_deviation']}")
+        replayed = replay_result.summary()
+        progress(f"replay from node {replay_result.start_node}: {replay_result.status}; "
+                 f"largest departure {replay_result.max_deviation:.3g} "
+                 f"({replay_result.max_deviation_state}), at the end "
+                 f"{replay_result.final_deviation:.3g} ({replay_result.final_deviation_state})")
     with StagedOutputs(output) as outputs:
         for name, text in solution_tables(solution).items():
             outputs.add(name, text)
@@ -168,7 +168,7 @@ def optimize(
             start = time.perf_counter()
             try:
                 made, notes = write_figures(outputs.scratch, solution, derived.built,
-                                            derived.numeric, tracking,
+                                            derived.numeric, tracking, replay=replay_result,
                                             plots=not no_plots, animation=not no_animation)
                 for name in made:
                     outputs.path(name)

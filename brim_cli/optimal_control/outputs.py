@@ -216,7 +216,7 @@ def _path(path: Path, solution: Any, tracking: Sequence[dict[str, Any]],
 
 def write_figures(folder: str | Path, solution: Any, built: Any, numeric: Any,
                   tracking: Sequence[dict[str, Any]], *, replay: Any = None,
-                  animation: bool = True, fps: float = 25.0
+                  plots: bool = True, animation: bool = True, fps: float = 25.0
                   ) -> tuple[list[str], list[str]]:
     """Make the figures (and the animation) of a solution in ``folder``.
 
@@ -234,8 +234,10 @@ def write_figures(folder: str | Path, solution: Any, built: Any, numeric: Any,
         name of the state the target is a function of, or None).
     replay : Replay, optional
         Drawn beside the optimal states and paths.
+    plots : bool
+        Make the three PNG figures.
     animation : bool
-        Also make ``animation.gif``.
+        Make ``animation.gif``.
     fps : float
         Frames per second of the animation.
 
@@ -268,11 +270,12 @@ def write_figures(folder: str | Path, solution: Any, built: Any, numeric: Any,
         except Exception as exc:  # noqa: BLE001 - reported in the notes
             notes.append(f"the {filename} could not be made: {type(exc).__name__}: {exc}")
 
-    make("states.png", lambda: _states(folder / "states.png", solution, numeric, units,
-                                       title, replay))
-    make("inputs.png", lambda: _inputs(folder / "inputs.png", solution, units, title))
-    make("path.png", lambda: _path(folder / "path.png", solution, tracking, units, title,
-                                   replay, notes))
+    if plots:
+        make("states.png", lambda: _states(folder / "states.png", solution, numeric, units,
+                                           title, replay))
+        make("inputs.png", lambda: _inputs(folder / "inputs.png", solution, units, title))
+        make("path.png", lambda: _path(folder / "path.png", solution, tracking, units, title,
+                                       replay, notes))
     if animation:
         def animate() -> bool:
             from brim_cli.simulation.run import write_animation
