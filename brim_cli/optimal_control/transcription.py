@@ -99,7 +99,8 @@ class NodeFunctions:
     ``kinematics(x, p) -> q'``; ``dynamics(t, x, ud, z, r, p) -> M ud + A^T z - F``;
     ``constraints(t, x, p) -> [h; A_S u + b_S]`` at a node; ``all_constraints(t, x, p)
     -> [h; A u + b]``; ``velocity(t, x, p) -> A u + b``; ``accelerations(t, x, ud, p)
-    -> A ud + c``.
+    -> A ud + c``; ``corrections(x, [g; m], p) -> [dh/dq^T g; A^T m]``, the projections
+    that stabilize the implicit collocations.
     """
 
     kinematics: Any
@@ -108,6 +109,7 @@ class NodeFunctions:
     all_constraints: Any
     velocity: Any
     accelerations: Any
+    corrections: Any
     n_q: int
     n_u: int
     n_c: int
@@ -120,6 +122,7 @@ class NodeFunctions:
         t, x, r, pp = model.t, model.x, model.r, model.p
         nu, nc = model.n_u, model.velocity_jacobian.size1()
         ud, z = ca.SX.sym("ud", nu), ca.SX.sym("z", nc)
+        corr = ca.SX.sym("corr", model.holonomic.size1() + nc)
         a = model.velocity_jacobian
         residual = ca.mtimes(model.mass_matrix, ud) - model.forcing
         if nc:
@@ -136,6 +139,10 @@ class NodeFunctions:
             velocity=f("velocity", [t, x, pp], [model.velocity]),
             accelerations=f("accelerations", [t, x, ud, pp],
                             [ca.mtimes(a, ud) + model.acceleration_bias]),
+            corrections=f("corrections", [x, corr, pp], [ca.vertcat(
+                ca.mtimes(ca.jacobian(model.holonomic, model.x[:model.n_q]).T,
+                          corr[:model.holonomic.size1()]),
+                ca.mtimes(a.T, corr[model.holonomic.size1():]))]),
             n_q=model.n_q, n_u=nu, n_c=nc, n_h=model.holonomic.size1(),
             n_inputs=model.r.size1())
 
@@ -145,7 +152,7 @@ class Layout:
     """Where each unknown sits in the column of a node.
 
     A column holds ``[x (n_x), r (n_free), ud (n_u or 0), z (n_c),
-    midpoint ud (n_u or 0), midpoint z (n_c or 0)]``; the duration, when free,
+    midpoint ud (n_u or 0), midpoint z (n_c or 0), corrections (n_h + n_c or 0)]``; the duration, when free,
     is the last variable after the ``N`` columns.
     """
 
@@ -156,10 +163,11 @@ class Layout:
     n_mid: int
     nodes: int
     free_duration: bool
+    n_corr: int = 0
 
     @property
     def per_node(self) -> int:
-        return self.n_x + self.n_free + self.n_ud + self.n_z + self.n_mid
+        return self.n_x + self.n_free + self.n_ud + self.n_z + self.n_mid + self.n_corr
 
     @property
     def size(self) -> int:
@@ -168,7 +176,7 @@ class Layout:
     def slices(self) -> dict[str, slice]:
         out, start = {}, 0
         for name, n in (("x", self.n_x), ("r", self.n_free), ("ud", self.n_ud),
-                        ("z", self.n_z), ("mid", self.n_mid)):
+                        ("z", self.n_z), ("mid", self.n_mid), ("corr", self.n_corr)):
             out[name] = slice(start, start + n)
             start += n
         return out
@@ -418,7 +426,8 @@ class Transcription:
         mid = self.collocation == "hermite_simpson"
         self.layout = Layout(fn.n_q + fn.n_u, self.n_free, fn.n_u if implicit else 0, fn.n_c,
                              (fn.n_u + fn.n_c) if mid else 0, self.nodes,
-                             isinstance(self.duration, tuple))
+                             isinstance(self.duration, tuple),
+                             (fn.n_h + fn.n_c) if implicit else 0)
 
     # Indices ---------------------------------------------------------------------------
     def _at(self, k: int, *parts: str) -> list[int]:
@@ -512,36 +521,31 @@ class Transcription:
                     np.zeros((1, 1))))
             return cons, objective
 
-        def node(all_velocity: bool) -> Any:
-            def body(v: Any, d: Any) -> Any:
-                x, rf, ud, z, free = self._split(v, [nx, nf, nu, nc])
-                t = d[0] * self._interval(free)
-                # index 1: the differentiated velocity constraints at every node, the
-                # constraints themselves at the first (their drift is reported)
-                rows = [fn.dynamics(t, x, ud, z, self.inputs(t, x, rf), p),
-                        fn.accelerations(t, x, ud, p)]
-                if all_velocity:
-                    rows.append(fn.all_constraints(t, x, p))
-                return ca.vertcat(*rows)
-            return body
+        nk = fn.n_h + nc  # the corrections of an interval's end
+
+        def node(v: Any, d: Any) -> Any:
+            x, rf, ud, z, free = self._split(v, [nx, nf, nu, nc])
+            t = d[0] * self._interval(free)
+            # the dynamics, the differentiated velocity constraints (which fix the
+            # multipliers) and the constraints themselves, at every node
+            return ca.vertcat(fn.dynamics(t, x, ud, z, self.inputs(t, x, rf), p),
+                              fn.accelerations(t, x, ud, p), fn.all_constraints(t, x, p))
 
         columns = lambda k: self._at(k, "x", "r", "ud", "z")  # noqa: E731
-        size = nx + nf + nu + nc + tail
-        cons.append(Block("first_node", function("first_node", size, 1, node(True)),
-                          self._index(range(1), columns), np.zeros((1, 1))))
-        cons.append(Block("nodes", function("nodes", size, 1, node(False)),
-                          self._index(range(1, n), columns), np.arange(1, n)[None, :]))
+        cons.append(Block("nodes", function("nodes", nx + nf + nu + nc + tail, 1, node),
+                          self._index(range(n), columns), np.arange(n)[None, :]))
         if self.collocation == "trapezoidal":
             def defect(v: Any, d: Any) -> Any:
-                x0, ud0, x1, ud1, free = self._split(v, [nx, nu, nx, nu])
+                x0, ud0, x1, ud1, corr, free = self._split(v, [nx, nu, nx, nu, nk])
                 h = self._interval(free)
-                return x1 - x0 - h / 2 * (self._f(x0, ud0) + self._f(x1, ud1))
+                return x1 - x0 - h / 2 * (self._f(x0, ud0) + self._f(x1, ud1)) \
+                    - fn.corrections(x1, corr, p)
 
-            cons.append(Block("trapezoidal", function("trapezoidal", 2 * (nx + nu) + tail, 1,
-                                                      defect),
-                              self._index(range(1, n), lambda k: self._at(k - 1, "x", "ud")
-                                          + self._at(k, "x", "ud")),
-                              np.arange(1, n)[None, :]))
+            cons.append(Block("trapezoidal", function(
+                "trapezoidal", 2 * (nx + nu) + nk + tail, 1, defect),
+                self._index(range(1, n), lambda k: self._at(k - 1, "x", "ud")
+                            + self._at(k, "x", "ud", "corr")),
+                np.arange(1, n)[None, :]))
             return cons, objective
 
         def midpoint(v: Any, d: Any) -> tuple[Any, ...]:
@@ -556,10 +560,16 @@ class Transcription:
             return h, t, x0, x1, f0, f1, xm, udm, zm, rm
 
         def simpson(v: Any, d: Any) -> Any:
-            h, t, x0, x1, f0, f1, xm, udm, zm, rm = midpoint(v, d)
-            return ca.vertcat(x1 - x0 - h / 6 * (f0 + 4 * self._f(xm, udm) + f1),
+            corr = v[2 * (nx + nf + nu) + nu + nc:][:nk]
+            h, t, x0, x1, f0, f1, xm, udm, zm, rm = midpoint(_without(v, corr), d)
+            return ca.vertcat(x1 - x0 - h / 6 * (f0 + 4 * self._f(xm, udm) + f1)
+                              - fn.corrections(x1, corr, p),
                               fn.dynamics(t, xm, udm, zm, rm, p),
                               fn.accelerations(t, xm, udm, p))
+
+        def _without(v: Any, corr: Any) -> Any:
+            head = v[:2 * (nx + nf + nu) + nu + nc]
+            return ca.vertcat(head, v[-1]) if tail else head
 
         def midpoint_objective(v: Any, d: Any) -> Any:
             h, t, _, _, _, _, xm, _, _, rm = midpoint(v, d)
@@ -568,8 +578,10 @@ class Transcription:
         size = 2 * (nx + nf + nu) + nu + nc + tail
         index = self._index(range(n - 1), lambda k: self._at(k, "x", "r", "ud", "mid")
                             + self._at(k + 1, "x", "r", "ud"))
-        cons.append(Block("hermite_simpson", function("hermite_simpson", size, 1, simpson),
-                          index, np.arange(n - 1)[None, :]))
+        cons.append(Block("hermite_simpson", function("hermite_simpson", size + nk, 1, simpson),
+                          self._index(range(n - 1), lambda k: self._at(k, "x", "r", "ud", "mid")
+                                      + self._at(k + 1, "x", "r", "ud", "corr")),
+                          np.arange(n - 1)[None, :]))
         objective.append(Block("midpoint_objective", function("midpoint_objective", size, 1,
                                                               midpoint_objective),
                                index, np.arange(n - 1)[None, :]))
@@ -609,5 +621,7 @@ class Transcription:
             mask[s["z"], 0] = True
         if lay.n_mid:
             mask[s["mid"], -1] = True
+        if lay.n_corr:
+            mask[s["corr"], 0] = True
         flat = mask.reshape(-1, order="F")
         return np.append(flat, False) if lay.free_duration else flat
