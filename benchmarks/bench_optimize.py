@@ -10,7 +10,10 @@ The baseline measured in the same run (``--baseline``, problem 1 only): the same
 NLP with CasADi's automatic differentiation of the whole graph instead of the
 block-assembled Jacobian and Hessian (`OptimalControlProblem.derivatives`).
 
-    python benchmarks/bench_optimize.py [--problems 1 2 ...] [--baseline]
+    python benchmarks/bench_optimize.py [--problems 1 2 ...] [--baseline] [--paper-legs]
+
+``--paper-legs`` adds problems 5 and 6 with the paper's own lumping of the legs into
+the rear frame (``5p``, ``6p``; benchmarks/paper_legs.py), which the table used.
 
 The paper's own pipeline (SymBRiM + opty + IPOPT) needs opty and a system IPOPT,
 which brim_cli does not install; its figures on this machine are in
@@ -52,9 +55,15 @@ print(json.dumps({"objective": solution.objective, "iterations": solution.iterat
 """
 
 
-def cold(problem: int) -> dict:
+def _model(problem: int | str) -> Path:
+    if isinstance(problem, str):  # "5p": the paper's own lumping of the legs
+        return ROOT / "benchmarks" / f"paper_lane_change_{problem[:-1]}_paper_legs.yaml"
+    return ROOT / "models" / f"paper_lane_change_{problem}.yaml"
+
+
+def cold(problem: int | str) -> dict:
     """One cold `brim optimize` in a fresh process with its own cache."""
-    model = ROOT / "models" / f"paper_lane_change_{problem}.yaml"
+    model = _model(problem)
     with tempfile.TemporaryDirectory() as folder:
         env = {**os.environ, "BRIM_CACHE_DIR": str(Path(folder) / "cache"),
                "BRIM_NATIVE_BACKGROUND": "0"}
@@ -91,19 +100,24 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--problems", type=int, nargs="*", default=list(TABLE))
     parser.add_argument("--baseline", action="store_true")
+    parser.add_argument("--paper-legs", action="store_true", help="also problems 5 and 6 "
+                        "with the paper's lumping of the legs (benchmarks/paper_legs.py)")
     args = parser.parse_args()
+    problems: list[int | str] = list(args.problems)
+    if args.paper_legs:
+        problems += ["5p", "6p"]
     print(f"{'#':>2} {'cost (table)':>24} {'tracking':>20} {'input':>16} {'error (m)':>20} "
           f"{'iter':>8} {'IPOPT s':>12} {'all s':>6} {'peak MB':>8}")
-    for number in args.problems:
+    for number in problems:
         m = cold(number)
-        cost, tracking, effort, error, iterations, ipopt = TABLE[number]
+        cost, tracking, effort, error, iterations, ipopt = TABLE[int(str(number)[0])]
         path = m["integrals"]["path"]
         rms = m["tracking"]["path"]["rms_error"]
 
         def pair(ours: float, theirs: float) -> str:
             return f"{ours:.4e} ({100 * (ours / theirs - 1):+.1f}%)"
 
-        print(f"{number:>2} {pair(m['objective'], cost):>24} {pair(path, tracking):>20} "
+        print(f"{str(number):>2} {pair(m['objective'], cost):>24} {pair(path, tracking):>20} "
               f"{m['integrals']['inputs']:>8.4f} ({100 * (m['integrals']['inputs'] / effort - 1):+.1f}%) "
               f"{pair(rms, error):>20} {m['iterations']:>3} ({iterations:>2}) "
               f"{m['wall_times']['ipopt']:>5.1f} ({ipopt:>3.1f}) {m['wall']:>6.1f} "

@@ -21,7 +21,8 @@ ROOT = Path(__file__).resolve().parents[1]
 MODELS = ROOT / "models"
 # problem: (optimal cost, tracking cost, input cost, mean tracking error in m)
 PAPER = {1: (1.579e-03, 3.267e-04, 5.011e-01, 9.526e-03),
-         3: (1.276e-03, 9.468e-05, 4.726e-01, 5.128e-03)}
+         3: (1.276e-03, 9.468e-05, 4.726e-01, 5.128e-03),
+         6: (1.656e-02, 6.864e-03, 3.883e+00, 4.367e-02)}
 
 
 def _optimize(file: Path | str, out: Path, *extra: str) -> tuple[int, dict]:
@@ -37,10 +38,15 @@ def lane_change_1(tmp_path_factory):
     return out, *_optimize(MODELS / "paper_lane_change_1.yaml", out)
 
 
-@pytest.mark.parametrize("number", [1, 3])
+@pytest.mark.parametrize("number", [1, 3, 6])
 def test_paper_lane_changes_match_the_published_table(number, lane_change_1, tmp_path):
+    """Problem 6 (the bicycle-rider steered by the elbows) with the paper's own lumping
+    of the legs (benchmarks/paper_legs.py); brim_cli's lumped_legs costs 7.5 % less."""
     if number == 1:
         _, code, metadata = lane_change_1
+    elif number == 6:
+        code, metadata = _optimize(ROOT / "benchmarks" / "paper_lane_change_6_paper_legs.yaml",
+                                   tmp_path / "o")
     else:
         code, metadata = _optimize(MODELS / f"paper_lane_change_{number}.yaml", tmp_path / "o")
     assert code == 0
