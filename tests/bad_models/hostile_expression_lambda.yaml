@@ -1,4 +1,4 @@
-# expect: 11:7 parameters[0].values.wheel_mass only the functions abs, acos, asin, atan, atan2, cos, cosh, exp, log, max, min, sign,
+# expect: 11:7 parameters[0].values.wheel_mass only the functions abs, acos, asin, atan, atan2, cos, cosh, exp, lane_change, log, max, min, sign,
 schema_version: 1
 model:
   type: RollingDisc

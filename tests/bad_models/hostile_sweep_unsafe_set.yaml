@@ -1,4 +1,4 @@
-# expect: 21:5 sweep.set.wheel_r only the functions abs, acos, asin, atan, atan2, cos, cosh, exp, log, max, min, sign,
+# expect: 21:5 sweep.set.wheel_r only the functions abs, acos, asin, atan, atan2, cos, cosh, exp, lane_change, log, max, min, sign,
 schema_version: 1
 model:
   type: RollingDisc
