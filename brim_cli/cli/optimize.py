@@ -74,6 +74,7 @@ def solution_metadata(file: str, fp: Any, solution: Any, timings: dict[str, floa
         "hessian": problem.hessian,
         "free_inputs": solution.free_inputs,
         "initial_guess": guess.source,
+        "native_code": getattr(problem, "native_functions", []),
         "wall_times": {k: round(v, 4) for k, v in timings.items()},
         "replay": replay,
         "units": "SI (m, rad, s, N, N m)",

@@ -251,6 +251,9 @@ class OptimalControlProblem:
         self.tolerance = float(tolerance)
         self.max_iterations = int(max_iterations)
         self.ipopt_options = dict(ipopt_options or {})
+        self.native_code = True
+        """Evaluate the blocks' derivatives as native C when cached (a first run starts
+        the compiler in the background; ``BRIM_NATIVE=0`` turns it off)."""
         self.derivatives = "blocks"
         """``"blocks"``: Jacobian and Hessian assembled from the blocks' derivatives;
         ``"graph"``: CasADi's AD of the whole NLP (the baseline of bench_optimize.py)."""
@@ -514,7 +517,7 @@ class OptimalControlProblem:
         self.check_constraints(guess)
         tr = self.transcription()
         start = time.perf_counter()
-        nlp = tr.nlp(self._periodic(tr))
+        nlp = tr.nlp(self._periodic(tr), native_code=self.native_code)
         w, g, f = nlp.w, nlp.g(), nlp.f()
         lower, upper = self._bounds(tr, self.nodes)
         options = {"ipopt.tol": self.tolerance, "ipopt.max_iter": self.max_iterations,
@@ -523,6 +526,7 @@ class OptimalControlProblem:
                    "ipopt.hessian_approximation": self.hessian}
         if self.derivatives == "blocks":
             options.update(nlp.options())
+        self.native_functions = list(nlp.native)
         history: list[tuple[int, float, float]] = []
         callback = _Progress(w.size1(), g.size1(), history, progress, lower, upper)
         options["iteration_callback"] = callback
@@ -536,7 +540,9 @@ class OptimalControlProblem:
         out = solver(x0=w0, lbx=lower, ubx=upper, lbg=0.0, ubg=0.0)
         interrupts.raise_if_pending()
         self.timings["ipopt"] = time.perf_counter() - start
+        nlp.build_native()  # for the next run: derivatives as native code
         stats = solver.stats()
+        self.stats = stats  # IPOPT's statistics (t_wall_nlp_hess_l, iterations, ...)
         start = time.perf_counter()
         wsol = np.asarray(out["x"], dtype=float).reshape(-1)
         gsol = np.asarray(out["g"], dtype=float).reshape(-1)

@@ -261,9 +261,15 @@ class BlockNLP:
     and ``hess_lag`` functions.
     """
 
-    def __init__(self, n_w: int, constraints: list[Block], objective: list[Block]) -> None:
+    def __init__(self, n_w: int, constraints: list[Block], objective: list[Block],
+                 native_code: bool = False) -> None:
         ca = _casadi()
         self.n_w = n_w
+        self.native_code = native_code
+        self.native: list[str] = []
+        """Names of the derivative functions that run as native code."""
+        self.to_build: list[Any] = []
+        """Derivative functions not in the native cache (`build_native` compiles them)."""
         self.constraints, self.objective = constraints, objective
         self.w = ca.MX.sym("w", n_w)
         self.lam_f = ca.MX.sym("lam_f")
@@ -276,9 +282,35 @@ class BlockNLP:
         flat = self.w[block.index.reshape(-1).tolist()]
         return ca.reshape(flat, block.index.shape[1], block.instances)
 
-    def _call(self, block: Block, function: Any, *extra: Any) -> Any:
-        return function.map(block.instances)(self._gather(block), _casadi().DM(block.data),
-                                             *extra)
+    def _call(self, block: Block, function: Any, *extra: Any, derivative: bool = False
+              ) -> Any:
+        mapped = function.map(block.instances)
+        if derivative and self.native_code:
+            mapped = self._native(mapped)
+        return mapped(self._gather(block), _casadi().DM(block.data), *extra)
+
+    def _native(self, mapped: Any) -> Any:
+        """A block's mapped derivative as native code when it is in the cache; else
+        it is listed for `build_native` (`brim_cli.dynamics.native`)."""
+        from brim_cli.dynamics import native
+
+        compiled = native.compiled_function(mapped, build=False)
+        if compiled is not mapped:
+            self.native.append(mapped.name())
+            return compiled
+        self.to_build.append(mapped)
+        return mapped
+
+    def build_native(self) -> int:
+        """Start compiling the derivatives that had no native code, in the background
+        (after the solve, so that the compiler does not slow it); how many started."""
+        import os
+
+        from brim_cli.dynamics import native
+
+        if os.environ.get("BRIM_NATIVE_BACKGROUND", "1").strip() == "0":
+            return 0
+        return sum(bool(native.build_in_background(f)) for f in self.to_build)
 
     def g(self) -> Any:
         ca = _casadi()
@@ -303,7 +335,7 @@ class BlockNLP:
             inst = np.arange(b.instances)[:, None]
             rows.append((offset + inst * b.rows + r_local[None, :]).reshape(-1))
             cols.append(b.index[:, c_local].reshape(-1))
-            values.append(ca.vec(self._call(b, fn)))
+            values.append(ca.vec(self._call(b, fn, derivative=True)))
         if not values:
             return ca.MX(self.n_g, self.n_w)
         return _scatter(ca.vertcat(*values), np.concatenate(rows), np.concatenate(cols),
@@ -316,7 +348,7 @@ class BlockNLP:
             v, d = _symbols(b)
             grad = ca.gradient(b.function(v, d), v)
             fn = ca.Function(f"{b.name}_grad", [v, d], [ca.densify(grad)])
-            values.append(ca.vec(self._call(b, fn)))
+            values.append(ca.vec(self._call(b, fn, derivative=True)))
             rows.append(b.index.reshape(-1))
         rows_ = np.concatenate(rows)
         return ca.densify(_scatter(ca.vertcat(*values), rows_, np.zeros_like(rows_),
@@ -346,7 +378,7 @@ class BlockNLP:
             fn = ca.Function(f"{b.name}_hess", [v, d, weight], [nz])
             lam_matrix = ca.reshape(lam, weight.size1(), b.instances) if is_constraint else \
                 ca.repmat(lam, 1, b.instances)
-            values.append(ca.vec(self._call(b, fn, lam_matrix)))
+            values.append(ca.vec(self._call(b, fn, lam_matrix, derivative=True)))
             rows.append(gr[:, keep].reshape(-1))
             cols.append(gc[:, keep].reshape(-1))
         return _scatter(ca.vertcat(*values), np.concatenate(rows), np.concatenate(cols),
@@ -587,10 +619,11 @@ class Transcription:
                                index, np.arange(n - 1)[None, :]))
         return cons, objective
 
-    def nlp(self, extra: list[Block] = ()) -> BlockNLP:
-        """The NLP: the collocation's blocks and ``extra`` constraint blocks."""
+    def nlp(self, extra: list[Block] = (), native_code: bool = False) -> BlockNLP:
+        """The NLP: the collocation's blocks and ``extra`` constraint blocks;
+        ``native_code``: the derivatives as cached native code where available."""
         cons, objective = self.blocks()
-        return BlockNLP(self.layout.size, [*cons, *extra], objective)
+        return BlockNLP(self.layout.size, [*cons, *extra], objective, native_code)
 
     def values(self) -> Any:
         """``w -> (x (n_x, N), r (n_r, N), duration, [each term's integral])`` (MX)."""
