@@ -211,3 +211,21 @@ def _resampled(guess, nodes):
     x = np.array([np.interp(new, old, row) for row in guess.x])
     r = np.array([np.interp(new, old, row) for row in guess.r]).reshape(len(guess.r), nodes)
     return Guess(x, r, guess.duration, guess.source)
+
+
+def test_a_free_duration_never_costs_more_than_a_fixed_one(tmp_path):
+    """Free within [3.5, 3.7] s, the fixed 3.6 s is feasible: the optimum is no worse;
+    free within [3.6, 3.6] s it is the fixed problem."""
+    results = {}
+    for name, duration in (("fixed", "3.6"), ("pinned", "{min: 3.6, max: 3.6}"),
+                           ("free", "{min: 3.5, max: 3.7, guess: 3.6}")):
+        path = _variant(tmp_path, [("nodes: 180", "nodes: 60"),
+                                   ("  duration: 3.6\n  nodes", f"  duration: {duration}\n  nodes")],
+                        f"{name}.yaml")
+        code, metadata = _optimize(path, tmp_path / name)
+        assert code == 0, metadata.get("ipopt_message")
+        results[name] = metadata
+    assert results["pinned"]["objective"] == pytest.approx(results["fixed"]["objective"],
+                                                           rel=1e-6)
+    assert results["free"]["objective"] <= results["fixed"]["objective"] * (1 + 1e-6)
+    assert 3.5 - 1e-6 <= results["free"]["duration"] <= 3.7 + 1e-6
