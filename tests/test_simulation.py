@@ -93,6 +93,16 @@ def test_cell_25_the_dae_solver_completes_with_consistent_states(whipple_simulat
     assert np.max(np.abs(result.x[roll] - reference.x[roll])) < 0.05
 
 
+def test_the_compiled_path_can_be_required(whipple_simulation):
+    """The cell's lambdas have no symbolic form: asked for the compiled path, the
+    simulator says which input and how to fix it instead of calling Python back."""
+    from brim_cli.simulation.controllers import NotSymbolic
+
+    _, _, sim = whipple_simulation
+    with pytest.raises(NotSymbolic, match="the compiled path was required"):
+        sim.solve(np.arange(0, 0.1, 0.01), solver="cvodes", require_compiled=True)
+
+
 def test_constraints_hold_for_ten_seconds(whipple_simulation):
     """The reference's DAE run stops at 1.63 s; the projection keeps every residual tiny."""
     _, _, sim = whipple_simulation

@@ -99,12 +99,14 @@ class CompiledIntegration:
     solver : {"cvodes", "idas"}
     rtol, atol, max_step
         Tolerances and largest step.
+    require_compiled : bool
+        Raise `NotSymbolic` instead of taking the ``"python inputs"`` path.
     """
 
     def __init__(self, numeric: Any, p: Sequence[float],
                  inputs: Mapping[sm.Basic, Callable[[float, np.ndarray], float]],
                  solver: str = "cvodes", rtol: float = 1e-8, atol: float = 1e-8,
-                 max_step: float = np.inf) -> None:
+                 max_step: float = np.inf, *, require_compiled: bool = False) -> None:
         import casadi
 
         if solver not in COMPILED_SOLVERS:
@@ -126,6 +128,11 @@ class CompiledIntegration:
             r = casadi.vertcat(*[signals.input(name) for name in names]) if names \
                 else casadi.MX(0, 1)
         except NotSymbolic as exc:
+            if require_compiled:
+                raise NotSymbolic(f"{exc}; the compiled path was required: give it a "
+                                  "symbolic form (a model-file controller, or a function "
+                                  "with a .symbolic attribute), or allow the slower path "
+                                  "(require_compiled=False)") from None
             stateful = [name for name, f in functions.items() if isinstance(f, StatefulInput)]
             if stateful:
                 raise NotSymbolic(f"{exc}, and {', '.join(stateful)} have internal states: "

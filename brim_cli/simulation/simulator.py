@@ -255,7 +255,8 @@ class Simulator:
     def solve(self, t_span: Sequence[float] | np.ndarray, *, t_eval: Sequence[float] | None = None,
               solver: str = "projection", method: str = "DOP853", rtol: float = 1e-8,
               atol: float = 1e-8, max_step: float = np.inf,
-              progress: Callable[[float], None] | None = None) -> SimulationResult:
+              progress: Callable[[float], None] | None = None,
+              require_compiled: bool = False) -> SimulationResult:
         """Integrate; returns (and keeps, as `t` and `x`) the trajectory.
 
         Parameters
@@ -275,6 +276,10 @@ class Simulator:
             Tolerances and largest step of the integrator.
         progress : callable, optional
             Called with the simulated time after each output time.
+        require_compiled : bool
+            "cvodes" and "idas": raise `NotSymbolic` (saying which input has no
+            symbolic form) instead of calling Python inputs back from the
+            integrator (the slower path, ``result.path == "python inputs"``).
         """
         solvers = ("projection", "solve_ivp", "cvodes", "idas", "dae")
         if solver not in solvers:
@@ -297,7 +302,7 @@ class Simulator:
             raise ValueError("Output times must increase, at least two of them.")
         if solver in ("cvodes", "idas", "dae"):
             return self._solve_compiled(grid, "idas" if solver == "dae" else solver, rtol,
-                                        atol, max_step, progress)
+                                        atol, max_step, progress, require_compiled)
         counter = [0]
         n = len(self._x0)
         stateful = [f for f in self._inputs.values() if isinstance(f, StatefulInput)]
@@ -401,13 +406,13 @@ class Simulator:
         return result
 
     def _solve_compiled(self, grid: np.ndarray, solver: str, rtol: float, atol: float,
-                        max_step: float, progress: Callable[[float], None] | None
-                        ) -> SimulationResult:
+                        max_step: float, progress: Callable[[float], None] | None,
+                        require_compiled: bool = False) -> SimulationResult:
         from brim_cli.simulation.integrators import CompiledIntegration
 
         start = time.perf_counter()
         integration = CompiledIntegration(self.numeric, self._p, self._inputs, solver, rtol,
-                                          atol, max_step)
+                                          atol, max_step, require_compiled=require_compiled)
         outcome = integration.run(grid, self._x0, self.events, progress=progress)
         interrupts.raise_if_pending()
         result = SimulationResult(
