@@ -528,7 +528,7 @@ class OptimalControlProblem:
             options.update(nlp.options())
         self.native_functions = list(nlp.native)
         history: list[tuple[int, float, float]] = []
-        callback = _Progress(w.size1(), g.size1(), history, progress, lower, upper)
+        callback = _progress_callback(w.size1(), g.size1(), history, progress, lower, upper)
         options["iteration_callback"] = callback
         options.update({f"ipopt.{k}" if not k.startswith(("ipopt.", "iteration")) else k: v
                         for k, v in self.ipopt_options.items()})
@@ -565,76 +565,79 @@ class OptimalControlProblem:
             objective=float(out["f"]), objective_terms=terms, integrals=integrals,
             iterations=int(stats.get("iter_count", 0)),
             max_violation=float(np.abs(gsol).max(initial=0.0)),
-            residuals=self.node_residuals(x),
+            residuals=self.node_residuals(x, duration=duration),
             imposed_residuals=self.node_residuals(x, tr.functions.constraints
                                                   if self.collocation == "backward_euler"
-                                                  else None),
+                                                  else None, duration=duration),
             timings=dict(self.timings),
             multipliers=parts["z"], collocation=self.collocation, history=history)
 
-    def node_residuals(self, x: np.ndarray, function: Any = None) -> np.ndarray:
+    def node_residuals(self, x: np.ndarray, function: Any = None, *,
+                       duration: float | None = None) -> np.ndarray:
         """The largest holonomic and velocity-constraint residual at each node (or of
-        ``function(t, x, p)``)."""
+        ``function(t, x, p)``), the nodes spread over ``duration``."""
         compiled = self.compiled
+        n = x.shape[1]
+        span = duration if duration is not None else (
+            self.duration[0] if isinstance(self.duration, tuple) else self.duration)
+        times = np.linspace(0.0, float(span), n)
         if function is None:
-            c = compiled.function("constraints").map(x.shape[1])
-            residual = np.asarray(c(np.zeros(x.shape[1]), x, self.p)[0], dtype=float)
+            c = compiled.function("constraints").map(n)
+            residual = np.asarray(c(times, x, self.p)[0], dtype=float)
         else:
-            residual = np.asarray(function.map(x.shape[1])(np.zeros(x.shape[1]), x, self.p),
-                                  dtype=float)
+            residual = np.asarray(function.map(n)(times, x, self.p), dtype=float)
         return np.abs(residual).max(axis=0, initial=0.0) if residual.size else \
             np.zeros(x.shape[1])
 
 
-class _Progress:
-    """IPOPT's iteration callback: the objective and the largest residual."""
+def _progress_callback(n_w: int, n_g: int, history: list, report: Callable | None,
+                       lower: np.ndarray, upper: np.ndarray) -> Any:
+    """IPOPT's iteration callback: records (and reports) the objective and the largest
+    residual; asks IPOPT to stop when an interrupt is pending."""
+    import casadi as ca
 
-    def __new__(cls, n_w: int, n_g: int, history: list, report: Callable | None,
-                lower: np.ndarray, upper: np.ndarray) -> Any:
-        import casadi as ca
+    class Callback(ca.Callback):
+        def __init__(self) -> None:
+            ca.Callback.__init__(self)
+            self.count = 0
+            self.construct("brim_progress", {})
 
-        class Callback(ca.Callback):
-            def __init__(self) -> None:
-                ca.Callback.__init__(self)
-                self.count = 0
-                self.construct("brim_progress", {})
+        def get_n_in(self) -> int:
+            return ca.nlpsol_n_out()
 
-            def get_n_in(self) -> int:
-                return ca.nlpsol_n_out()
+        def get_n_out(self) -> int:
+            return 1
 
-            def get_n_out(self) -> int:
-                return 1
+        def get_name_in(self, i: int) -> str:
+            return ca.nlpsol_out(i)
 
-            def get_name_in(self, i: int) -> str:
-                return ca.nlpsol_out(i)
+        def get_name_out(self, i: int) -> str:
+            return "ret"
 
-            def get_name_out(self, i: int) -> str:
-                return "ret"
+        def get_sparsity_in(self, i: int) -> Any:
+            name = ca.nlpsol_out(i)
+            if name == "f":
+                return ca.Sparsity.scalar()
+            if name in ("x", "lam_x"):
+                return ca.Sparsity.dense(n_w)
+            if name in ("g", "lam_g"):
+                return ca.Sparsity.dense(n_g)
+            return ca.Sparsity(0, 0)
 
-            def get_sparsity_in(self, i: int) -> Any:
-                name = ca.nlpsol_out(i)
-                if name == "f":
-                    return ca.Sparsity.scalar()
-                if name in ("x", "lam_x"):
-                    return ca.Sparsity.dense(n_w)
-                if name in ("g", "lam_g"):
-                    return ca.Sparsity.dense(n_g)
-                return ca.Sparsity(0, 0)
+        def eval(self, arg: list) -> list:
+            from brim_cli import interrupts
 
-            def eval(self, arg: list) -> list:
-                from brim_cli import interrupts
+            if interrupts.pending():
+                return [1]  # a non-zero return asks IPOPT to stop
+            g = np.asarray(arg[ca.nlpsol_out().index("g")], dtype=float)
+            x = np.asarray(arg[ca.nlpsol_out().index("x")], dtype=float).reshape(-1)
+            bounds = np.maximum(lower - x, x - upper).max(initial=0.0)
+            infeasibility = max(float(np.abs(g).max(initial=0.0)), float(bounds))
+            value = float(arg[ca.nlpsol_out().index("f")])
+            history.append((self.count, value, infeasibility))
+            if report is not None:
+                report(self.count, value, infeasibility)
+            self.count += 1
+            return [0]
 
-                if interrupts.pending():
-                    return [1]  # a non-zero return asks IPOPT to stop
-                g = np.asarray(arg[ca.nlpsol_out().index("g")], dtype=float)
-                x = np.asarray(arg[ca.nlpsol_out().index("x")], dtype=float).reshape(-1)
-                bounds = np.maximum(lower - x, x - upper).max(initial=0.0)
-                infeasibility = max(float(np.abs(g).max(initial=0.0)), float(bounds))
-                value = float(arg[ca.nlpsol_out().index("f")])
-                history.append((self.count, value, infeasibility))
-                if report is not None:
-                    report(self.count, value, infeasibility)
-                self.count += 1
-                return [0]
-
-        return Callback()
+    return Callback()
