@@ -38,3 +38,17 @@ def test_tutorial_pictures_exist():
     assert pictures
     for picture in pictures:
         assert (DOCS / picture).is_file(), picture
+
+
+def test_optimal_control_python_example_runs(capsys):
+    """The Python block of docs/optimal_control.md: a problem on a model built in Python."""
+    blocks = _python_blocks(DOCS / "optimal_control.md")
+    assert len(blocks) == 1
+    namespace: dict = {"__name__": "optimal_control"}
+    exec(compile(blocks[0], "docs/optimal_control.md, python block", "exec"), namespace)
+    solution = namespace["solution"]
+    assert solution.status == "solved"
+    assert solution.trajectory("bicycle_q1")[-1] == pytest.approx(18.0, abs=1e-8)
+    assert solution.trajectory("bicycle_q2")[-1] == pytest.approx(1.0, abs=1e-8)
+    # the same lane change as the paper's problem 1, coarser and from rest-free start
+    assert 1.5e-3 < solution.objective < 5e-3
