@@ -223,8 +223,11 @@ def test_a_fall_and_a_failure_are_a_status(lane_change):
 def test_the_figures_and_the_animation_are_written(lane_change, replayed, tmp_path):
     from PIL import Image
 
+    import matplotlib.pyplot as plt
+
     from brim_cli.optimal_control.outputs import write_figures
 
+    before = set(plt.get_fignums())  # other tests of this process may leave theirs open
     files, notes = write_figures(tmp_path, lane_change.solution, lane_change.built,
                                  lane_change.numeric, lane_change.tracking, replay=replayed,
                                  fps=10.0)
@@ -236,9 +239,7 @@ def test_the_figures_and_the_animation_are_written(lane_change, replayed, tmp_pa
         assert image.size[0] > 1000  # four columns of panels
     with Image.open(tmp_path / "animation.gif") as gif:
         assert gif.n_frames == len(np.arange(0.0, DURATION + 1e-9, 0.1))
-    import matplotlib.pyplot as plt
-
-    assert plt.get_fignums() == []  # every figure closed
+    assert set(plt.get_fignums()) == before  # every figure closed
 
 
 def test_a_tracking_term_without_against_or_target_draws_what_it_can(lane_change, tmp_path):

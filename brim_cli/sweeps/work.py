@@ -10,6 +10,8 @@ broadcast, and every task on that worker reuses it.
 
 from __future__ import annotations
 
+import hashlib
+import json
 import time
 import traceback
 from pathlib import Path
@@ -22,6 +24,9 @@ from brim_cli.dynamics.stability import UprightMotion, eigenvalue_sweep, symbol_
 __all__ = ["SweepPayload", "payload_for", "run_point"]
 
 COMPILATIONS = 0  # payloads compiled in this process (a worker should compile one)
+_COMPILED: dict[str, Any] = {}
+"""The numeric equations compiled in this process, by the payload's key: a payload that
+reaches a worker twice (Dask moves or replicates data under load) is not compiled again."""
 
 
 class SweepPayload:
@@ -35,6 +40,8 @@ class SweepPayload:
         self.compute, self.speeds, self.simulation = compute, speeds, simulation
         self.base_dir, self.file_name = base_dir, file_name
         self.save_trajectories = save_trajectories
+        self.key = hashlib.sha256(json.dumps(numeric_record, sort_keys=True,
+                                             default=str).encode()).hexdigest()
         self._numeric: Any = None
 
     def __getstate__(self) -> dict[str, Any]:
@@ -45,9 +52,13 @@ class SweepPayload:
         """The numeric equations, compiled once per process."""
         global COMPILATIONS
         if self._numeric is None:
+            self._numeric = _COMPILED.get(self.key)
+        if self._numeric is None:
             from brim_cli.dynamics import NumericEquationsOfMotion
 
             self._numeric = NumericEquationsOfMotion.from_dict(self.numeric_record)
+            _COMPILED.clear()  # one model per process is the usual case: keep memory flat
+            _COMPILED[self.key] = self._numeric
             COMPILATIONS += 1
         return self._numeric
 
