@@ -1,0 +1,7 @@
+"""SymBRiM's ``symbrim.bicycle.cranks`` on brim_cli."""
+
+from __future__ import annotations
+
+from brim_cli.bicycle.cranks import CranksBase
+
+__all__ = ['CranksBase']

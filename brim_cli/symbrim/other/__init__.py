@@ -1,0 +1,7 @@
+"""SymBRiM's ``symbrim.other`` on brim_cli."""
+
+from __future__ import annotations
+
+from brim_cli.other.rolling_disc import RollingDisc
+
+__all__ = ['RollingDisc']
