@@ -101,11 +101,24 @@ class BrimBase:
     abstract: ClassVar[bool] = True
     model_slots: ClassVar[dict[str, ModelSlot]] = {}
     connection_slots: ClassVar[dict[str, ConnectionSlot]] = {}
+    required_models: ClassVar[tuple[ModelSlot, ...]] = ()
+    """The model slots in order (SymBRiM's name; it may also declare them)."""
+    required_connections: ClassVar[tuple[ConnectionSlot, ...]] = ()
+    """The connection slots in order (SymBRiM's name; it may also declare them)."""
 
     def __init_subclass__(cls, *, abstract: bool = False, register: bool = True,
                           **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
         cls.abstract = abstract
+        # SymBRiM declares slots as ``required_models = (ModelRequirement(...), ...)``:
+        # install each under its attribute name, as if written as a class attribute.
+        for attr in ("required_models", "required_connections"):
+            for requirement in vars(cls).get(attr, ()):
+                if not isinstance(requirement, Slot):
+                    raise TypeError(f"{cls.__name__}.{attr} holds {requirement!r}, which "
+                                    "is not a ModelRequirement or ConnectionRequirement.")
+                setattr(cls, requirement.name, requirement)
+                requirement.__set_name__(cls, requirement.name)
         slots: dict[str, Slot] = {}
         for klass in reversed(cls.__mro__):
             for key, value in vars(klass).items():
@@ -114,6 +127,8 @@ class BrimBase:
         cls.model_slots = {k: s for k, s in slots.items() if isinstance(s, ModelSlot)}
         cls.connection_slots = {k: s for k, s in slots.items()
                                 if isinstance(s, ConnectionSlot)}
+        cls.required_models = tuple(cls.model_slots.values())
+        cls.required_connections = tuple(cls.connection_slots.values())
         if not abstract and register and cls.kind:
             REGISTRY.register(cls)
 
@@ -370,9 +385,35 @@ class BrimBase:
         raise NotImplementedError
 
     def _require_previous(self, phase: str) -> None:
+        # define_connections only hands submodels to connections; a component whose
+        # parent (or nobody) did that may go straight to define_objects, as in SymBRiM.
         index = PHASES.index(phase)
-        if index and PHASES[index - 1] not in self._phases_done:
+        if index > 1 and PHASES[index - 1] not in self._phases_done:
             raise RuntimeError(f"Call {PHASES[index - 1]}() on {self!r} before {phase}().")
+
+    # Public phases of a connection or load group. A parent written the SymBRiM way
+    # calls them from its own hooks (``self.tire.define_objects()`` in
+    # ``_define_objects``); a phase that has run is not run again, so the automatic
+    # traversal of the parent then skips it. Models override these.
+    def define_connections(self) -> None:
+        """Nothing to do for a connection or load group (models hand out submodels)."""
+        self._phases_done.add("define_connections")
+
+    def define_objects(self) -> None:
+        """Create the symbols, coordinates, frames, points and bodies."""
+        self._run_phase("define_objects")
+
+    def define_kinematics(self) -> None:
+        """Position points and orient frames."""
+        self._run_phase("define_kinematics")
+
+    def define_loads(self) -> None:
+        """Add the forces, torques and actuators."""
+        self._run_phase("define_loads")
+
+    def define_constraints(self) -> None:
+        """Add the holonomic and nonholonomic constraints."""
+        self._run_phase("define_constraints")
 
 
 def inertia_entries(body: RigidBody) -> dict[tuple[int, int], sm.Expr]:
@@ -577,8 +618,16 @@ class ModelBase(BrimBase, abstract=True):
         return problems
 
     def _public_phase(self, phase: str) -> None:
+        if phase == "define_connections" and phase in self._phases_done:
+            return  # handing out the submodels again changes nothing
         if phase in self._phases_done:
             raise RuntimeError(f"{phase}() has already run for {self!r}.")
+        if phase != "define_connections" and "define_connections" not in self._phases_done:
+            # Implied, as in SymBRiM (a lone wheel goes straight to define_objects). The
+            # public method is called: a model may override it (SymBRiM's test models do).
+            self.define_connections()
+            if "define_connections" not in self._phases_done:
+                self._run_phase("define_connections")
         self._require_previous(phase)
         if phase in ("define_connections", "define_objects"):
             if self._is_root is False:

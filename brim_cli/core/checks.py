@@ -8,7 +8,7 @@ from typing import Any
 import sympy as sm
 from sympy.physics.mechanics import dynamicsymbols, find_dynamicsymbols
 
-__all__ = ["check_zero"]
+__all__ = ["check_zero", "random_eval"]
 
 _t = dynamicsymbols._t
 
@@ -45,3 +45,34 @@ def check_zero(expr: Any, n_evaluations: int = 5, atol: float = 1e-10, seed: int
         if any(abs(complex(v)) > atol for v in numeric):
             return False
     return True
+
+
+def random_eval(expr: Any, prec: int = 7, method: str = "lambdify", seed: int | None = None
+                ) -> Any:
+    """``expr`` evaluated at uniform random values in [0, 1) of all its symbols.
+
+    Symbols, dynamic symbols and their derivatives all get values; the result
+    is rounded to ``prec`` digits. ``method`` is ``"lambdify"`` (fast for long
+    expressions) or ``"evalf"``. Anything that is not a sympy object is
+    returned as it is.
+
+    Examples
+    --------
+    >>> import sympy as sm
+    >>> x = sm.Symbol("x")
+    >>> random_eval(sm.sin(x)**2 + sm.cos(x)**2)
+    1.0
+    """
+    if not isinstance(expr, sm.Basic):
+        return expr
+    if method not in ("lambdify", "evalf"):
+        raise NotImplementedError(f"Method {method!r} is not implemented; use 'lambdify' "
+                                  "or 'evalf'.")
+    rng = random.Random(seed)
+    derivatives = {d: sm.Dummy() for d in sorted(expr.atoms(sm.Derivative), key=str)}
+    expr = expr.xreplace(derivatives)
+    symbols = sorted(set(find_dynamicsymbols(expr)) | (expr.free_symbols - {_t}), key=str)
+    values = [rng.random() for _ in symbols]
+    if method == "lambdify":
+        return round(sm.lambdify(symbols, expr, cse=True)(*values), prec)
+    return round(expr.evalf(prec, subs=dict(zip(symbols, values))), prec)

@@ -49,9 +49,15 @@ class Registry:
         self._classes: dict[str, type] = {}
 
     def register(self, cls: type) -> None:
-        """Add a concrete component class; two classes may not share a name."""
+        """Add a concrete component class under its name.
+
+        A built-in component's name cannot be taken by another class (a model
+        file's ``type: KnifeEdgeWheel`` must mean the built-in one). A class of
+        one's own may be defined again under its name, as a notebook or a test
+        does: the newest one is then the registered one, as in SymBRiM.
+        """
         old = self._classes.get(cls.__name__)
-        if old is not None and old is not cls:
+        if old is not None and old is not cls and _is_builtin(old):
             raise ValueError(
                 f"Two component classes are named {cls.__name__!r}: "
                 f"{old.__module__}.{old.__qualname__} and "
@@ -107,6 +113,12 @@ class Registry:
             yield self
         finally:
             self._classes = saved
+
+
+def _is_builtin(cls: type) -> bool:
+    module = cls.__module__
+    return module.startswith("brim_cli.") and not module.startswith(
+        ("brim_cli.symbrim", "brim_cli.core.testing"))
 
 
 REGISTRY = Registry()

@@ -16,9 +16,9 @@ keeps its position in the declaration order.
 from __future__ import annotations
 
 from collections.abc import Iterable
-from typing import Any
+from typing import Any, Union
 
-__all__ = ["ConnectionSlot", "ModelSlot", "Slot"]
+__all__ = ["ConnectionRequirement", "ConnectionSlot", "ModelRequirement", "ModelSlot", "Slot"]
 
 
 class Slot:
@@ -79,6 +79,34 @@ class Slot:
             return issubclass(obj_or_cls, self.types)
         return isinstance(obj_or_cls, self.types)
 
+    # SymBRiM's names for the same metadata (its ``RequirementBase``) -------------
+    @property
+    def attribute_name(self) -> str:
+        """The slot's attribute name (SymBRiM's name for `name`)."""
+        return self.name
+
+    @property
+    def hard(self) -> bool:
+        """Whether the slot must be filled (SymBRiM's name for `required`)."""
+        return self.required
+
+    @property
+    def type_name(self) -> str:
+        """Names of the accepted classes (SymBRiM's name for `type_names`)."""
+        return self.type_names
+
+    @property
+    def type_hint(self) -> Any:
+        """``Union`` of the accepted classes."""
+        return Union[self.types]  # noqa: UP007 - a runtime Union of a tuple
+
+    def is_satisfied_by(self, obj_or_cls: Any) -> bool:
+        """Whether an instance or a class fits (SymBRiM's name for `accepts`)."""
+        return self.accepts(obj_or_cls)
+
+    def __str__(self) -> str:
+        return self.name
+
     # Descriptor protocol -------------------------------------------------------
     def __get__(self, instance: Any, owner: type | None = None) -> Any:
         if instance is None:
@@ -91,11 +119,12 @@ class Slot:
                 f"Slot '{self.name}' of {type(instance).__name__} "
                 f"'{instance.name}' accepts an instance of {self.type_names}, "
                 f"but got {value!r} of type {type(value).__name__}.")
-        if instance._phases_done:
+        started = instance._phases_done - {"define_connections"}
+        if started:
             raise RuntimeError(
                 f"Slot '{self.name}' of {type(instance).__name__} "
                 f"'{instance.name}' cannot change after "
-                f"{sorted(instance._phases_done)[0]}() has run; build a new model.")
+                f"{sorted(started)[0]}() has run; build a new model.")
         instance.__dict__[self._storage_name] = value
 
     @property
@@ -117,3 +146,48 @@ class ConnectionSlot(Slot):
     """A slot holding a connection between submodels of the owner."""
 
     kind = "connection"
+
+
+class _Requirement:
+    """SymBRiM's constructor for a slot: the attribute name comes first.
+
+    ``ModelRequirement("wheel", WheelBase, hard=False)`` is the slot
+    ``ModelSlot(WheelBase, required=False)`` that a class lists in its
+    ``required_models``; `brim_cli.core.base.BrimBase` installs it under its
+    attribute name when the class is created, exactly like a slot written as
+    a class attribute.
+    """
+
+    def __init__(self, attribute_name: str, submodel_types: type | Iterable[type],
+                 description: str | None = None, hard: bool = True,
+                 full_name: str | None = None, type_name: str | None = None) -> None:
+        attribute_name = str(attribute_name)
+        if not attribute_name.isidentifier():
+            raise ValueError(f"'{attribute_name}' is not a valid attribute name, because "
+                             "it cannot be used as a variable name.")
+        super().__init__(submodel_types, description, required=bool(hard))  # type: ignore[call-arg]
+        self.name = attribute_name
+        self._full_name = full_name
+        self._type_name = type_name
+
+    @property
+    def full_name(self) -> str:
+        return self._full_name or self.name.replace("_", " ").capitalize()
+
+    @property
+    def type_names(self) -> str:
+        return self._type_name or " or ".join(tp.__name__ for tp in self.types)
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        if name != self.name:
+            raise ValueError(f"Requirement {self.name!r} cannot be stored as {name!r}.")
+        if self.owner is None:
+            self.owner = owner
+
+
+class ModelRequirement(_Requirement, ModelSlot):
+    """A model slot declared the SymBRiM way, in ``required_models``."""
+
+
+class ConnectionRequirement(_Requirement, ConnectionSlot):
+    """A connection slot declared the SymBRiM way, in ``required_connections``."""

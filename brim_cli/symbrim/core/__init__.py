@@ -8,5 +8,6 @@ from brim_cli.core.base import ConnectionBase, LoadGroupBase, ModelBase
 from brim_cli.core.conventions import set_default_convention
 from brim_cli.core.mixins import NewtonianBodyMixin
 from brim_cli.core.registry import Registry
+from brim_cli.core.slots import ConnectionRequirement, ModelRequirement
 
-__all__ = ['Attachment', 'Hub', 'Registry', 'ConnectionBase', 'LoadGroupBase', 'ModelBase', 'set_default_convention', 'NewtonianBodyMixin', 'AuxiliaryDataHandler', 'AuxiliaryData']
+__all__ = ['ConnectionRequirement', 'ModelRequirement', 'Attachment', 'Hub', 'Registry', 'ConnectionBase', 'LoadGroupBase', 'ModelBase', 'set_default_convention', 'NewtonianBodyMixin', 'AuxiliaryDataHandler', 'AuxiliaryData']

@@ -1,6 +1,7 @@
-"""SymBRiM's ``symbrim.core.requirement`` on brim_cli."""
+"""SymBRiM's ``symbrim.core.requirement``: requirements are brim_cli slots."""
 
 from __future__ import annotations
 
+from brim_cli.core.slots import ConnectionRequirement, ModelRequirement
 
-__all__ = []
+__all__ = ["ConnectionRequirement", "ModelRequirement"]

@@ -2,6 +2,6 @@
 
 from __future__ import annotations
 
-from brim_cli.core.checks import check_zero
+from brim_cli.core.checks import check_zero, random_eval
 
-__all__ = ['check_zero']
+__all__ = ["check_zero", "random_eval"]
