@@ -42,6 +42,23 @@ class AuxiliaryData:
             raise NotImplementedError("Noncontributing torques are not supported.")
         if not isinstance(self.location, Point):
             raise TypeError(f"A noncontributing force acts at a Point, not {self.location!r}.")
+        if not isinstance(self.direction, Vector):
+            raise TypeError(f"The direction must be a Vector, not {self.direction!r}.")
+
+    @property
+    def is_force(self) -> bool:
+        """Always true: only noncontributing forces are supported."""
+        return True
+
+    @property
+    def is_torque(self) -> bool:
+        """Always false: noncontributing torques are not supported."""
+        return False
+
+    @property
+    def auxiliary_velocity(self) -> Vector:
+        """The virtual velocity ``speed * direction`` of the location."""
+        return self.speed_symbol * self.direction
 
     def get_load(self, inertial_frame: ReferenceFrame) -> Force:
         """The force, at a point that moves with the auxiliary speed only."""
@@ -62,6 +79,11 @@ class AuxiliaryDataHandler:
     """
 
     def __init__(self, inertial_frame: ReferenceFrame, inertial_point: Point) -> None:
+        if not isinstance(inertial_frame, ReferenceFrame):
+            raise TypeError(f"The inertial frame must be a ReferenceFrame, not "
+                            f"{inertial_frame!r}.")
+        if not isinstance(inertial_point, Point):
+            raise TypeError(f"The inertial point must be a Point, not {inertial_point!r}.")
         self.inertial_frame = inertial_frame
         self.inertial_point = inertial_point
         self.auxiliary_data: list[AuxiliaryData] = []
@@ -86,6 +108,21 @@ class AuxiliaryDataHandler:
                                "velocities are computed (in define_kinematics).")
         self.auxiliary_data.append(
             AuxiliaryData(point, direction, speed_symbol, force_symbol))
+
+    @property
+    def auxiliary_data_list(self) -> list[AuxiliaryData]:
+        """The registered noncontributing forces (SymBRiM's name; the list itself)."""
+        return self.auxiliary_data
+
+    @property
+    def auxiliary_forces_data(self) -> tuple[AuxiliaryData, ...]:
+        """The registered noncontributing forces."""
+        return tuple(data for data in self.auxiliary_data if data.is_force)
+
+    @property
+    def auxiliary_torques_data(self) -> tuple[AuxiliaryData, ...]:
+        """Noncontributing torques: always empty (not supported)."""
+        return ()
 
     @property
     def auxiliary_speeds(self) -> tuple[Expr, ...]:
