@@ -98,20 +98,28 @@ def test_missing_required_slots_are_all_reported():
 
 def test_phases_run_in_order_once():
     bike = whipple()
-    with pytest.raises(RuntimeError, match=r"Call define_connections\(\) .* before "
-                                           r"define_objects\(\)"):
-        bike.define_objects()
+    with pytest.raises(RuntimeError, match=r"Call define_objects\(\) .* before "
+                                           r"define_kinematics\(\)"):
+        bike.define_kinematics()
     bike.define_connections()
-    with pytest.raises(RuntimeError, match="already run"):
-        bike.define_connections()
+    bike.define_connections()  # handing out the submodels again changes nothing (SymBRiM)
     with pytest.raises(RuntimeError, match=r"to_system\(\) needs a defined model; "
                                            r"define_objects\(\) has not run"):
         bike.to_system()
+    bike.define_objects()
+    with pytest.raises(RuntimeError, match="already run"):
+        bike.define_objects()
     bike.define_all()
     assert isinstance(bike.to_system(), System)
     assert bike.is_root and bike.rear_wheel.is_root is False
     with pytest.raises(RuntimeError, match="submodel"):
         bike.rear_wheel.to_system()
+
+
+def test_define_connections_is_implied_as_in_symbrim():
+    bike = whipple()
+    bike.define_objects()  # runs define_connections first
+    assert bike.rear_tire.wheel is bike.rear_wheel
 
 
 def test_slots_cannot_change_after_definition_started():

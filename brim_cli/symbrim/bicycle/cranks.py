@@ -2,6 +2,6 @@
 
 from __future__ import annotations
 
-from brim_cli.bicycle.cranks import CranksBase
+from brim_cli.bicycle.cranks import CranksBase, MasslessCranks
 
-__all__ = ['CranksBase']
+__all__ = ['CranksBase', 'MasslessCranks']
