@@ -1,0 +1,113 @@
+"""A connection and a load group written the SymBRiM way, used in a bicycle.
+
+Everything is imported from ``brim_cli.symbrim`` as a SymBRiM user would from
+``symbrim``: requirements in ``required_models``, symbols put into
+``self.symbols`` with ``_add_prefix`` and described by overriding
+``descriptions``, phases written as ``_define_*`` hooks.
+"""
+
+from __future__ import annotations
+
+import pytest
+import sympy as sm
+from sympy.physics.mechanics import Torque
+
+from brim_cli.core.registry import REGISTRY
+from brim_cli.symbrim.bicycle import (
+    FlatGround, KnifeEdgeWheel, NonHolonomicTire, RigidFrontFrame, RigidRearFrame, TireBase,
+    ToroidalWheel, WhippleBicycle)
+from brim_cli.symbrim.core import LoadGroupBase, ModelRequirement, Registry
+from brim_cli.symbrim.utilities.testing import _test_descriptions, create_model_of_connection
+
+
+@pytest.fixture(scope="module")
+def classes():
+    """The new component classes, kept out of brim_cli's registry by name."""
+    with REGISTRY.isolated():
+
+        class FlatKnifeEdgeTire(NonHolonomicTire):
+            """Rolling without slip of a knife-edge wheel on flat ground."""
+
+            required_models = (
+                ModelRequirement("ground", FlatGround, "Flat ground."),
+                ModelRequirement("wheel", KnifeEdgeWheel, "Knife-edge wheel."),
+            )
+
+        class RollingResistance(LoadGroupBase):
+            """A torque against the wheel's rotation, proportional to its rate."""
+
+            required_parent_type = TireBase
+
+            @property
+            def descriptions(self):
+                return {**super().descriptions,
+                        self.symbols["c_rr"]: "Rolling resistance coefficient."}
+
+            def _define_objects(self):
+                super()._define_objects()
+                self.symbols["c_rr"] = sm.Symbol(self._add_prefix("c_rr"))
+
+            def _define_loads(self):
+                super()._define_loads()
+                wheel, ground = self.parent.wheel, self.parent.ground
+                omega = wheel.frame.ang_vel_in(ground.frame).dot(wheel.rotation_axis)
+                self.system.add_loads(Torque(
+                    wheel.frame, -self.symbols["c_rr"] * omega * wheel.rotation_axis))
+
+        yield FlatKnifeEdgeTire, RollingResistance
+
+
+def bicycle(tire_cls, load_group_cls):
+    bike = WhippleBicycle("bike")
+    bike.ground = FlatGround("ground")
+    bike.rear_frame = RigidRearFrame("rear_frame")
+    bike.front_frame = RigidFrontFrame("front_frame")
+    bike.rear_wheel = KnifeEdgeWheel("rear_wheel")
+    bike.front_wheel = KnifeEdgeWheel("front_wheel")
+    bike.rear_tire = tire_cls("rear_tire")
+    bike.front_tire = NonHolonomicTire("front_tire")
+    bike.rear_tire.add_load_groups(load_group_cls("resistance"))
+    return bike
+
+
+def test_requirements_narrow_the_slots(classes):
+    tire_cls, _ = classes
+    assert [req.attribute_name for req in tire_cls.required_models] == ["ground", "wheel"]
+    assert tire_cls.wheel.types == (KnifeEdgeWheel,) and tire_cls.wheel.hard
+    tire = tire_cls("tire")
+    with pytest.raises(TypeError):
+        tire.wheel = ToroidalWheel("wheel")
+    assert tire_cls in Registry().get_from_property(WhippleBicycle, "rear_tire")
+
+
+def test_connection_alone_in_a_model_of_its_own(classes):
+    tire_cls, load_group_cls = classes
+    model_cls = create_model_of_connection(tire_cls)
+    model = model_cls("model")
+    model.conn = tire_cls("tire")
+    model.ground = FlatGround("ground")
+    model.wheel = KnifeEdgeWheel("wheel")
+    model.define_all()
+    assert len(model.conn.system.nonholonomic_constraints) == 2
+    _test_descriptions(load_group_cls("lone_resistance"))  # symbols only, no parent needed
+
+
+def test_in_a_bicycle(classes):
+    tire_cls, load_group_cls = classes
+    bike = bicycle(tire_cls, load_group_cls)
+    bike.define_all()
+    system = bike.to_system()
+    (resistance,) = bike.rear_tire.load_groups
+    c_rr = resistance.symbols["c_rr"]
+    assert c_rr in bike.get_all_symbols()
+    assert bike.get_description(c_rr) == "Rolling resistance coefficient."
+    torques = [ld for ld in system.loads if isinstance(ld, Torque) and ld.frame ==
+               bike.rear_wheel.frame]
+    assert len(torques) == 1
+    # The torque opposes the rear wheel's rotation relative to the ground: its power
+    # is -c_rr * omega**2 for every motion.
+    omega = bike.rear_wheel.frame.ang_vel_in(bike.ground.frame)
+    power = torques[0].torque.dot(omega)
+    rate = omega.dot(bike.rear_wheel.rotation_axis)
+    assert sm.simplify(power + c_rr * rate**2) == 0
+    assert len(system.q_ind) == 7 and len(system.u_ind) == 3
