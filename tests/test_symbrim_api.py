@@ -83,12 +83,14 @@ def test_requirements_narrow_the_slots(classes):
 def test_connection_alone_in_a_model_of_its_own(classes):
     tire_cls, load_group_cls = classes
     model_cls = create_model_of_connection(tire_cls)
+    assert [req.attribute_name for req in model_cls.required_models] == ["ground", "wheel"]
     model = model_cls("model")
     model.conn = tire_cls("tire")
     model.ground = FlatGround("ground")
     model.wheel = KnifeEdgeWheel("wheel")
-    model.define_all()
-    assert len(model.conn.system.nonholonomic_constraints) == 2
+    model.define_connections()
+    model.define_objects()
+    assert model.conn.wheel is model.wheel and model.system.frame is model.ground.frame
     _test_descriptions(load_group_cls("lone_resistance"))  # symbols only, no parent needed
 
 
