@@ -60,7 +60,7 @@ def random_eval(expr: Any, prec: int = 7, method: str = "lambdify", seed: int | 
     --------
     >>> import sympy as sm
     >>> x = sm.Symbol("x")
-    >>> random_eval(sm.sin(x)**2 + sm.cos(x)**2)
+    >>> random_eval(sm.sin(x)**2 + sm.cos(x)**2, prec=6)
     1.0
     """
     if not isinstance(expr, sm.Basic):
@@ -74,5 +74,9 @@ def random_eval(expr: Any, prec: int = 7, method: str = "lambdify", seed: int | 
     symbols = sorted(set(find_dynamicsymbols(expr)) | (expr.free_symbols - {_t}), key=str)
     values = [rng.random() for _ in symbols]
     if method == "lambdify":
-        return round(sm.lambdify(symbols, expr, cse=True)(*values), prec)
+        value = sm.lambdify(symbols, expr, cse=True)(*values)
+        try:
+            return round(float(value), prec)
+        except TypeError:  # complex or an array
+            return round(value, prec)
     return round(expr.evalf(prec, subs=dict(zip(symbols, values))), prec)

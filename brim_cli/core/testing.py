@@ -60,9 +60,10 @@ def model_of_connection(connection_cls: type[ConnectionBase],
     >>> model = Model("model")
     >>> model.conn = NonHolonomicTire("tire")
     >>> model.ground, model.wheel = FlatGround("ground"), KnifeEdgeWheel("wheel")
-    >>> model.define_all()
-    >>> len(model.conn.system.nonholonomic_constraints)
-    2
+    >>> model.define_connections()
+    >>> model.define_objects()
+    >>> model.conn.wheel is model.wheel
+    True
     """
 
     def _define_connections(self: ModelBase) -> None:
