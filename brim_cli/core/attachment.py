@@ -36,6 +36,10 @@ class MasslessBody(RigidBody):
             raise ValueError("A massless body cannot have inertia.")
         RigidBody.inertia.fset(self, inertia_value)
 
+    def kinetic_energy(self, frame: ReferenceFrame) -> S.Zero:
+        """Zero: without mass or inertia there is no kinetic energy (no velocity needed)."""
+        return S.Zero
+
 
 class Attachment:
     """A frame and a point fixed in it, where another component attaches.
