@@ -26,7 +26,7 @@ class SteerTorque(LoadGroupBase):
 
     def _define_objects(self) -> None:
         super()._define_objects()
-        self._add_symbol("T", f"Steer torque of {self.parent.name} on the front frame, "
+        self._add_symbol("T", f"Steer torque of {self.parent_name} on the front frame, "
                          "about the steer axis.", kind="input")
 
     def _define_loads(self) -> None:
@@ -50,7 +50,7 @@ class RearWheelDriveTorque(LoadGroupBase):
 
     def _define_objects(self) -> None:
         super()._define_objects()
-        self._add_symbol("T", f"Drive torque on the rear wheel of {self.parent.name}, "
+        self._add_symbol("T", f"Drive torque on the rear wheel of {self.parent_name}, "
                          "positive forward.", kind="input")
 
     def _define_loads(self) -> None:
@@ -73,7 +73,7 @@ class LateralSaddleForce(LoadGroupBase):
 
     def _define_objects(self) -> None:
         super()._define_objects()
-        self._add_symbol("F", f"Lateral force at the saddle of {self.parent.name}, "
+        self._add_symbol("F", f"Lateral force at the saddle of {self.parent_name}, "
                          "positive to the right.", kind="input")
 
     def _define_loads(self) -> None:

@@ -17,7 +17,7 @@ class SideLeanSeatTorque(LoadGroupBase):
 
     def _define_objects(self) -> None:
         super()._define_objects()
-        self._add_symbol("T", f"Lean torque of the pelvis at seat {self.parent.name}.",
+        self._add_symbol("T", f"Lean torque of the pelvis at seat {self.parent_name}.",
                          kind="input")
 
     def _define_loads(self) -> None:
@@ -35,7 +35,7 @@ class SideLeanSeatSpringDamper(LoadGroupBase):
 
     def _define_objects(self) -> None:
         super()._define_objects()
-        name = self.parent.name
+        name = self.parent_name
         self._add_symbol("k", f"Stiffness of the lean of seat {name}.", kind="input")
         self._add_symbol("c", f"Damping coefficient of the lean of seat {name}.", kind="input")
         self._add_symbol("q_ref", f"Reference lean angle of seat {name}.", kind="input")

@@ -950,6 +950,17 @@ class LoadGroupBase(BrimBase, abstract=True):
         self._parent = parent
 
     @property
+    def parent_name(self) -> str:
+        """The parent's name for symbol descriptions; a detached group names itself.
+
+        SymBRiM lets a load group define its symbols before it is attached (its tests
+        check the descriptions that way), so descriptions cannot require a parent.
+        """
+        if self._parent is None:
+            return f"the parent of load group {self.name}"
+        return self._parent.name
+
+    @property
     def system(self) -> System:
         """The parent's System, which receives the loads."""
         if self._parent is None:

@@ -29,16 +29,22 @@ def assert_described(component: BrimBase) -> None:
     """Define the objects of ``component`` and check that all its symbols are described.
 
     A connection's submodels are defined first (each as its own root), a load
-    group's parent must be defined already. ``ValueError`` names the first
-    symbol, coordinate or speed without a description.
+    group's parent must be defined already. A component whose objects are already
+    defined (a test's fixture ran ``define_all``) is checked as it is: a second
+    ``define_objects`` would raise. ``ValueError`` names the first symbol,
+    coordinate or speed without a description.
     """
+    def define(comp: BrimBase) -> None:
+        if "define_objects" in comp._phases_done:
+            return
+        if isinstance(comp, ModelBase):
+            comp.define_connections()
+        comp.define_objects()
+
     if isinstance(component, ConnectionBase):
         for model in component.submodels:
-            model.define_connections()
-            model.define_objects()
-    elif isinstance(component, ModelBase):
-        component.define_connections()
-    component.define_objects()
+            define(model)
+    define(component)
     described = component.descriptions
     for sym in (*component.symbols.values(), *component.q, *component.u, *component.u_aux):
         if sym not in described:

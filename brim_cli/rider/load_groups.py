@@ -24,12 +24,12 @@ __all__ = [
 
 
 def _spring_damper(group: LoadGroupBase, suffix: str, what: str) -> None:
-    group._add_symbol(f"k{suffix}", f"Stiffness of the {what} of {group.parent.name}.",
+    group._add_symbol(f"k{suffix}", f"Stiffness of the {what} of {group.parent_name}.",
                       kind="input")
     group._add_symbol(f"c{suffix}", f"Damping coefficient of the {what} of "
-                      f"{group.parent.name}.", kind="input")
+                      f"{group.parent_name}.", kind="input")
     group._add_symbol(f"q_ref{suffix}", f"Reference angle of the {what} of "
-                      f"{group.parent.name}.", kind="input")
+                      f"{group.parent_name}.", kind="input")
 
 
 def _spring_damper_torque(group: LoadGroupBase, suffix: str, q, u):
@@ -46,7 +46,7 @@ class PinElbowTorque(LoadGroupBase):
 
     def _define_objects(self) -> None:
         super()._define_objects()
-        self._add_symbol("T", f"Elbow torque of {self.parent.name}", kind="input")
+        self._add_symbol("T", f"Elbow torque of {self.parent_name}", kind="input")
 
     def _define_loads(self) -> None:
         super()._define_loads()
@@ -79,8 +79,8 @@ class TwoPinLegTorque(LoadGroupBase):
 
     def _define_objects(self) -> None:
         super()._define_objects()
-        self._add_symbol("T_knee", f"Knee torque of {self.parent.name}", kind="input")
-        self._add_symbol("T_ankle", f"Ankle torque of {self.parent.name}", kind="input")
+        self._add_symbol("T_knee", f"Knee torque of {self.parent_name}", kind="input")
+        self._add_symbol("T_ankle", f"Ankle torque of {self.parent_name}", kind="input")
 
     def _define_loads(self) -> None:
         super()._define_loads()
@@ -156,7 +156,7 @@ class _SphericalTorque(_SphericalLoads, abstract=True):
     def _define_objects(self) -> None:
         super()._define_objects()
         for dof in ("flexion", "adduction", "rotation"):
-            self._add_symbol(f"T_{dof}", f"{dof.capitalize()} torque of {self.parent.name}",
+            self._add_symbol(f"T_{dof}", f"{dof.capitalize()} torque of {self.parent_name}",
                              kind="input")
 
     def _torques(self):
