@@ -13,6 +13,7 @@ from brim_cli.bicycle.cranks import CranksBase
 from brim_cli.bicycle.front_frames import FrontFrameBase
 from brim_cli.bicycle.rear_frames import RearFrameBase
 from brim_cli.core import ConnectionBase, ModelSlot, check_zero
+from brim_cli.core.checks import require_expressible
 from brim_cli.rider.segments import LeftArmBase, LeftLegBase, PelvisBase, RightArmBase, \
     RightLegBase
 
@@ -50,26 +51,37 @@ class SeatBase(ConnectionBase, abstract=True):
         self._system = System(self.rear_frame.system.frame, self.rear_frame.system.fixed_point)
 
     @property
-    def pelvis_interpoint(self) -> Point:
-        """Point of the pelvis that sits on the saddle."""
-        value = self._pelvis_interpoint
-        if isinstance(value, Point):
-            return value
-        pelvis = self.pelvis
-        center = pelvis.segment_mass_center
-        if value is None:
-            value = (pelvis.left_hip_point.pos_from(center)
-                     + pelvis.right_hip_point.pos_from(center)) / 2
-        point = center.locatenew(f"{self.name}_pelvis_interpoint", value)
-        point.set_vel(pelvis.frame, 0)
-        self._pelvis_interpoint = point
-        return point
+    def pelvis_interpoint(self) -> Point | Vector | None:
+        """Point of the pelvis that sits on the saddle, as it was set.
+
+        A Point fixed in the pelvis or a Vector from the pelvis segment's mass
+        centre; ``None`` until define_kinematics puts in the default, the vector
+        to the midpoint of the hip points (as in SymBRiM).
+        """
+        return self._pelvis_interpoint
 
     @pelvis_interpoint.setter
     def pelvis_interpoint(self, value: Point | Vector) -> None:
         if not isinstance(value, Point | Vector):
             raise TypeError(f"pelvis_interpoint must be a Point or a Vector, not {value!r}.")
+        if "define_objects" in self._phases_done:
+            vector = value if isinstance(value, Vector) else \
+                value.pos_from(self.pelvis.segment_mass_center)
+            require_expressible(vector, self.pelvis.frame, "pelvis_interpoint")
         self._pelvis_interpoint = value
+
+    def _pelvis_point(self) -> Point:
+        """The pelvis interpoint as a Point fixed in the pelvis (the joints' child point)."""
+        pelvis = self.pelvis
+        center = pelvis.segment_mass_center
+        if self._pelvis_interpoint is None:
+            self._pelvis_interpoint = (pelvis.left_hip_point.pos_from(center)
+                                       + pelvis.right_hip_point.pos_from(center)) / 2
+        if isinstance(self._pelvis_interpoint, Point):
+            return self._pelvis_interpoint
+        point = center.locatenew(f"{self.name}_pelvis_interpoint", self._pelvis_interpoint)
+        point.set_vel(pelvis.frame, 0)
+        return point
 
 
 class FixedSeat(SeatBase):
@@ -91,6 +103,17 @@ class FixedSeat(SeatBase):
         """Frame fixed in the rear frame that the pelvis frame is welded to."""
         return self._rear_interframe
 
+    @rear_interframe.setter
+    def rear_interframe(self, frame: ReferenceFrame) -> None:
+        if not isinstance(frame, ReferenceFrame):
+            raise TypeError(f"rear_interframe must be a ReferenceFrame, not {frame!r}.")
+        try:
+            frame.dcm(self.rear_frame.saddle.frame)
+        except ValueError as error:
+            raise ValueError("rear_interframe must be oriented w.r.t. the saddle's "
+                             "frame.") from error
+        self._rear_interframe = frame
+
     def _define_kinematics(self) -> None:
         super()._define_kinematics()
         saddle = self.rear_frame.saddle
@@ -100,7 +123,7 @@ class FixedSeat(SeatBase):
                                                                    s["roll"]), "zyx")
         joint = WeldJoint(f"{self.name}_weld_joint",
                           saddle.to_valid_joint_arg(f"{self.name}_saddle"), self.pelvis.body,
-                          parent_point=saddle.point, child_point=self.pelvis_interpoint,
+                          parent_point=saddle.point, child_point=self._pelvis_point(),
                           parent_interframe=self._rear_interframe,
                           child_interframe=self.pelvis.frame)
         self.system.add_joints(joint)
@@ -121,25 +144,50 @@ class SideLeanSeat(SeatBase):
                          "axis).")
         self._lean_frame = ReferenceFrame(f"{self.name}_lean_frame")
 
+    def __init__(self, name: str) -> None:
+        super().__init__(name)
+        self._frame_lean_axis: Vector | None = None
+        self._pelvis_lean_axis: Vector | None = None
+
     @property
     def frame_lean_axis(self) -> Vector:
-        """The lean axis, fixed in the rear frame."""
-        return self._lean_frame.x
+        """The lean axis, fixed in the rear frame (default: the lean frame's x axis)."""
+        return self._lean_frame.x if self._frame_lean_axis is None else self._frame_lean_axis
+
+    @frame_lean_axis.setter
+    def frame_lean_axis(self, axis: Vector) -> None:
+        if not isinstance(axis, Vector):
+            raise TypeError(f"frame_lean_axis must be a Vector, not {axis!r}.")
+        require_expressible(axis, self.rear_frame.saddle.frame, "frame_lean_axis")
+        self._frame_lean_axis = axis
 
     @property
     def pelvis_lean_axis(self) -> Vector:
-        """The lean axis in the pelvis (its x axis)."""
-        return self.pelvis.frame.x
+        """The lean axis in the pelvis (default: its x axis)."""
+        return self.pelvis.frame.x if self._pelvis_lean_axis is None else \
+            self._pelvis_lean_axis
+
+    @pelvis_lean_axis.setter
+    def pelvis_lean_axis(self, axis: Vector) -> None:
+        if not isinstance(axis, Vector):
+            raise TypeError(f"pelvis_lean_axis must be a Vector, not {axis!r}.")
+        require_expressible(axis, self.pelvis.frame, "pelvis_lean_axis")
+        self._pelvis_lean_axis = axis
 
     def _define_kinematics(self) -> None:
         super()._define_kinematics()
         saddle = self.rear_frame.saddle
         self._lean_frame.orient_axis(saddle.frame, saddle.frame.y, self.symbols["alpha"])
+        # Axes that were set become interframes aligned with them (sympy's PinJoint
+        # turns about the parent interframe's x); the defaults are the frames themselves.
+        parent = self._lean_frame if self._frame_lean_axis is None else self._frame_lean_axis
+        child = self.pelvis.frame if self._pelvis_lean_axis is None else self._pelvis_lean_axis
+        axis = {"joint_axis": self._lean_frame.x} if self._frame_lean_axis is None else {}
         joint = PinJoint(f"{self.name}_lean_joint",
                          saddle.to_valid_joint_arg(f"{self.name}_saddle"), self.pelvis.body,
                          self.q[0], self.u[0], parent_point=saddle.point,
-                         child_point=self.pelvis_interpoint, parent_interframe=self._lean_frame,
-                         child_interframe=self.pelvis.frame, joint_axis=self._lean_frame.x)
+                         child_point=self._pelvis_point(), parent_interframe=parent,
+                         child_interframe=child, **axis)
         self.system.add_joints(joint)
 
     def _dependent_preference(self) -> tuple[list, list]:

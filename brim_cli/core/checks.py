@@ -8,7 +8,7 @@ from typing import Any
 import sympy as sm
 from sympy.physics.mechanics import dynamicsymbols, find_dynamicsymbols
 
-__all__ = ["check_zero", "random_eval"]
+__all__ = ["check_zero", "random_eval", "require_expressible"]
 
 _t = dynamicsymbols._t
 
@@ -80,3 +80,16 @@ def random_eval(expr: Any, prec: int = 7, method: str = "lambdify", seed: int | 
         except TypeError:  # complex or an array
             return round(value, prec)
     return round(expr.evalf(prec, subs=dict(zip(symbols, values))), prec)
+
+
+def require_expressible(vector: Any, frame: Any, what: str) -> None:
+    """Raise ``ValueError`` unless ``vector`` can be expressed in ``frame``.
+
+    A geometry setter (a pelvis interpoint, a lean axis) calls this so that a vector
+    in a frame the component is not yet connected to fails where it is set, not
+    deep inside define_kinematics.
+    """
+    try:
+        vector.express(frame)
+    except ValueError as error:
+        raise ValueError(f"{what} must be expressible in {frame}.") from error

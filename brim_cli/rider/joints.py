@@ -8,6 +8,7 @@ from typing import Any
 from sympy.physics.mechanics import PinJoint, SphericalJoint, System, Vector, WeldJoint
 
 from brim_cli.core import Attachment, ConnectionBase, ModelSlot
+from brim_cli.core.checks import require_expressible
 from brim_cli.parameters.rider_values import combined, distance, human_of
 from brim_cli.rider.segments import (
     LeftArmBase, LeftLegBase, PelvisBase, RightArmBase, RightLegBase, TorsoBase)
@@ -54,6 +55,8 @@ class FixedSacrum(SacrumBase):
     def torso_wrt_pelvis(self, vector: Vector) -> None:
         if not isinstance(vector, Vector):
             raise TypeError(f"torso_wrt_pelvis must be a Vector, not {vector!r}.")
+        if "define_objects" in self._phases_done:
+            require_expressible(vector, self.pelvis.frame, "torso_wrt_pelvis")
         self._torso_wrt_pelvis = vector
 
     def _define_kinematics(self) -> None:
