@@ -19,26 +19,49 @@ class MasslessBody(RigidBody):
     def __init__(self, name: str, masscenter: Point | None = None,
                  frame: ReferenceFrame | None = None) -> None:
         frame = frame if frame is not None else ReferenceFrame(f"{name}_frame")
+        masscenter = masscenter if masscenter is not None else Point(f"{name}_masscenter")
         super().__init__(name, masscenter, frame, S.Zero, (inertia(frame, 0, 0, 0),
-                                                        masscenter or Point(f"{name}_masscenter")))
-        self.potential_energy = S.Zero
+                                                        masscenter))
 
+    # Mass, inertia and potential energy are fixed at zero: setting them is an
+    # AttributeError, as for a read-only attribute (SymBRiM's behaviour).
     @RigidBody.mass.setter
     def mass(self, mass):  # noqa: D102
         if S(mass) != 0:
-            raise ValueError(f"A massless body cannot have mass {mass}.")
+            raise AttributeError(f"A massless body cannot have mass {mass}.")
         self._mass = S.Zero
 
     @RigidBody.inertia.setter
     def inertia(self, inertia_value):  # noqa: D102
         dyadic = inertia_value[0]
         if isinstance(dyadic, Dyadic) and dyadic != Dyadic(0):
-            raise ValueError("A massless body cannot have inertia.")
+            raise AttributeError("A massless body cannot have inertia.")
         RigidBody.inertia.fset(self, inertia_value)
+
+    @RigidBody.potential_energy.setter
+    def potential_energy(self, energy):  # noqa: D102
+        if S(energy) != 0:
+            raise AttributeError("A massless body cannot have potential energy.")
+        RigidBody.potential_energy.fset(self, S.Zero)
 
     def kinetic_energy(self, frame: ReferenceFrame) -> S.Zero:
         """Zero: without mass or inertia there is no kinetic energy (no velocity needed)."""
         return S.Zero
+
+    def linear_momentum(self, frame: ReferenceFrame) -> Vector:
+        """Zero, without asking for the mass centre's velocity."""
+        return Vector(0)
+
+    def angular_momentum(self, point: Point, frame: ReferenceFrame) -> Vector:
+        """Zero, without asking for velocities."""
+        return Vector(0)
+
+
+def _checked_name(name: object) -> str:
+    text = str(name)
+    if not text.isidentifier():
+        raise ValueError(f"An attachment name must be a valid identifier, not {name!r}.")
+    return text
 
 
 class Attachment:
@@ -72,6 +95,7 @@ class Attachment:
     @classmethod
     def from_name(cls, name: str) -> Attachment:
         """Create an attachment with frame ``<name>_frame`` and point ``<name>_point``."""
+        name = _checked_name(name)
         return cls(ReferenceFrame(f"{name}_frame"), Point(f"{name}_point"))
 
     @property
@@ -90,6 +114,10 @@ class Attachment:
 
     def __iter__(self):
         return iter((self._frame, self._point))
+
+    def __getitem__(self, index: int) -> ReferenceFrame | Point:
+        """``attachment[0]`` is the frame, ``attachment[1]`` the point (as unpacking)."""
+        return (self._frame, self._point)[index]
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}(frame={self._frame}, point={self._point})"
@@ -131,6 +159,7 @@ class Hub(Attachment):
     @classmethod
     def from_name(cls, name: str, axis: str | Vector = "y") -> Hub:  # type: ignore[override]
         """Create a hub with frame ``<name>_frame`` and point ``<name>_point``."""
+        name = _checked_name(name)
         frame = ReferenceFrame(f"{name}_frame")
         return cls(frame, Point(f"{name}_point"), axis)
 
