@@ -84,6 +84,19 @@ def test_duplicate_names_are_an_error_that_names_both_places():
     assert "bike.rear_wheel" in message and "bike.front_wheel" in message
 
 
+def test_a_shared_name_is_an_error_only_where_the_symbols_clash():
+    # Different classes may share a name (SymBRiM's cranks and pedals connection are
+    # both "pedals"); a symbol both would create is reported after define_objects.
+    bike = whipple()
+    bike.front_wheel = bc.ToroidalWheel("rear_wheel")
+    bike.define_connections()
+    with pytest.raises(DefinitionError) as info:
+        bike.define_objects()
+    message = str(info.value)
+    assert ("KnifeEdgeWheel('rear_wheel') and ToroidalWheel('rear_wheel') both create "
+            "the symbol rear_wheel_r") in message
+
+
 def test_missing_required_slots_are_all_reported():
     bike = bc.WhippleBicycle("bike")
     bike.ground = bc.FlatGround("ground")

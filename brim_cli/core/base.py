@@ -149,6 +149,7 @@ class BrimBase:
         self._auxiliary_handler: AuxiliaryDataHandler | None = None
         self._load_groups: list[LoadGroupBase] = []
         self._spring_energies: list[sm.Expr] = []
+        self._created: list[sm.Basic] = []  # symbols this component made (clash check)
 
     # Identity ---------------------------------------------------------------
     @property
@@ -180,6 +181,7 @@ class BrimBase:
             name = f"{self._name}_{key}"
             self.symbols[key] = (sm.Symbol(name) if kind == "parameter"
                                  else dynamicsymbols(name))
+            self._created.append(self.symbols[key])
         self._symbol_info[key] = SymbolInfo(description, kind, positive)
         return self.symbols[key]
 
@@ -193,18 +195,21 @@ class BrimBase:
         """Create generalized coordinate ``<name>_<key>`` and append it to ``q``."""
         q = self._describe_state(dynamicsymbols(f"{self._name}_{key}"), description)
         self.q = self.q.col_join(sm.Matrix([q]))
+        self._created.append(q)
         return q
 
     def _add_speed(self, key: str, description: str) -> sm.Basic:
         """Create generalized speed ``<name>_<key>`` and append it to ``u``."""
         u = self._describe_state(dynamicsymbols(f"{self._name}_{key}"), description)
         self.u = self.u.col_join(sm.Matrix([u]))
+        self._created.append(u)
         return u
 
     def _add_auxiliary_speed(self, key: str, description: str) -> sm.Basic:
         """Create auxiliary speed ``<name>_<key>`` and append it to ``u_aux``."""
         ua = self._describe_state(dynamicsymbols(f"{self._name}_{key}"), description)
         self.u_aux = self.u_aux.col_join(sm.Matrix([ua]))
+        self._created.append(ua)
         return ua
 
     def _add_body(self, body: RigidBody | Particle, label: str) -> RigidBody | Particle:
@@ -282,6 +287,18 @@ class BrimBase:
 
     def _states(self) -> set[sm.Basic]:
         return set(self.q) | set(self.u) | set(self.u_aux)
+
+    def _created_symbols(self) -> set[sm.Basic]:
+        """The symbols this component made: its own, and its bodies' named after it."""
+        found = set(self._created)
+        prefix = f"{self._name}_"
+        for body, _ in self._bodies:
+            values = [body.mass]
+            if isinstance(body, RigidBody):
+                values += list(inertia_entries(body).values())
+            found |= {atom for value in values for atom in _symbols_of(value)
+                      if str(atom).startswith(prefix)}
+        return found
 
     def _walk(self) -> Iterator[BrimBase]:
         """This component and every component below it, each once."""
@@ -581,7 +598,7 @@ class ModelBase(BrimBase, abstract=True):
         define_connections, so they are only checked when ``connection_slots``.
         """
         problems: list[str] = []
-        names: dict[str, tuple[BrimBase, str]] = {}
+        names: dict[tuple[str, type], tuple[BrimBase, str]] = {}
         stack: list[tuple[BrimBase, str]] = [(self, self.name)]
         seen: set[int] = set()
         while stack:
@@ -589,14 +606,18 @@ class ModelBase(BrimBase, abstract=True):
             if id(comp) in seen:
                 continue
             seen.add(id(comp))
-            if comp.name in names and names[comp.name][0] is not comp:
-                other = names[comp.name]
+            # Two components of one class under one name make the same symbols; other
+            # shared names (SymBRiM's cranks and pedals connection are both "pedals")
+            # are fine unless their symbols clash, checked after define_objects.
+            key = (comp.name, type(comp))
+            if key in names and names[key][0] is not comp:
+                other = names[key]
                 problems.append(
                     f"two components are named {comp.name!r}: {other[1]} "
                     f"({type(other[0]).__name__}) and {path} ({type(comp).__name__}); "
                     "names prefix the symbols, so they must be unique")
             else:
-                names[comp.name] = (comp, path)
+                names[key] = (comp, path)
             if isinstance(comp, ModelBase) or (connection_slots and
                                                 isinstance(comp, ConnectionBase)):
                 slots = comp.slots()
@@ -643,6 +664,24 @@ class ModelBase(BrimBase, abstract=True):
                 if comp is not self and isinstance(comp, ModelBase):
                     comp._is_root = False
         self._run_phase(phase)
+        if phase == "define_objects":
+            clashes = self._symbol_clashes()
+            if clashes:
+                raise DefinitionError(
+                    f"{type(self).__name__} {self.name!r} cannot be defined:\n  - "
+                    + "\n  - ".join(clashes))
+
+    def _symbol_clashes(self) -> list[str]:
+        """Symbols that two components both created (equal names are equal symbols)."""
+        owner: dict[sm.Basic, BrimBase] = {}
+        clashes: list[str] = []
+        for comp in self._walk():
+            for sym in sorted(comp._created_symbols(), key=str):
+                first = owner.setdefault(sym, comp)
+                if first is not comp:
+                    clashes.append(f"{first!r} and {comp!r} both create the symbol {sym}; "
+                                   "names prefix the symbols, so rename one of them")
+        return clashes
 
     def _run_phase(self, phase: str) -> None:
         if phase in self._phases_done:
