@@ -59,6 +59,17 @@ def _pin_hips_flex_add_shoulders():
     return model
 
 
+def _rider_lean():
+    from brim_cli.core.testing import model_of_connection
+    from brim_cli.rider import RiderLean, RiderLeanConnection
+
+    model = model_of_connection(RiderLeanConnection)("model")
+    model.rear_frame = bc.RigidRearFrameMoore("rear_frame")
+    model.rider = RiderLean("rider")
+    model.conn = RiderLeanConnection("rear_rider")
+    return model
+
+
 MODELS = {
     "tutorial_rider": _tutorial_rider,
     "full_rider_torques": _full_rider_with_torques,
@@ -71,6 +82,7 @@ MODELS = {
     "lateral_only": lambda: whipple(tire=_lateral_tire),
     "stationary": stationary,
     "rolling_disc": rolling_disc,
+    "rider_lean": _rider_lean,
 }
 
 

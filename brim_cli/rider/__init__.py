@@ -10,6 +10,7 @@ from brim_cli.rider.load_groups import (
     SphericalShoulderSpringDamper, SphericalShoulderTorque, TwoPinLegSpringDamper,
     TwoPinLegTorque)
 from brim_cli.rider.rider import Rider
+from brim_cli.rider.rider_lean import RiderLean, RiderLeanConnection
 from brim_cli.rider.segments import (
     ArmBase, LeftArmBase, LeftLegBase, LegBase, PelvisBase, PinElbowStickLeftArm,
     PinElbowStickRightArm, PlanarPelvis, PlanarTorso, RightArmBase, RightLegBase, TorsoBase,
@@ -20,7 +21,8 @@ __all__ = [
     "FlexRotLeftShoulder", "FlexRotRightShoulder", "HipBase", "LeftArmBase", "LeftHipBase",
     "LeftLegBase", "LeftShoulderBase", "LegBase", "PelvisBase", "PinElbowSpringDamper",
     "PinElbowStickLeftArm", "PinElbowStickRightArm", "PinElbowTorque", "PinLeftHip",
-    "PinRightHip", "PlanarPelvis", "PlanarTorso", "Rider", "RightArmBase", "RightHipBase",
+    "PinRightHip", "PlanarPelvis", "PlanarTorso", "Rider", "RiderLean", "RiderLeanConnection",
+    "RightArmBase", "RightHipBase",
     "RightLegBase", "RightShoulderBase", "SacrumBase", "ShoulderBase",
     "SphericalHipSpringDamper", "SphericalHipTorque", "SphericalLeftHip",
     "SphericalLeftShoulder", "SphericalRightHip", "SphericalRightShoulder",

@@ -2,5 +2,6 @@
 
 from __future__ import annotations
 
+from brim_cli.rider.rider_lean import RiderLean, RiderLeanConnection
 
-__all__ = []
+__all__ = ["RiderLean", "RiderLeanConnection"]
