@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
+import warnings
+
 import sympy as sm
-from sympy.physics.mechanics import ReferenceFrame, System, dynamicsymbols
+from sympy.physics.mechanics import (
+    Point, ReferenceFrame, RigidBody, System, dynamicsymbols, inertia)
 
 from brim_cli.bicycle.grounds import GroundBase
 from brim_cli.bicycle.tires import TireBase
 from brim_cli.bicycle.wheels import WheelBase
 from brim_cli.core import ConnectionSlot, ModelBase, ModelSlot
 
-__all__ = ["RollingDisc"]
+__all__ = ["RollingDisc", "rolling_disc_manual"]
 
 _t = dynamicsymbols._t
 
@@ -35,6 +38,19 @@ class RollingDisc(ModelBase):
     ground = ModelSlot(GroundBase, "Ground the disc rolls on.")
     wheel = ModelSlot(WheelBase, "The disc.")
     tire = ConnectionSlot(TireBase, "Tyre between the disc and the ground.")
+
+    @property
+    def disc(self) -> WheelBase | None:
+        """Deprecated name of `wheel` (as in SymBRiM)."""
+        warnings.warn("RollingDisc.disc is deprecated; use RollingDisc.wheel.",
+                      DeprecationWarning, stacklevel=2)
+        return self.wheel
+
+    @disc.setter
+    def disc(self, wheel: WheelBase) -> None:
+        warnings.warn("RollingDisc.disc is deprecated; use RollingDisc.wheel.",
+                      DeprecationWarning, stacklevel=2)
+        self.wheel = wheel
 
     def _define_connections(self) -> None:
         super()._define_connections()
@@ -106,3 +122,50 @@ class RollingDisc(ModelBase):
         guess[self.u[4]] = -speed / radius
         guess[self.u[0]] = speed
         return guess
+
+
+def rolling_disc_manual() -> System:
+    """The rolling disc written out by hand, to check `RollingDisc` against.
+
+    The same coordinates as `RollingDisc` (contact point ``q1, q2`` along the
+    ground's x and y, yaw ``q3``, roll ``q4``, spin ``q5``; ``u_i = q_i'``), the
+    ground's z axis pointing down, gravity ``m g`` along it, no slip at the contact
+    point (``u1, u2`` dependent). Symbols ``m, r, g, ixx, iyy`` (``izz = ixx``).
+
+    Examples
+    --------
+    >>> system = rolling_disc_manual()
+    >>> system.q.T, system.u_dep.T
+    (Matrix([[q1(t), q2(t), q3(t), q4(t), q5(t)]]), Matrix([[u1(t), u2(t)]]))
+    """
+    q = dynamicsymbols("q1:6")
+    u = dynamicsymbols("u1:6")
+    m, r, g, ixx, iyy = sm.symbols("m r g ixx iyy")
+    ground = ReferenceFrame("ground")
+    origin = Point("origin")
+    origin.set_vel(ground, 0)
+    yaw, roll, disc_frame = (ReferenceFrame(name) for name in ("yaw", "roll", "disc_frame"))
+    yaw.orient_axis(ground, ground.z, q[2])
+    roll.orient_axis(yaw, yaw.x, q[3])
+    disc_frame.orient_axis(roll, roll.y, q[4])
+    speeds = {qi.diff(_t): ui for qi, ui in zip(q, u)}
+    disc_frame.set_ang_vel(ground, disc_frame.ang_vel_in(ground).xreplace(speeds))
+
+    contact = origin.locatenew("contact_point", q[0] * ground.x + q[1] * ground.y)
+    contact.set_vel(ground, u[0] * ground.x + u[1] * ground.y)
+    center = contact.locatenew("disc_center", -r * roll.z)
+    center.set_vel(ground, center.pos_from(origin).dt(ground).xreplace(speeds))
+    disc = RigidBody("disc", center, disc_frame, m, (inertia(disc_frame, ixx, iyy, ixx),
+                                                     center))
+
+    # No slip: the disc's material point at the contact is at rest.
+    slip = center.vel(ground) + disc_frame.ang_vel_in(ground).cross(contact.pos_from(center))
+    system = System(ground, origin)
+    system.add_coordinates(*q)
+    system.add_speeds(*u[2:])
+    system.add_speeds(*u[:2], independent=False)
+    system.add_kdes(*[ui - qi.diff(_t) for qi, ui in zip(q, u)])
+    system.add_nonholonomic_constraints(slip.dot(ground.x), slip.dot(ground.y))
+    system.add_bodies(disc)
+    system.add_loads((center, m * g * ground.z))
+    return system

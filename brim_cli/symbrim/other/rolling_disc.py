@@ -2,6 +2,6 @@
 
 from __future__ import annotations
 
-from brim_cli.other.rolling_disc import RollingDisc
+from brim_cli.other.rolling_disc import RollingDisc, rolling_disc_manual
 
-__all__ = ['RollingDisc']
+__all__ = ['RollingDisc', 'rolling_disc_manual']
