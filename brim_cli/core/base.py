@@ -160,6 +160,9 @@ class BrimBase:
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self._name!r})"
 
+    def __str__(self) -> str:
+        return self._name
+
     def _add_prefix(self, names: str) -> str:
         """Prefix sympy ``symbols`` names (ranges allowed) with the component name."""
         syms = sm.symbols(names, seq=True)
@@ -1000,15 +1003,17 @@ class LoadGroupBase(BrimBase, abstract=True):
         return self._parent.name
 
     @property
-    def system(self) -> System:
-        """The parent's System, which receives the loads."""
-        if self._parent is None:
-            raise RuntimeError(f"{self!r} is not attached to a component.")
-        return self._parent.system
+    def system(self) -> System | None:
+        """The parent's System, which receives the loads (``None`` while detached)."""
+        return None if self._parent is None else self._parent.system
 
     def _run_phase(self, phase: str) -> None:
         if phase in self._phases_done:
             return
+        if phase in ("define_kinematics", "define_loads", "define_constraints") \
+                and self._parent is None:
+            raise RuntimeError(f"{self!r} is not attached to a component; {phase}() "
+                               "needs the parent's System.")
         if phase == "define_loads":
             before = (list(self.system.loads), list(self.system.actuators))
             self._hook(phase)
