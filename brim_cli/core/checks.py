@@ -36,13 +36,7 @@ def check_zero(expr: Any, n_evaluations: int = 5, atol: float = 1e-10, seed: int
     derivatives = sorted(expr.atoms(sm.Derivative), key=str)
     dummies = {d: sm.Dummy() for d in derivatives}
     expr = expr.xreplace(dummies)
-    # Dynamic symbols become plain ones first, so that a symbol named t of the
-    # expression's own (sum(symbols("a:z"))) gets a value like any other.
-    functions = {f: sm.Dummy() for f in sorted(find_dynamicsymbols(expr), key=str)}
-    expr = expr.xreplace(functions)
-    # Sorted by the original names, so that a seed gives the same values every call.
-    original = {dummy: str(key) for key, dummy in (*derivatives.items(), *functions.items())}
-    symbols = sorted(expr.free_symbols, key=lambda sym: original.get(sym, str(sym)))
+    symbols = sorted(set(find_dynamicsymbols(expr)) | (expr.free_symbols - {_t}), key=str)
     rng = random.Random(seed)
     for _ in range(n_evaluations):
         values = {s: rng.uniform(0.1, 0.9) for s in symbols}
