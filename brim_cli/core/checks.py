@@ -8,7 +8,7 @@ from typing import Any
 import sympy as sm
 from sympy.physics.mechanics import dynamicsymbols, find_dynamicsymbols
 
-__all__ = ["check_zero", "random_eval"]
+__all__ = ["check_zero", "random_eval", "require_expressible"]
 
 _t = dynamicsymbols._t
 
@@ -71,7 +71,13 @@ def random_eval(expr: Any, prec: int = 7, method: str = "lambdify", seed: int | 
     rng = random.Random(seed)
     derivatives = {d: sm.Dummy() for d in sorted(expr.atoms(sm.Derivative), key=str)}
     expr = expr.xreplace(derivatives)
-    symbols = sorted(set(find_dynamicsymbols(expr)) | (expr.free_symbols - {_t}), key=str)
+    # Dynamic symbols become plain ones first, so that a symbol named t of the
+    # expression's own (sum(symbols("a:z"))) gets a value like any other.
+    functions = {f: sm.Dummy() for f in sorted(find_dynamicsymbols(expr), key=str)}
+    expr = expr.xreplace(functions)
+    # Sorted by the original names, so that a seed gives the same values every call.
+    original = {dummy: str(key) for key, dummy in (*derivatives.items(), *functions.items())}
+    symbols = sorted(expr.free_symbols, key=lambda sym: original.get(sym, str(sym)))
     values = [rng.random() for _ in symbols]
     if method == "lambdify":
         value = sm.lambdify(symbols, expr, cse=True)(*values)
@@ -80,3 +86,16 @@ def random_eval(expr: Any, prec: int = 7, method: str = "lambdify", seed: int | 
         except TypeError:  # complex or an array
             return round(value, prec)
     return round(expr.evalf(prec, subs=dict(zip(symbols, values))), prec)
+
+
+def require_expressible(vector: Any, frame: Any, what: str) -> None:
+    """Raise ``ValueError`` unless ``vector`` can be expressed in ``frame``.
+
+    A geometry setter (a pelvis interpoint, a lean axis) calls this so that a vector
+    in a frame the component is not yet connected to fails where it is set, not
+    deep inside define_kinematics.
+    """
+    try:
+        vector.express(frame)
+    except ValueError as error:
+        raise ValueError(f"{what} must be expressible in {frame}.") from error
