@@ -13,8 +13,7 @@ Usage::
         [-n 2] [--timeout 120] [--top 25] [-k EXPR] [--keep DIR] [--json FILE]
 
 ``--repo`` is a clone (bare or not) of https://github.com/mechmotum/symbrim;
-without it the script looks in ``$SYMBRIM_REPO`` and in
-``/work/.mirror/mechmotum+symbrim/repo``, else clones into a temporary folder.
+without it the script uses ``$SYMBRIM_REPO``, else clones into a temporary folder.
 The brim_cli imported is the one of this checkout (``PYTHONPATH`` is set to it).
 """
 
@@ -32,7 +31,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-DEFAULT_REPOS = [os.environ.get("SYMBRIM_REPO", ""), "/work/.mirror/mechmotum+symbrim/repo"]
+DEFAULT_REPOS = [os.environ.get("SYMBRIM_REPO", "")]
 URL = "https://github.com/mechmotum/symbrim.git"
 # Tests SymBRiM itself collects at a tag: the denominator while some of our modules
 # still fail to collect (a collection error counts as one case, hiding its tests).
