@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 import sympy as sm
 
+from brim_cli.dynamics.stability import symbol_name
 from brim_cli.model_files.loader import FileError, suggest
 from brim_cli.optimal_control.problem import (Guess, InstanceConstraint, OptimalControlProblem,
                                               ProblemError, Signals, Term)
@@ -27,10 +28,6 @@ __all__ = ["FileProblem", "problem_from_file"]
 
 SECTION = "optimization"
 
-
-def _name(symbol: sm.Basic) -> str:
-    return symbol.func.__name__ if isinstance(symbol, sm.core.function.AppliedUndef) \
-        else str(symbol)
 
 
 @dataclass
@@ -99,10 +96,10 @@ def problem_from_file(derived: Any) -> FileProblem:
                                                "(see docs/optimal_control.md)")])
     settings = optimization_class().model_validate(raw).model_dump()
     numeric = derived.numeric
-    state_names = [_name(s) for s in numeric.state]
-    input_names = [_name(r) for r in numeric.inputs]
+    state_names = [symbol_name(s) for s in numeric.state]
+    input_names = [symbol_name(r) for r in numeric.inputs]
     values = built.values
-    constants = {_name(k): float(v) for k, v in values.items()}
+    constants = {symbol_name(k): float(v) for k, v in values.items()}
     expressions = _Expressions(state_names, input_names, constants)
     problems: list[Any] = []
 
@@ -228,7 +225,7 @@ def _fixed_inputs(numeric: Any, values: Any, entries: dict[str, Any], base: Path
     except ControllerError as exc:
         locate(("fixed_inputs", exc.input_name or ""), str(exc))
         return {}
-    state_names = [_name(s) for s in numeric.state]
+    state_names = [symbol_name(s) for s in numeric.state]
     out: dict[str, Callable[[Signals], Any]] = {}
     for name in controllers:
         def symbolic(signals: Signals, name: str = name) -> Any:

@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 import sympy as sm
 
+from brim_cli.dynamics.stability import symbol_name
 from brim_cli.optimal_control.transcription import (COLLOCATIONS, Block, NodeFunctions,
                                                     Transcription)
 
@@ -40,10 +41,6 @@ class ProblemError(ValueError):
         super().__init__(message)
         self.key = key
 
-
-def _name(symbol: sm.Basic) -> str:
-    return symbol.func.__name__ if isinstance(symbol, sm.core.function.AppliedUndef) \
-        else str(symbol)
 
 
 @dataclass
@@ -240,8 +237,8 @@ class OptimalControlProblem:
 
         self.numeric = numeric
         self.values = values
-        self.state_names = [_name(s) for s in numeric.state]
-        self.input_names = [_name(r) for r in numeric.inputs]
+        self.state_names = [symbol_name(s) for s in numeric.state]
+        self.input_names = [symbol_name(r) for r in numeric.inputs]
         self.objective = list(objective)
         self.nodes = int(nodes)
         self.duration = duration

@@ -41,12 +41,9 @@ from typing import Any
 import numpy as np
 import sympy as sm
 
+from brim_cli.dynamics.stability import symbol_name
+
 __all__ = ["Replay", "replay"]
-
-
-def _name(symbol: sm.Basic) -> str:
-    return symbol.func.__name__ if isinstance(symbol, sm.core.function.AppliedUndef) \
-        else str(symbol)
 
 
 @dataclass
@@ -206,8 +203,8 @@ def replay(numeric: Any, values: Mapping[sm.Basic, float], solution: Any, *,
     from brim_cli.simulation.simulator import Simulator
 
     start_time = time.perf_counter()
-    state_names = [_name(s) for s in numeric.state]
-    input_names = [_name(r) for r in numeric.inputs]
+    state_names = [symbol_name(s) for s in numeric.state]
+    input_names = [symbol_name(r) for r in numeric.inputs]
     if list(solution.state_names) != state_names or \
             list(solution.input_names) != input_names:
         raise ValueError("the solution's states and inputs are not those of the model")
