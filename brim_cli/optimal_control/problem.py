@@ -221,6 +221,9 @@ class OptimalControlProblem:
     tolerance : float
         IPOPT's ``tol``.
     max_iterations : int
+    ipopt_options : mapping, optional
+        More IPOPT options by name (``"mumps_pivtol"``, ``"print_level"``, ...),
+        applied last.
     """
 
     def __init__(self, numeric: Any, values: Mapping[sm.Basic, float], objective: list[Term],
@@ -520,6 +523,13 @@ class OptimalControlProblem:
         options = {"ipopt.tol": self.tolerance, "ipopt.max_iter": self.max_iterations,
                    "ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
                    "ipopt.nlp_scaling_method": "gradient-based",
+                   # MUMPS' default pivot tolerance (1e-6) lets the tiny pivots of the
+                   # implicit collocations' weakly curved directions (inputs alternating
+                   # between nodes) give the KKT matrix a wrong inertia: IPOPT then
+                   # regularizes the Hessian at every iteration and crawls (problem 1
+                   # trapezoidal on 180 nodes: 157 iterations against 19, Hermite-Simpson
+                   # on 90: over 1000 against 17; backward Euler unchanged at 14).
+                   "ipopt.mumps_pivtol": 1e-4,
                    "ipopt.hessian_approximation": self.hessian}
         if self.derivatives == "blocks":
             options.update(nlp.options())
