@@ -180,7 +180,9 @@ def test_python_inputs_give_the_same_replay(lane_change, replayed):
              for j, name in enumerate(solution.input_names)}
     called_back = replay(lane_change.numeric, lane_change.built.values, solution, inputs=plain)
     assert called_back.path == "python inputs"
-    assert np.abs(called_back.x - replayed.x).max() < 1e-6
+    # two CVODES runs at 1e-10 that step across the holds' jumps differently; the
+    # open-loop unstable bicycle amplifies that to about 1e-6 over the 1.5 s
+    assert np.abs(called_back.x - replayed.x).max() < 5e-6
 
 
 def test_held_input_is_the_backward_euler_hold():

@@ -7,11 +7,12 @@ the optimal inputs and reports how far the simulation departs from the
 optimal trajectory, state by state: what a user needs before trusting an
 optimal input as a feedforward.
 
-How the inputs are held. Backward Euler collocates the equations at node ``k``
-with the input ``r_k``, over the interval ``(t_{k-1}, t_k]``: so the replay holds
-``r_k`` there (a zero-order hold ending at node ``k``; ``r_0`` acts on nothing). The
-other collocations are held the same way (their inputs are linear between
-nodes; the hold then differs by O(h) from what was collocated).
+How the inputs are held: as the collocation assumed them. Backward Euler
+collocates the equations at node ``k`` with the input ``r_k``, over the interval
+``(t_{k-1}, t_k]``: so the replay holds ``r_k`` there (a zero-order hold ending at
+node ``k``; ``r_0`` acts on nothing). The trapezoidal and Hermite-Simpson
+collocations take the inputs linear between nodes (Hermite-Simpson's midpoint
+input is the mean of its ends), so the replay interpolates them linearly.
 
 Where the replay starts. At node 0, unless the solution's constraint residual
 there is above ``consistency`` (``consistent_start=False``, as the SymBRiM paper:
@@ -150,6 +151,44 @@ def held_input(t: np.ndarray, values: np.ndarray) -> Callable[[float, np.ndarray
     return function
 
 
+def linear_input(t: np.ndarray, values: np.ndarray) -> Callable[[float, np.ndarray], float]:
+    """``values`` interpolated linearly between the times ``t`` (held beyond them), as a
+    function of ``(t, x)`` with a symbolic form for CasADi's integrators: the inputs of
+    the trapezoidal and Hermite-Simpson collocations.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> f = linear_input(np.array([0.0, 1.0, 2.0]), np.array([9.0, 1.0, 2.0]))
+    >>> f(0.5, None), f(1.0, None), f(1.5, None)
+    (5.0, 1.0, 1.5)
+    """
+    t = np.asarray(t, dtype=float)
+    values = np.asarray(values, dtype=float)
+
+    def function(time_: float, x: Any) -> float:
+        return float(np.interp(time_, t, values))
+
+    def symbolic(signals: Any) -> Any:
+        import casadi
+
+        s = casadi.SX.sym("t")
+        inside = casadi.fmin(casadi.fmax(s, t[0]), t[-1])  # held beyond, as np.interp
+        ramp = casadi.Function("linear_input", [s], [casadi.pw_lin(
+            inside, casadi.DM(t), casadi.DM(values))])
+        return ramp(signals.t)
+
+    function.symbolic = symbolic  # type: ignore[attr-defined]
+    return function
+
+
+def input_hold(collocation: str) -> Callable[[np.ndarray, np.ndarray],
+                                            Callable[[float, np.ndarray], float]]:
+    """How a collocation holds its inputs between the nodes: `held_input` for
+    backward Euler, `linear_input` for the others."""
+    return held_input if collocation == "backward_euler" else linear_input
+
+
 def _start_node(solution: Any, consistency: float) -> tuple[int, str]:
     residuals = np.asarray(solution.residuals, dtype=float)
     consistent = np.flatnonzero(residuals <= consistency)
@@ -223,7 +262,8 @@ def replay(numeric: Any, values: Mapping[sm.Basic, float], solution: Any, *,
         raise ValueError(f"{', '.join(unknown)}: not inputs of the model")
     simulator = Simulator(numeric)
     simulator.constants = values
-    simulator.inputs = {r: given.get(name) or held_input(times, solution.r[j])
+    hold = input_hold(solution.collocation)
+    simulator.inputs = {r: given.get(name) or hold(times, solution.r[j])
                         for j, (r, name) in enumerate(zip(numeric.inputs, input_names))}
     simulator.initial_conditions = dict(zip(numeric.state, solution.x[:, start].tolist()))
     if fall is not None:
