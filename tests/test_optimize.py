@@ -152,6 +152,8 @@ def test_too_few_iterations_write_what_was_reached_marked(tmp_path):
     (('target: "lane_change(bicycle_q1, 7, 11, 1)"', 'target: "__import__(1)"'),
      "optimization.objective[0].target", "not allowed"),
     (("- node: 1", "- node: 180"), "optimization.constraints[0].node", "outside the 180"),
+    (("collocation: backward_euler", "collocation: trapezoidal"),
+     "optimization.consistent_start", "a free first node is a backward_euler option"),
 ])
 def test_bad_sections_are_located_and_nothing_is_written(replace, key, message, tmp_path,
                                                          capsys):
@@ -184,6 +186,61 @@ def test_a_dependent_coordinate_fighting_the_constraints_is_refused(tmp_path, ca
     assert code == 2
     assert "optimization.constraints[0].values" in out and "holonomic" in out
     assert not (tmp_path / "o").exists()
+
+
+def _implicit(tmp_path: Path, collocation: str, nodes: int) -> Path:
+    """Problem 1 under another collocation: the start constrained at node 0 (the
+    implicit collocations impose the equations and constraints at every node)."""
+    return _variant(tmp_path, [("collocation: backward_euler", f"collocation: {collocation}"),
+                               ("nodes: 180", f"nodes: {nodes}"),
+                               ("  consistent_start: false", "  # consistent_start: false"),
+                               ("- node: 1 ", "- at: start ")], f"{collocation}_{nodes}.yaml")
+
+
+def test_the_implicit_collocations_converge_at_their_order(tmp_path):
+    """Trapezoidal on 90 and 180 nodes against Hermite-Simpson on 90 (fourth order, its
+    own error below 1e-7 here): halving the step divides the trapezoid's error in the
+    optimal cost by about 4. Each converges in few iterations (the MUMPS pivot
+    tolerance: with IPOPT's default they crawled for hundreds), with every constraint
+    met at every node."""
+    results = {}
+    for collocation, nodes in (("trapezoidal", 90), ("trapezoidal", 180),
+                               ("hermite_simpson", 90)):
+        code, metadata = _optimize(_implicit(tmp_path, collocation, nodes),
+                                   tmp_path / f"{collocation}_{nodes}")
+        assert code == 0, metadata.get("ipopt_message")
+        assert metadata["collocation"] == collocation
+        assert metadata["iterations"] < 60
+        assert metadata["max_constraint_residual"] < 1e-8
+        assert metadata["start_constraint_residual"] < 1e-8
+        results[collocation, nodes] = metadata["objective"]
+    best = results["hermite_simpson", 90]
+    coarse, fine = (results["trapezoidal", n] - best for n in (90, 180))
+    assert 3.0 < coarse / fine < 5.5, (coarse, fine)
+    assert abs(fine) < 0.01 * best
+
+
+def test_a_trapezoidal_replay_interpolates_the_inputs(tmp_path):
+    """The replay feeds the trapezoid's inputs linearly between nodes, as collocated: it
+    follows the optimum more closely than with backward Euler's hold."""
+    from brim_cli.cli.common import load_and_build
+    from brim_cli.model_files.derive import derive
+    from brim_cli.optimal_control.model_file import problem_from_file
+    from brim_cli.optimal_control.replay import held_input, replay
+
+    derived = derive(load_and_build(str(_implicit(tmp_path, "trapezoidal", 180))))
+    fp = problem_from_file(derived)
+    solution = fp.problem.solve(fp.make_guess())
+    assert solution.status == "solved"
+    linear = replay(derived.numeric, derived.built.values, solution)
+    held = replay(derived.numeric, derived.built.values, solution, inputs={
+        name: held_input(solution.t, solution.r[j])
+        for j, name in enumerate(solution.input_names)})
+    assert linear.start_node == 0 and linear.complete
+    # departure after one second, before the open-loop instability dominates
+    early = solution.t[linear.nodes] <= 1.0
+    assert linear.coordinate_deviation[early].max() < \
+        0.5 * held.coordinate_deviation[early].max()
 
 
 def test_python_api_builds_the_same_problem():

@@ -415,13 +415,14 @@ def optimization_class() -> type[BaseModel]:
         duration=(Annotated[FiniteFloat, Field(gt=0)] | FreeDuration, Field(
             description="Fixed duration in s (> 0), or {min, max, guess}.")),
         nodes=(StrictInt, Field(ge=2, le=100_000, description="Number of nodes.")),
-        collocation=(Literal["backward_euler"], Field(
-            default="backward_euler", description="backward_euler, as the SymBRiM paper "
-            "(the trapezoidal and Hermite-Simpson transcriptions of the Python API are not "
-            "yet reliable: docs/optimal_control.md).")),
-        consistent_start=(StrictBool, Field(default=True, description="backward_euler: the "
-                          "first node satisfies the constraints too; false leaves it free, "
-                          "as opty (and the SymBRiM paper) does.")),
+        collocation=(Literal["backward_euler", "trapezoidal", "hermite_simpson"], Field(
+            default="backward_euler", description="backward_euler (first order, as the "
+            "SymBRiM paper), trapezoidal (second order) or hermite_simpson (fourth order, "
+            "with a midpoint per interval); docs/optimal_control.md.")),
+        consistent_start=(StrictBool | None, Field(default=None, description="backward_euler "
+                          "only (default true): the first node satisfies the constraints "
+                          "too; false leaves it free, as opty (and the SymBRiM paper) does. "
+                          "The other collocations impose the constraints at every node.")),
         inputs=(list[Identifier] | None, Field(default=None, max_length=MAX_ITEMS,
                 description="The inputs the optimizer chooses; default all not in "
                 "fixed_inputs.")),
