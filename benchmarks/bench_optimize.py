@@ -11,6 +11,12 @@ NLP with CasADi's automatic differentiation of the whole graph instead of the
 block-assembled Jacobian and Hessian (`OptimalControlProblem.derivatives`).
 
     python benchmarks/bench_optimize.py [--problems 1 2 ...] [--baseline] [--paper-legs]
+    python benchmarks/bench_optimize.py --collocations
+
+``--collocations`` solves problem 1 under each collocation and two grids, the start
+constrained at node 0 (what the implicit collocations need), with MUMPS' pivot tolerance
+at brim_cli's 1e-4 and at IPOPT's default 1e-6 in the same run (docs/optimal_control.md):
+iterations, time in IPOPT, cost, and the order of convergence the costs show.
 
 ``--paper-legs`` adds problems 5 and 6 with the paper's own lumping of the legs into
 the rear frame (``5p``, ``6p``; benchmarks/paper_legs.py), which the table used.
@@ -53,6 +59,56 @@ solution = fp.problem.solve(fp.make_guess())
 print(json.dumps({"objective": solution.objective, "iterations": solution.iterations,
                   "ipopt": fp.problem.timings["ipopt"]}))
 """
+
+
+_COLLOCATION = """
+import json, sys, numpy as np
+from brim_cli.cli.common import load_and_build
+from brim_cli.model_files.derive import derive
+from brim_cli.optimal_control.model_file import problem_from_file
+from brim_cli.optimal_control.problem import Guess
+fp = problem_from_file(derive(load_and_build(sys.argv[1])))
+problem, guess = fp.problem, fp.make_guess()
+problem.collocation, problem.nodes = sys.argv[2], int(sys.argv[3])
+problem.constraints[0].node = 0
+problem.ipopt_options.update({"mumps_pivtol": float(sys.argv[4]), "max_iter": 400})
+old = np.linspace(0, guess.duration, guess.x.shape[1])
+new = np.linspace(0, guess.duration, problem.nodes)
+resample = lambda a: np.array([np.interp(new, old, row) for row in a])
+solution = problem.solve(Guess(resample(guess.x), resample(guess.r), guess.duration, ""))
+print(json.dumps({"objective": solution.objective, "iterations": solution.iterations,
+                  "ipopt": problem.timings["ipopt"], "status": solution.status,
+                  "residual": float(np.max(solution.residuals))}))
+"""
+CASES = [("backward_euler", 180), ("trapezoidal", 90), ("trapezoidal", 180),
+         ("hermite_simpson", 45), ("hermite_simpson", 90)]
+
+
+def collocations() -> None:
+    """Problem 1 under each collocation, with both pivot tolerances (see the docstring)."""
+    model = ROOT / "models" / "paper_lane_change_1.yaml"
+    print(f"\nproblem 1, start at node 0 | pivtol 1e-4: iterations, IPOPT s, cost, largest "
+          f"residual | pivtol 1e-6 (IPOPT's default; at most 400 iterations): iterations, "
+          f"IPOPT s, cost")
+    costs = {}
+    for collocation, nodes in CASES:
+        row = []
+        for pivtol in ("1e-4", "1e-6"):
+            done = subprocess.run([sys.executable, "-c", _COLLOCATION, str(model), collocation,
+                                   str(nodes), pivtol], capture_output=True, text=True,
+                                  check=True)
+            row.append(json.loads(done.stdout.strip().splitlines()[-1]))
+        new, old = row
+        costs[collocation, nodes] = new["objective"]
+        print(f"{collocation:>16} {nodes:>4} | {new['iterations']:>4} {new['ipopt']:>6.1f} "
+              f"{new['objective']:.6e} {new['residual']:.0e} {new['status']} | "
+              f"{old['iterations']:>4} {old['ipopt']:>6.1f} {old['objective']:.6e} "
+              f"{old['status']}")
+    best = costs["hermite_simpson", 90]
+    coarse = costs["trapezoidal", 90] - best
+    fine = costs["trapezoidal", 180] - best
+    print(f"trapezoid's cost error against Hermite-Simpson on 90 nodes: {coarse:.3e} on 90, "
+          f"{fine:.3e} on 180 nodes: ratio {coarse / fine:.2f} (second order: 4)")
 
 
 def _model(problem: int | str) -> Path:
@@ -102,7 +158,12 @@ def main() -> None:
     parser.add_argument("--baseline", action="store_true")
     parser.add_argument("--paper-legs", action="store_true", help="also problems 5 and 6 "
                         "with the paper's lumping of the legs (benchmarks/paper_legs.py)")
+    parser.add_argument("--collocations", action="store_true", help="problem 1 under each "
+                        "collocation, with both MUMPS pivot tolerances")
     args = parser.parse_args()
+    if args.collocations:
+        collocations()
+        return
     problems: list[int | str] = list(args.problems)
     if args.paper_legs:
         problems += ["5p", "6p"]
