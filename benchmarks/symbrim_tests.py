@@ -7,10 +7,25 @@ pytest-xdist if installed) and this script prints the passed / failed / error
 counts and the most frequent failure reasons, grouped by exception message.
 SymBRiM's tests are never copied into this repository.
 
+The issue's target is counted exactly against ``symbrim_exclusions.toml`` (next to
+this script): every SymBRiM test that fails *because* it asserts on a private
+attribute or on a deliberate difference documented in docs/from_symbrim.md is
+listed there by node id, with its category and reason. The countable denominator
+is the number of tests SymBRiM collects minus the listed ones; a listed test is
+out of numerator and denominator whatever its outcome, and one that passes is
+reported as stale (remove it from the file). A test SymBRiM collects that does not
+collect here counts as failing.
+
+``--data DIR`` (a BicycleParameters ``data`` folder, or a git copy of
+moorepants/BicycleParameters) puts the parametrization data where SymBRiM's
+``tests/test_utilities/test_parametrize.py`` looks for it, as SymBRiM's CI does;
+without it those tests skip, for SymBRiM too.
+
 Usage::
 
     python benchmarks/symbrim_tests.py [--repo GIT_DIR] [--tag v0.1.0]
         [-n 2] [--timeout 120] [--top 25] [-k EXPR] [--keep DIR] [--json FILE]
+        [--data DIR] [--exclusions FILE]
 
 ``--repo`` is a clone (bare or not) of https://github.com/mechmotum/symbrim;
 without it the script uses ``$SYMBRIM_REPO``, else clones into a temporary folder.
@@ -27,7 +42,7 @@ import re
 import subprocess
 import sys
 import tempfile
-import xml.etree.ElementTree as ET
+import tomllib
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -39,12 +54,53 @@ SYMBRIM_COLLECTS = {"v0.1.0": 486}
 
 _IMPORT = re.compile(r"^(\s*)(from|import)\s+symbrim\b", re.MULTILINE)
 
-# A per-test time limit without pytest-timeout: SIGALRM in the test's process.
+EXCLUSIONS = Path(__file__).with_name("symbrim_exclusions.toml")
+GUIDE = ROOT / "docs" / "from_symbrim.md"
+CATEGORIES = ("private", "difference")
+
+# A per-test time limit without pytest-timeout: SIGALRM in the test's process. The
+# outcome of every test by node id (phases merged) goes to $BRIM_SYMBRIM_RESULTS,
+# written by the controlling process only (pytest-xdist forwards the reports).
 _CONFTEST = '''
+import json
+import os
 import signal
 import pytest
 
 LIMIT = {timeout}
+_RESULTS = {{}}
+
+
+def _message(report):
+    crash = getattr(report.longrepr, "reprcrash", None)
+    if crash is not None:
+        return crash.message
+    if isinstance(report.longrepr, tuple):  # a skip: (path, line, reason)
+        return str(report.longrepr[-1])
+    return str(report.longrepr or "")
+
+
+def pytest_runtest_logreport(report):
+    entry = _RESULTS.setdefault(report.nodeid, {{"outcome": "passed", "message": ""}})
+    if report.failed:
+        if entry["outcome"] in ("passed", "skipped"):
+            entry["outcome"] = "failed" if report.when == "call" else "error"
+            entry["message"] = _message(report)
+    elif report.skipped and entry["outcome"] == "passed":
+        entry["outcome"], entry["message"] = "skipped", _message(report)
+
+
+def pytest_collectreport(report):
+    if report.failed or report.skipped:
+        _RESULTS[report.nodeid] = {{"outcome": "error" if report.failed else "skipped",
+                                   "message": _message(report), "collection": True}}
+
+
+def pytest_sessionfinish(session):
+    if hasattr(session.config, "workerinput"):
+        return
+    with open(os.environ["BRIM_SYMBRIM_RESULTS"], "w") as stream:
+        json.dump(_RESULTS, stream, indent=1, sort_keys=True)
 
 
 @pytest.hookimpl(hookwrapper=True)
@@ -93,6 +149,22 @@ def export_tests(repo: Path, tag: str, dest: Path, timeout: int) -> Path:
     return tests
 
 
+def export_data(source: Path, dest: Path) -> None:
+    """Put BicycleParameters' ``data`` folder at ``dest/data`` (SymBRiM's CI does so).
+
+    ``source`` is that folder itself or a git copy of moorepants/BicycleParameters.
+    """
+    target = dest / "data"
+    if target.exists():
+        return
+    if (source / "bicycles").is_dir():
+        target.symlink_to(source.resolve(), target_is_directory=True)
+        return
+    archive = subprocess.run(["git", "-C", str(source), "archive", "HEAD", "data"],
+                             check=True, capture_output=True).stdout
+    subprocess.run(["tar", "-x", "-C", str(dest)], input=archive, check=True)
+
+
 def has_xdist() -> bool:
     try:
         import xdist  # noqa: F401
@@ -101,15 +173,66 @@ def has_xdist() -> bool:
     return True
 
 
-def reason(case: ET.Element) -> tuple[str, str] | None:
-    for tag in ("failure", "error"):
-        node = case.find(tag)
-        if node is not None:
-            message = (node.get("message") or node.text or "").strip().splitlines()
-            first = message[0] if message else tag
-            first = re.sub(r"0x[0-9a-f]+", "0x..", first)[:160]
-            return tag, first
-    return None
+def _slug(heading: str) -> str:
+    """GitHub's anchor of a Markdown heading."""
+    text = re.sub(r"[^\w\- ]", "", heading.strip().lower())
+    return text.replace(" ", "-")
+
+
+def guide_anchors(guide: Path = GUIDE) -> set[str]:
+    return {_slug(line.lstrip("#")) for line in guide.read_text().splitlines()
+            if line.startswith("#")}
+
+
+def load_exclusions(path: Path = EXCLUSIONS) -> dict[str, tuple[str, str]]:
+    """Node id -> (category, reason); checks every category against the guide."""
+    anchors = guide_anchors()
+    listed: dict[str, tuple[str, str]] = {}
+    for group in tomllib.loads(path.read_text())["group"]:
+        category, why = group["category"], group["reason"]
+        kind, _, anchor = category.partition(":")
+        if kind not in CATEGORIES or (kind == "difference") != bool(anchor):
+            raise ValueError(f"{path.name}: unknown category {category!r}")
+        if anchor and anchor not in anchors:
+            raise ValueError(f"{path.name}: {category!r} names no heading of {GUIDE.name}")
+        for node in group["tests"]:
+            if node in listed:
+                raise ValueError(f"{path.name}: {node} is listed twice")
+            listed[node] = (category, why)
+    return listed
+
+
+def account(results: dict[str, dict], reference: int,
+            listed: dict[str, tuple[str, str]]) -> list[str]:
+    """The exact accounting of the target, as printable lines."""
+    collections_out = {k for k, v in results.items() if v.get("collection")}
+    tests = {k: v["outcome"] for k, v in results.items() if not v.get("collection")}
+    passed = sum(o == "passed" for o in tests.values())
+    absent = reference - len(tests)
+    excluded = {k: v for k, v in listed.items() if k in tests}
+    stale = sorted(k for k in excluded if tests[k] == "passed")
+    uncollected = sorted(k for k in listed if k not in tests
+                         and any(k.startswith(c + "::") for c in collections_out))
+    missing = sorted(k for k in listed if k not in tests and k not in uncollected)
+    countable = reference - len(excluded) - len(uncollected)
+    counted_passes = passed - len(stale)
+    per_category = collections.Counter(c for c, _ in excluded.values())
+    per_category.update(listed[k][0] for k in uncollected)
+    lines = [f"Raw: {passed} passed of the {reference} tests SymBRiM collects "
+             f"({100 * passed / reference:.1f}%); {len(tests)} collected here, "
+             f"{max(absent, 0)} not collected (counted as failing)",
+             f"Excluded ({EXCLUSIONS.name}): {len(excluded) + len(uncollected)}  "
+             + ", ".join(f"{c}: {n}" for c, n in sorted(per_category.items())),
+             f"Target: {counted_passes} passed of {countable} countable "
+             f"({100 * counted_passes / max(countable, 1):.1f}%)"]
+    if stale:
+        lines.append(f"\n!!! {len(stale)} excluded tests PASS (out of both counts; "
+                     f"remove them from {EXCLUSIONS.name}):")
+        lines += [f"    {k}" for k in stale]
+    if missing:
+        lines.append(f"\n!!! {len(missing)} listed ids NOT FOUND among the tests run:")
+        lines += [f"    {k}" for k in missing]
+    return lines
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -121,19 +244,24 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--top", type=int, default=25)
     parser.add_argument("-k", dest="keyword")
     parser.add_argument("--keep", help="export the tests here and keep them")
-    parser.add_argument("--json", help="write the outcome of every test to this file")
+    parser.add_argument("--json", help="write the outcome and message of every test here")
+    parser.add_argument("--data", default=os.environ.get("BICYCLEPARAMETERS_DATA"),
+                        help="BicycleParameters' data folder or a git copy of its repo")
+    parser.add_argument("--exclusions", default=str(EXCLUSIONS))
     parser.add_argument("paths", nargs="*", help="test files relative to tests/")
     args = parser.parse_args(argv)
+    listed = load_exclusions(Path(args.exclusions))
 
     with tempfile.TemporaryDirectory(prefix="symbrim_tests_") as tmp:
         work = Path(args.keep) if args.keep else Path(tmp)
         work.mkdir(parents=True, exist_ok=True)
         repo = find_repo(args.repo, Path(tmp))
         tests = export_tests(repo, args.tag, work, args.timeout)
-        junit = Path(tmp) / "junit.xml"
+        if args.data:
+            export_data(Path(args.data), work)
+        report = Path(tmp) / "results.json"
         command = [sys.executable, "-m", "pytest", "-c", str(work / "pytest.ini"),
-                   "--rootdir", str(work), "-q", "-p", "no:cacheprovider",
-                   f"--junitxml={junit}", "-o", "junit_family=xunit1"]
+                   "--rootdir", str(work), "-q", "-p", "no:cacheprovider"]
         if args.workers > 1 and has_xdist():
             command += ["-n", str(args.workers)]
         if args.keyword:
@@ -141,41 +269,29 @@ def main(argv: list[str] | None = None) -> int:
         command += [str(tests / p) for p in args.paths] or [str(tests)]
         env = {**os.environ, "PYTHONPATH": os.pathsep.join(
             [str(ROOT), str(work), os.environ.get("PYTHONPATH", "")]),
-            "MPLBACKEND": "Agg"}
+            "MPLBACKEND": "Agg", "BRIM_SYMBRIM_RESULTS": str(report)}
         proc = subprocess.run(command, cwd=work, env=env, capture_output=True, text=True)
-        if not junit.exists():
+        if not report.exists():
             print(proc.stdout[-5000:], proc.stderr[-5000:], sep="\n", file=sys.stderr)
             return 2
-        counts: collections.Counter[str] = collections.Counter()
-        reasons: collections.Counter[str] = collections.Counter()
-        outcome: dict[str, str] = {}
-        for case in ET.parse(junit).iter("testcase"):
-            name = f"{case.get('classname')}::{case.get('name')}"
-            if case.find("skipped") is not None:
-                kind = "skipped"
-            elif (found := reason(case)) is not None:
-                kind, message = found
-                kind = "failed" if kind == "failure" else "error"
-                reasons[message] += 1
-            else:
-                kind = "passed"
-            counts[kind] += 1
-            outcome[name] = kind
+        results = json.loads(report.read_text())
+    counts = collections.Counter(v["outcome"] for v in results.values())
+    reasons = collections.Counter(
+        re.sub(r"0x[0-9a-f]+", "0x..", (v["message"].strip().splitlines() or [""])[0])[:160]
+        for v in results.values() if v["outcome"] in ("failed", "error"))
     total = sum(counts.values())
     print(f"SymBRiM {args.tag} tests on brim_cli.symbrim: "
           f"{counts['passed']} passed, {counts['failed']} failed, {counts['error']} errors, "
-          f"{counts['skipped']} skipped, of {total} "
-          f"({100 * counts['passed'] / max(total, 1):.0f}% passed)")
+          f"{counts['skipped']} skipped, of {total} reported")
     reference = SYMBRIM_COLLECTS.get(args.tag)
     if reference and not args.paths and not args.keyword:
-        print(f"Against the {reference} tests SymBRiM collects: {counts['passed']} passed "
-              f"({100 * counts['passed'] / reference:.0f}%)")
+        print("\n".join(account(results, reference, listed)))
     if reasons:
         print(f"\nTop failure reasons (of {len(reasons)} distinct):")
         for message, n in reasons.most_common(args.top):
             print(f"{n:5d}  {message}")
     if args.json:
-        Path(args.json).write_text(json.dumps(outcome, indent=1, sort_keys=True))
+        Path(args.json).write_text(json.dumps(results, indent=1, sort_keys=True))
     return 0
 
 
