@@ -20,7 +20,8 @@ __all__ = ["Registry"]
 
 
 def _all_subclasses(base: type) -> set[type]:
-    found: set[type] = set()
+    """``base`` and every public class derived from it (SymBRiM registers the bases too)."""
+    found: set[type] = {base}
     stack = [base]
     while stack:
         for sub in stack.pop().__subclasses__():
