@@ -113,3 +113,47 @@ def test_in_a_bicycle(classes):
     rate = omega.dot(bike.rear_wheel.rotation_axis)
     assert sm.simplify(power + c_rr * rate**2) == 0
     assert len(system.q_ind) == 7 and len(system.u_ind) == 3
+
+
+def test_registry_holds_the_bases_too():
+    from brim_cli.symbrim.rider import PinElbowStickLeftArm, PinElbowTorque
+
+    arm = PinElbowStickLeftArm("arm")
+    with_bases = Registry().get_matching_load_groups(arm, drop_abstract=False)
+    assert {LoadGroupBase, PinElbowTorque} <= set(with_bases)
+    assert LoadGroupBase not in Registry().get_matching_load_groups(arm)
+
+
+@pytest.mark.parametrize(("args", "kwargs", "expected"), [
+    ((2.0,), {}, {"ixx": 2.0}),
+    ((1, 2, 3), {"ixz": 4}, {"ixx": 1, "iyy": 2, "izz": 3, "izx": 4}),
+    (([[1, 4, 6], [4, 2, 5], [6, 5, 3]],), {},
+     {"ixx": 1, "iyy": 2, "izz": 3, "ixy": 4, "iyz": 5, "izx": 6}),
+])
+def test_get_inertia_vals_keys_are_the_body_inertia_symbols(args, kwargs, expected):
+    from sympy.physics.mechanics import RigidBody
+
+    from brim_cli.symbrim.utilities.parametrize import get_inertia_vals
+
+    body = RigidBody("body")
+    values = get_inertia_vals(body, *args, **kwargs)
+    matrix = body.central_inertia.to_matrix(body.frame)
+    assert set(values) <= set(matrix)  # the keys are the body's own inertia entries
+    assert {str(k)[len("body_"):]: v for k, v in values.items()} == expected
+    with pytest.raises(TypeError):
+        get_inertia_vals(body, iqq=1)
+
+
+def test_get_inertia_vals_from_yeadon_turns_z_up_into_z_down():
+    import numpy as np
+    from sympy.physics.mechanics import RigidBody
+
+    from brim_cli.symbrim.utilities.parametrize import get_inertia_vals_from_yeadon
+
+    body = RigidBody("body")
+    # yeadon: x to the left, y backwards, z up; the rider: x forward, y right, z down.
+    yeadon = np.array([[1.0, 0.1, 0.0], [0.1, 2.0, 0.0], [0.0, 0.0, 3.0]])
+    values = {str(k)[len("body_"):]: v for k, v in
+              get_inertia_vals_from_yeadon(body, yeadon).items()}
+    assert values["ixx"] == pytest.approx(2.0) and values["iyy"] == pytest.approx(1.0)
+    assert values["izz"] == pytest.approx(3.0) and values["ixy"] == pytest.approx(0.1)

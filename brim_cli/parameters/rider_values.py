@@ -14,7 +14,8 @@ import numpy as np
 
 from brim_cli.parameters.values import BicycleParameterError
 
-__all__ = ["YEADON_TO_RIDER", "human_of", "segment_inertia", "combined", "distance"]
+__all__ = ["YEADON_TO_RIDER", "body_inertia_values", "body_inertia_values_from_yeadon",
+           "combined", "distance", "human_of", "segment_inertia"]
 
 YEADON_TO_RIDER = np.array([[0.0, -1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
 
@@ -66,3 +67,47 @@ def inertia_values(entries: dict[tuple[int, int], Any], matrix: np.ndarray) -> d
 
     return {value: float(matrix[i, j]) for (i, j), value in entries.items()
             if isinstance(value, sm.Symbol)}
+
+
+_COMPONENTS = {"ixx": (0, 0), "iyy": (1, 1), "izz": (2, 2), "ixy": (0, 1), "iyz": (1, 2),
+               "izx": (0, 2), "iyx": (0, 1), "izy": (1, 2), "ixz": (0, 2)}
+
+
+def body_inertia_values(body: Any, *values: Any, **components: Any) -> dict:
+    """Values for the entries of a body's central inertia, keyed by those entries.
+
+    ``values`` are ``ixx, iyy, izz, ixy, iyz, izx`` in that order (as many as
+    given), or a single 3 x 3 matrix; ``components`` name entries (``ixz`` is
+    ``izx``, ...). The keys are the elements of the body's inertia matrix in its
+    own frame (its inertia symbols); entries that are zero there are left out.
+
+    Examples
+    --------
+    >>> from sympy.physics.mechanics import RigidBody
+    >>> values = body_inertia_values(RigidBody("b"), 1, 2, izx=3)
+    >>> {str(k): v for k, v in values.items()}
+    {'b_ixx': 1, 'b_iyy': 2, 'b_izx': 3}
+    """
+    if values and np.size(values[0]) == 9:
+        matrix = np.asarray(values[0]).reshape(3, 3)
+        given = {name: matrix[_COMPONENTS[name]] for name in
+                 ("ixx", "iyy", "izz", "ixy", "iyz", "izx")}
+    else:
+        given = dict(zip(("ixx", "iyy", "izz", "ixy", "iyz", "izx"), values))
+    unknown = set(components) - set(_COMPONENTS)
+    if unknown:
+        raise TypeError(f"unknown inertia components {sorted(unknown)}; "
+                        f"use {sorted(_COMPONENTS)}")
+    given.update(components)
+    entries = body.central_inertia.to_matrix(body.frame)
+    out: dict = {}
+    for name, value in given.items():
+        entry = entries[_COMPONENTS[name]]
+        if entry != 0:
+            out[entry] = value
+    return out
+
+
+def body_inertia_values_from_yeadon(body: Any, inertia: Any) -> dict:
+    """`body_inertia_values` of a yeadon inertia (z up, y backwards) in rider axes."""
+    return body_inertia_values(body, to_rider_frame(inertia))

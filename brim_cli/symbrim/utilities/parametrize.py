@@ -2,5 +2,8 @@
 
 from __future__ import annotations
 
+from brim_cli.parameters.rider_values import body_inertia_values as get_inertia_vals
+from brim_cli.parameters.rider_values import (
+    body_inertia_values_from_yeadon as get_inertia_vals_from_yeadon)
 
-__all__ = []
+__all__ = ["get_inertia_vals", "get_inertia_vals_from_yeadon"]
