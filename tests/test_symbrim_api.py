@@ -157,3 +157,29 @@ def test_get_inertia_vals_from_yeadon_turns_z_up_into_z_down():
               get_inertia_vals_from_yeadon(body, yeadon).items()}
     assert values["ixx"] == pytest.approx(2.0) and values["iyy"] == pytest.approx(1.0)
     assert values["izz"] == pytest.approx(3.0) and values["ixy"] == pytest.approx(0.1)
+
+
+def test_a_new_split_can_be_assigned_in_either_order():
+    bike = WhippleBicycle("bike")
+    bike.ground = FlatGround("ground")
+    bike.rear_frame = RigidRearFrame("rear_frame")
+    bike.front_frame = RigidFrontFrame("front_frame")
+    bike.rear_wheel = KnifeEdgeWheel("rear_wheel")
+    bike.front_wheel = KnifeEdgeWheel("front_wheel")
+    bike.rear_tire = NonHolonomicTire("rear_tire")
+    bike.front_tire = NonHolonomicTire("front_tire")
+    bike.define_all()
+    system = bike.to_system()
+    pitch, rear_wheel = bike.q[4], bike.q[5]
+    assert list(system.q_dep) == [pitch]
+    # As in SymBRiM's tests: all but one coordinate made independent first ...
+    system.q_ind = [q for q in bike.q if q != rear_wheel]
+    assert pitch in system.q_ind and list(system.q_dep) == []
+    # ... then the dependent one named, which leaves the independent side.
+    system.q_dep = [pitch]
+    assert pitch not in system.q_ind and list(system.q_dep) == [pitch]
+    assert rear_wheel not in [*system.q_ind, *system.q_dep]  # sympy's rule: as assigned
+    system.u_dep = [bike.u[0]]
+    assert bike.u[0] not in system.u_ind
+    with pytest.raises(ValueError):  # one list naming a coordinate twice is still an error
+        system.q_ind = [pitch, pitch]
