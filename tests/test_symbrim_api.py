@@ -183,3 +183,45 @@ def test_a_new_split_can_be_assigned_in_either_order():
     assert bike.u[0] not in system.u_ind
     with pytest.raises(ValueError):  # one list naming a coordinate twice is still an error
         system.q_ind = [pitch, pitch]
+
+
+def test_plot_objects_draw_the_components_added():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from brim_cli.symbrim.rider import (
+        PlanarPelvis, Rider, SphericalLeftHip, TwoPinLegTorque, TwoPinStickLeftLeg)
+    from brim_cli.symbrim.utilities.plotting import (
+        PlotConnection, PlotLoadGroup, PlotModel, Plotter)
+
+    rider = Rider("rider")
+    rider.pelvis = PlanarPelvis("pelvis")
+    rider.left_leg = TwoPinStickLeftLeg("left_leg")
+    rider.left_hip = SphericalLeftHip("left_hip")
+    torque = TwoPinLegTorque("left_leg")
+    rider.left_leg.add_load_groups(torque)
+    rider.define_all()
+
+    whole = Plotter.from_model(rider)
+    assert isinstance(whole.get_plot_object(rider.left_hip), PlotConnection)
+    assert isinstance(whole.get_plot_object(torque), PlotLoadGroup)
+    # The hip's plot object under the rider leaves the pelvis and leg to the rider's.
+    assert whole.get_plot_object(rider.left_hip).submodels == ()
+    pelvis_objects = [obj for root in whole.plot_objects for obj in root
+                      if isinstance(obj, PlotModel) and obj.model is rider.pelvis]
+    assert len(pelvis_objects) == 1
+
+    leg_only = Plotter(rider.system.frame, rider.system.fixed_point)
+    leg_only.add_model(rider.left_leg)
+    assert leg_only.get_plot_object(rider.pelvis) is None
+    assert 0 < len(leg_only.items) < len(whole.items)
+    with pytest.raises(TypeError):
+        PlotModel(rider.system.frame, rider.system.fixed_point, rider.left_hip)
+
+    # It draws as brim_cli's Plotter does: numbers for every symbol, then lines.
+    symbols = sorted(rider.get_all_symbols(), key=str)
+    system = rider.to_system()
+    states = [*system.q, *system.u]
+    whole.lambdify_system((states, [], symbols))
+    whole.evaluate_system([0.1] * len(states), [], [0.3] * len(symbols))
+    assert len(whole.plot()) == len(whole.items)
