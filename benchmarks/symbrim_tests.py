@@ -252,7 +252,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     listed = load_exclusions(Path(args.exclusions))
 
-    with tempfile.TemporaryDirectory(prefix="symbrim_tests_") as tmp:
+    # No "tests" in the folder name: SymBRiM finds its data folder by that word.
+    with tempfile.TemporaryDirectory(prefix="symbrim_run_") as tmp:
         work = Path(args.keep) if args.keep else Path(tmp)
         work.mkdir(parents=True, exist_ok=True)
         repo = find_repo(args.repo, Path(tmp))

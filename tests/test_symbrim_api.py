@@ -189,6 +189,7 @@ def test_plot_objects_draw_the_components_added():
     import matplotlib
 
     matplotlib.use("Agg")
+    from brim_cli.simulation.plotter import Circle, Line
     from brim_cli.symbrim.rider import (
         PlanarPelvis, Rider, SphericalLeftHip, TwoPinLegTorque, TwoPinStickLeftLeg)
     from brim_cli.symbrim.utilities.plotting import (
@@ -215,6 +216,10 @@ def test_plot_objects_draw_the_components_added():
     leg_only.add_model(rider.left_leg)
     assert leg_only.get_plot_object(rider.pelvis) is None
     assert 0 < len(leg_only.items) < len(whole.items)
+    leg = leg_only.get_plot_object(rider.left_leg)
+    # Its children: the leg's own lines, then the plot object of its load group.
+    assert isinstance(leg.children[0], (Line, Circle))
+    assert leg.children[-1] is leg.load_groups[0]
     with pytest.raises(TypeError):
         PlotModel(rider.system.frame, rider.system.fixed_point, rider.left_hip)
 

@@ -25,7 +25,15 @@ from dataclasses import dataclass
 from sympy import Expr
 from sympy.physics.mechanics import Force, Point, ReferenceFrame, Vector
 
-__all__ = ["AuxiliaryData", "AuxiliaryDataHandler"]
+__all__ = ["AuxiliaryData", "AuxiliaryDataHandler", "VelocityOrderError"]
+
+
+class VelocityOrderError(RuntimeError, ValueError):
+    """`AuxiliaryDataHandler.apply_speeds` called twice, or its results asked before it.
+
+    A call out of order (a RuntimeError); also a ValueError, which is what
+    SymBRiM's handler raises, so code written for either catches it.
+    """
 
 
 @dataclass(frozen=True)
@@ -157,7 +165,7 @@ class AuxiliaryDataHandler:
     def apply_speeds(self) -> None:
         """Set the inertial velocity of every point in the position tree."""
         if self.applied:
-            raise RuntimeError("The velocities have already been computed.")
+            raise VelocityOrderError("The velocities have already been computed.")
         frame = self.inertial_frame
         parent = self.position_tree()
         children: dict[Point, list[Point]] = {p: [] for p in parent}
@@ -189,7 +197,7 @@ class AuxiliaryDataHandler:
     def get_auxiliary_velocity(self, point: Point) -> Vector:
         """The auxiliary part of the velocity of ``point``."""
         if not self.applied:
-            raise RuntimeError("The velocities have not been computed yet.")
+            raise VelocityOrderError("The velocities have not been computed yet.")
         try:
             return self._aux_velocity[point]
         except KeyError:

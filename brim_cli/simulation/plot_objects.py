@@ -56,9 +56,10 @@ class PlotComponent:
         self._children: list[PlotComponent] = []
 
     @property
-    def children(self) -> tuple[PlotComponent, ...]:
-        """The plot objects of the components below this one."""
-        return tuple(self._children)
+    def children(self) -> tuple[Line | Circle | PlotComponent, ...]:
+        """What this object draws: the component's own lines and circles, then the
+        plot objects of the components below it."""
+        return (*self.items, *self._children)
 
     def __iter__(self) -> Iterator[PlotComponent]:
         """This object and every object below it, depth first."""
