@@ -230,3 +230,36 @@ def test_plot_objects_draw_the_components_added():
     whole.lambdify_system((states, [], symbols))
     whole.evaluate_system([0.1] * len(states), [], [0.3] * len(symbols))
     assert len(whole.plot()) == len(whole.items)
+
+
+def test_a_connection_needs_the_symbols_of_the_models_it_joins(classes):
+    tire_cls, load_group_cls = classes
+    bike = bicycle(tire_cls, load_group_cls)
+    bike.define_all()
+    tire_symbols = bike.rear_tire.get_all_symbols()
+    assert bike.rear_wheel.radius in tire_symbols
+    assert bike.rear_wheel.get_all_symbols() <= tire_symbols
+    assert bike.front_wheel.radius not in tire_symbols
+    assert not set(bike.q) & tire_symbols  # coordinates are still left out
+
+
+def test_noncontributing_force_acts_at_an_unpositioned_point():
+    from sympy.physics.mechanics import Point, ReferenceFrame, dynamicsymbols
+
+    from brim_cli.symbrim.core.auxiliary import AuxiliaryDataHandler
+
+    frame, origin = ReferenceFrame("N"), Point("O")
+    x, u_aux, f_aux = dynamicsymbols("x u_aux f_aux")
+    cart = origin.locatenew("cart", x * frame.x)
+    handler = AuxiliaryDataHandler(frame, origin)
+    handler.add_noncontributing_force(cart, frame.y, u_aux, f_aux)
+    with pytest.raises(ValueError):  # SymBRiM's type; also a RuntimeError (order)
+        handler.get_auxiliary_velocity(cart)
+    handler.apply_speeds()
+    with pytest.raises(RuntimeError):
+        handler.apply_speeds()
+    (load,) = handler.create_loads()
+    assert load.point.vel(frame) == u_aux * frame.y and load.force == f_aux * frame.y
+    with pytest.raises(ValueError):
+        load.point.pos_from(origin)
+    assert cart.vel(frame) == x.diff() * frame.x + u_aux * frame.y

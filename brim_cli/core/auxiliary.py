@@ -69,8 +69,13 @@ class AuxiliaryData:
         return self.speed_symbol * self.direction
 
     def get_load(self, inertial_frame: ReferenceFrame) -> Force:
-        """The force, at a point that moves with the auxiliary speed only."""
-        point = self.location.locatenew(f"{self.location.name}_aux", 0)
+        """The force, at a point that moves with the auxiliary speed only.
+
+        The point is not positioned (as in SymBRiM): it exists only to give the
+        force its virtual velocity, and a position would put it into the tree of
+        points whose velocities `AuxiliaryDataHandler.apply_speeds` computes.
+        """
+        point = Point(f"{self.location.name}_aux")
         point.set_vel(inertial_frame, self.speed_symbol * self.direction)
         return Force(point, self.load_symbol * self.direction)
 

@@ -964,6 +964,17 @@ class ConnectionBase(BrimBase, abstract=True):
         """The assigned models the connection joins."""
         return tuple(v for k in self.model_slots if (v := getattr(self, k)) is not None)
 
+    def get_all_symbols(self) -> set[sm.Basic]:
+        """Every symbol the connection, its load groups and the models it joins need.
+
+        The joined models are part of what a connection needs values for (as
+        in SymBRiM): a tyre's equations contain the wheel's radius.
+        """
+        found = super().get_all_symbols()
+        for model in self.submodels:
+            found |= model.get_all_symbols()
+        return found
+
     @classmethod
     def slots(cls) -> dict[str, Slot]:
         """The model slots."""

@@ -184,7 +184,10 @@ def _uniform_field_potential(load: Force, system: System, to_u: Any,
     vector = load.vector.to_matrix(frame)
     if _dyn(vector) or any(s in plain.values() for e in vector for s in _free(to_u(e))):
         return sm.S.Zero
-    position = load.point.pos_from(system.fixed_point).to_matrix(frame)
+    try:
+        position = load.point.pos_from(system.fixed_point).to_matrix(frame)
+    except ValueError:  # a point with a virtual velocity only (a noncontributing force)
+        return sm.S.Zero
     return -to_u(vector.dot(position))
 
 
