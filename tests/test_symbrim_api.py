@@ -263,3 +263,16 @@ def test_noncontributing_force_acts_at_an_unpositioned_point():
     with pytest.raises(ValueError):
         load.point.pos_from(origin)
     assert cart.vel(frame) == x.diff() * frame.x + u_aux * frame.y
+
+
+def test_a_contact_point_not_positioned_from_the_ground_is_not_on_it():
+    ground, wheel, tire = FlatGround("ground"), KnifeEdgeWheel("wheel"), NonHolonomicTire("tire")
+    tire.ground, tire.wheel = ground, wheel
+    for model in (ground, wheel):
+        model.define_objects()
+        model.define_kinematics()
+    tire.define_objects()
+    tire.contact_point.set_pos(wheel.center, wheel.radius * ground.frame.z)
+    assert not tire.on_ground  # positioned from the wheel only: no path to the ground
+    tire.contact_point.set_pos(ground.origin, 0)
+    assert tire.on_ground

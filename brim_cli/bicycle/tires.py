@@ -118,7 +118,10 @@ class TireBase(ConnectionBase, abstract=True):
         if self._on_ground is None:
             if not self._contact_point._pos_dict:
                 return False
-            height = self._contact_point.pos_from(self.ground.origin).dot(self._normal())
+            try:
+                height = self._contact_point.pos_from(self.ground.origin).dot(self._normal())
+            except ValueError:  # positioned, but not (yet) from the ground: not on it
+                return False
             self._on_ground = bool(check_zero(height))
         return self._on_ground
 
