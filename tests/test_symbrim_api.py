@@ -276,3 +276,22 @@ def test_a_contact_point_not_positioned_from_the_ground_is_not_on_it():
     assert not tire.on_ground  # positioned from the wheel only: no path to the ground
     tire.contact_point.set_pos(ground.origin, 0)
     assert tire.on_ground
+
+
+@pytest.mark.parametrize(("parts", "in_system"), [
+    ({}, ()),
+    ({"front_frame": RigidFrontFrame}, (1,)),
+    ({"rear_wheel": KnifeEdgeWheel}, (0,)),
+])
+def test_stationary_bicycle_keeps_every_coordinate_and_uses_those_of_its_parts(
+        parts, in_system):
+    from brim_cli.symbrim.bicycle import RigidRearFrame, StationaryBicycle
+
+    bike = StationaryBicycle("trainer")
+    bike.rear_frame = RigidRearFrame("rear_frame")
+    for name, cls in parts.items():
+        setattr(bike, name, cls(name))
+    bike.define_all()
+    assert len(bike.q) == len(bike.u) == 3
+    assert set(bike.system.q) == {bike.q[i] for i in in_system}
+    assert len(bike.system.kdes) == len(in_system)

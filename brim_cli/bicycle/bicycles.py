@@ -213,7 +213,9 @@ class StationaryBicycle(BicycleBase):
     """A bicycle on a stationary trainer: the rear frame is fixed in space.
 
     Coordinates ``<name>_q1`` (rear wheel angle), ``q2`` (steer angle) and
-    ``q3`` (front wheel angle), for the parts that are present.
+    ``q3`` (front wheel angle). ``q`` always holds all three (as in SymBRiM); the
+    System has those of the parts present (the rear wheel angle also with cranks
+    but no rear wheel, since the cranks turn with it).
     """
 
     def _define_objects(self) -> None:
@@ -249,7 +251,7 @@ class StationaryBicycle(BicycleBase):
                 rear.wheel_hub.to_valid_joint_arg(f"{rear.name}_wheel_hub"),
                 self.rear_wheel.body, q[0], u[0], rear.wheel_hub.point,
                 self.rear_wheel.center, rear.wheel_hub.axis, self.rear_wheel.rotation_axis))
-        else:
+        elif self.cranks is not None:  # the cranks turn with the rear wheel's angle
             self.system.add_coordinates(q[0])
             self.system.add_speeds(u[0])
             self.system.add_kdes(u[0] - q[0].diff(_t))
@@ -261,9 +263,6 @@ class StationaryBicycle(BicycleBase):
                 self.front_wheel.center, front.wheel_hub.axis,
                 self.front_wheel.rotation_axis))
         self.system.add_joints(*joints)
-        used = set(self.system.q)
-        self.q = sm.Matrix([qi for qi in q if qi in used])
-        self.u = sm.Matrix([ui for ui in u if ui in set(self.system.u)])
         if self.cranks is not None:
             self._couple_cranks(q[0])
 
