@@ -295,3 +295,36 @@ def test_stationary_bicycle_keeps_every_coordinate_and_uses_those_of_its_parts(
     assert len(bike.q) == len(bike.u) == 3
     assert set(bike.system.q) == {bike.q[i] for i in in_system}
     assert len(bike.system.kdes) == len(in_system)
+
+
+def _harness():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "symbrim_tests.py"
+    spec = importlib.util.spec_from_file_location("symbrim_tests", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_every_exclusion_names_a_heading_of_the_guide():
+    listed = _harness().load_exclusions()  # raises on an unknown category or anchor
+    assert listed and all(why for _, why in listed.values())
+    assert {c.partition(":")[0] for c, _ in listed.values()} == {"private", "difference"}
+
+
+def test_the_accounting_drops_listed_tests_and_reports_stale_and_unknown_ones():
+    harness = _harness()
+    results = {"t.py::a": {"outcome": "passed"}, "t.py::b": {"outcome": "failed"},
+               "t.py::c": {"outcome": "passed"}, "t.py::d": {"outcome": "failed"},
+               "u.py": {"outcome": "error", "collection": True}}
+    listed = {"t.py::b": ("private", "r"), "t.py::c": ("private", "r"),
+              "u.py::x": ("difference:x", "r"), "v.py::gone": ("private", "r")}
+    lines = "\n".join(harness.account(results, 10, listed))
+    # 10 collected upstream; 4 reported here, so 6 count as failing; b, c and u.py::x
+    # are out of both counts (c although it passes: it is stale).
+    assert "Raw: 2 passed of the 10" in lines
+    assert "Target: 1 passed of 7 countable" in lines
+    assert "1 excluded tests PASS" in lines and "t.py::c" in lines
+    assert "1 listed ids NOT FOUND" in lines and "v.py::gone" in lines
