@@ -15,7 +15,7 @@ block-assembled Jacobian and Hessian (`OptimalControlProblem.derivatives`).
 
 ``--collocations`` solves problem 1 under each collocation and two grids, the start
 constrained at node 0 (what the implicit collocations need), with MUMPS' pivot tolerance
-at brim_cli's 1e-4 and at IPOPT's default 1e-6 in the same run (docs/optimal_control.md):
+at brim_cli's 1e-5 and at IPOPT's default 1e-6 in the same run (docs/optimal_control.md):
 iterations, time in IPOPT, cost, and the order of convergence the costs show.
 
 ``--paper-legs`` adds problems 5 and 6 with the paper's own lumping of the legs into
@@ -87,13 +87,13 @@ CASES = [("backward_euler", 180), ("trapezoidal", 90), ("trapezoidal", 180),
 def collocations() -> None:
     """Problem 1 under each collocation, with both pivot tolerances (see the docstring)."""
     model = ROOT / "models" / "paper_lane_change_1.yaml"
-    print(f"\nproblem 1, start at node 0 | pivtol 1e-4: iterations, IPOPT s, cost, largest "
+    print(f"\nproblem 1, start at node 0 | pivtol 1e-5: iterations, IPOPT s, cost, largest "
           f"residual | pivtol 1e-6 (IPOPT's default; at most 400 iterations): iterations, "
           f"IPOPT s, cost")
     costs = {}
     for collocation, nodes in CASES:
         row = []
-        for pivtol in ("1e-4", "1e-6"):
+        for pivtol in ("1e-5", "1e-6"):
             done = subprocess.run([sys.executable, "-c", _COLLOCATION, str(model), collocation,
                                    str(nodes), pivtol], capture_output=True, text=True,
                                   check=True)

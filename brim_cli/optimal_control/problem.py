@@ -523,13 +523,15 @@ class OptimalControlProblem:
         options = {"ipopt.tol": self.tolerance, "ipopt.max_iter": self.max_iterations,
                    "ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
                    "ipopt.nlp_scaling_method": "gradient-based",
-                   # MUMPS' default pivot tolerance (1e-6) lets the tiny pivots of the
-                   # implicit collocations' weakly curved directions (inputs alternating
-                   # between nodes) give the KKT matrix a wrong inertia: IPOPT then
-                   # regularizes the Hessian at every iteration and crawls (problem 1
-                   # trapezoidal on 180 nodes: 157 iterations against 19, Hermite-Simpson
-                   # on 90: over 1000 against 17; backward Euler unchanged at 14).
-                   "ipopt.mumps_pivtol": 1e-4,
+                   # MUMPS' default pivot tolerance (1e-6) lets the tiny pivots of
+                   # weakly curved directions (inputs alternating between nodes) give the
+                   # KKT matrix a wrong inertia: IPOPT then regularizes the Hessian at
+                   # every iteration and crawls (problem 1 trapezoidal on 180 nodes: 157
+                   # iterations against 17, Hermite-Simpson on 90: over 1000 against 18,
+                   # problem 5: 56 against 15). 1e-4 goes too far the other way: the
+                   # 60-node example of docs/optimal_control.md then stalls at a primal
+                   # infeasibility of 2e-4 (bench_optimize.py --collocations).
+                   "ipopt.mumps_pivtol": 1e-5,
                    "ipopt.hessian_approximation": self.hessian}
         if self.derivatives == "blocks":
             options.update(nlp.options())
