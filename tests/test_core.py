@@ -253,3 +253,38 @@ def test_user_defined_model_works_with_the_framework():
                        "pendulum_bob_iyz", "pendulum_bob_izx"}
     assert pendulum.get_description(sm.Symbol("pendulum_bob_ixy")).startswith(
         "Central product of inertia yx of the bob")
+
+
+def test_exported_velocities_are_the_chain_velocities_in_fewer_frames():
+    # to_system() writes the spin terms in the frames of the angular velocities (what
+    # sympy's Kane's method pays for) and keeps the chain form for brim_cli's form_eoms.
+    import random
+
+    from sympy.physics.mechanics import find_dynamicsymbols
+
+    from brim_cli.dynamics import form_eoms
+
+    bike = whipple(cranks=True)
+    bike.define_all()
+    system = bike.to_system()
+    chains = system.chain_velocities
+    N = system.frame
+    rng = random.Random(1)
+    exported_frames = chain_frames = 0
+    for body in system.bodies:
+        exported, chain = chains[body.masscenter]
+        assert body.masscenter.vel(N) is exported
+        exported_frames += len(exported.args)
+        chain_frames += len(chain.args)
+        difference = (exported - chain).to_matrix(N)
+        values = {d: rng.uniform(-1, 1) for d in difference.atoms(sm.Derivative)}
+        difference = difference.xreplace(values)
+        values = {f: rng.uniform(-1, 1) for f in find_dynamicsymbols(difference)}
+        values.update({s: rng.uniform(0.1, 1) for s in difference.free_symbols})
+        assert max(abs(float(v)) for v in difference.xreplace(values)) < 1e-12
+    assert exported_frames < chain_frames
+    assert bike.to_system().chain_velocities.keys() == chains.keys()  # idempotent
+    # A velocity set again by the user is taken as it is.
+    point = system.bodies[0].masscenter
+    point.set_vel(N, chains[point][1] * 1)
+    assert form_eoms(system).bodies

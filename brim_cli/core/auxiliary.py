@@ -23,7 +23,7 @@ from collections import deque
 from dataclasses import dataclass
 
 from sympy import Expr
-from sympy.physics.mechanics import Force, Point, ReferenceFrame, Vector
+from sympy.physics.mechanics import Force, Point, ReferenceFrame, Vector, dynamicsymbols
 
 __all__ = ["AuxiliaryData", "AuxiliaryDataHandler"]
 
@@ -67,6 +67,23 @@ class AuxiliaryData:
         return Force(point, self.load_symbol * self.direction)
 
 
+def _spin_frame_rate(offset: Vector, frame: ReferenceFrame) -> Vector:
+    """``offset.dt(frame)`` with each spin term written in the frames of the spin.
+
+    sympy writes ``w x r`` for a component ``r`` in frame ``F`` in ``F`` itself,
+    so a point at the end of a chain of bodies gets a velocity with components
+    in every frame of the chain; written as ``-r x w`` it lands in the frames of
+    the angular velocity ``w`` (the two-point theorem as SymBRiM applies it),
+    which are few and shared by the whole chain. The vector is the same.
+    """
+    rate = Vector(0)
+    for components, part_frame in offset.args:
+        rate += Vector([(components.diff(dynamicsymbols._t), part_frame)])
+        if part_frame != frame:
+            rate -= Vector([(components, part_frame)]).cross(part_frame.ang_vel_in(frame))
+    return rate
+
+
 class AuxiliaryDataHandler:
     """Computes every point's velocity and adds the auxiliary velocities.
 
@@ -89,6 +106,8 @@ class AuxiliaryDataHandler:
         self.auxiliary_data: list[AuxiliaryData] = []
         self._parent: dict[Point, Point | None] | None = None
         self._aux_velocity: dict[Point, Vector] = {}
+        self._chain_velocity: dict[Point, Vector] = {}
+        self._exported: dict[Point, Vector] | None = None
 
     @classmethod
     def from_system(cls, system) -> AuxiliaryDataHandler:
@@ -182,9 +201,53 @@ class AuxiliaryDataHandler:
             par = parent[point]
             true_velocity[point] = true_velocity[par] + point.pos_from(par).dt(frame)
             point.set_vel(frame, true_velocity[point] + aux_velocity[point])
+            self._chain_velocity[point] = point.vel(frame)
             queue.extend(children[point])
         self._parent = parent
         self._aux_velocity = aux_velocity
+
+    def export_velocities(self) -> dict[Point, tuple[Vector, Vector]]:
+        """Give every point the velocity written for sympy's vector algebra.
+
+        `apply_speeds` writes each velocity along its position chain: ``w x r``
+        of every link in that link's own frame (sympy's ``dt``), so a forearm's
+        velocity has components in seven frames. That is the form
+        `brim_cli.dynamics.form_eoms` wants (it takes body-frame components, and
+        frames near the body have short direction cosines). sympy's own Kane's
+        method instead takes dot products of velocities with partial velocities,
+        one direction-cosine product per pair of frames, so the exported System
+        gets the same vectors with the spin terms in the frames of the angular
+        velocities (`_spin_frame_rate`): on the tutorial bicycle-rider 47 frame
+        components over the bodies instead of 72 (SymBRiM's: 50), and
+        ``System.form_eoms(constraint_solver="CRAMER")`` about 40 % less time
+        in its inertia forces (benchmarks/bench_kane_cramer.py).
+
+        Returns ``{point: (exported velocity, chain velocity)}``; idempotent.
+        """
+        if not self.applied:
+            raise RuntimeError("The velocities have not been computed yet.")
+        frame = self.inertial_frame
+        if self._exported is None:
+            exported = {self.inertial_point: Vector(0)}
+            queue = deque(p for p, par in self._parent.items() if par is self.inertial_point)
+            children: dict[Point, list[Point]] = {p: [] for p in self._parent}
+            for point, par in self._parent.items():
+                if par is not None:
+                    children[par].append(point)
+            while queue:
+                point = queue.popleft()
+                par = self._parent[point]
+                exported[point] = exported[par] + _spin_frame_rate(point.pos_from(par), frame)
+                queue.extend(children[point])
+            self._exported = {p: v + self._aux_velocity[p] for p, v in exported.items()
+                              if p is not self.inertial_point}
+        pairs = {}
+        for point, velocity in self._exported.items():
+            if point._vel_dict.get(frame) is self._chain_velocity[point]:
+                point.set_vel(frame, velocity)
+            if point._vel_dict.get(frame) is velocity:
+                pairs[point] = (velocity, self._chain_velocity[point])
+        return pairs
 
     def get_auxiliary_velocity(self, point: Point) -> Vector:
         """The auxiliary part of the velocity of ``point``."""

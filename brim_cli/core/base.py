@@ -777,6 +777,9 @@ class ModelBase(BrimBase, abstract=True):
         merged.spring_energy = sm.Add(*(e for comp in self._walk()
                                         for e in comp._spring_energies))
         _apply_dependent_split(merged, self)
+        handler = self._auxiliary_handler
+        if handler is not None and handler.applied:
+            merged.chain_velocities = handler.export_velocities()
         return merged
 
     def _dependent_preferences(self) -> tuple[list[sm.Basic], list[sm.Basic]]:
@@ -796,6 +799,13 @@ class ModelSystem(System):
     ``spring_energy`` is the potential energy of the springs the components
     added (their loads are in the System as usual); gravity's is found from
     the loads by `brim_cli.dynamics.form_eoms`, which adds both.
+
+    The points' velocities are written for sympy's vector algebra, with the
+    spin terms in the frames of the angular velocities (few frames per vector,
+    which is what sympy's Kane's method pays for). ``chain_velocities`` maps
+    each point to ``(that velocity, the same vector written along the position
+    chain)``; `brim_cli.dynamics.form_eoms` uses the second, whose body-frame
+    components are smaller, as long as the point still has the first.
     """
 
     spring_energy: sm.Expr = sm.S.Zero

@@ -235,6 +235,15 @@ def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> Equ
     def to_u(expr: Any) -> Any:
         return msubs(expr, qdot_map).xreplace(plain)
 
+    # A ModelSystem's points carry velocities written for sympy's Kane's method; the
+    # same vectors written along the position chain have smaller body-frame components.
+    chains = getattr(system, "chain_velocities", None) or {}
+
+    def velocity(point: Any) -> Vector:
+        v = point.vel(N)
+        exported, chain = chains.get(point, (None, None))
+        return chain if exported is v else v
+
     start = time.perf_counter()
     bodies: list[_BodyTerms] = []
     body_frames: list[Any] = []
@@ -247,7 +256,7 @@ def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> Equ
         if body.mass == 0 and inertia_matrix == sm.zeros(3, 3):
             continue
         frame = body.frame if is_rigid else N
-        v = to_u(body.masscenter.vel(N).to_matrix(frame))
+        v = to_u(velocity(body.masscenter).to_matrix(frame))
         w = to_u(body.frame.ang_vel_in(N).to_matrix(frame)) if is_rigid else sm.zeros(3, 1)
         if v == sm.zeros(3, 1) and w == sm.zeros(3, 1):
             continue  # fixed in the inertial frame (e.g. a Newtonian body): no terms
@@ -288,7 +297,7 @@ def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> Equ
             continue
         key = (where, frame)
         if key not in jacobians:
-            vel = (load.point.vel(N) if kind == "force" else load.frame.ang_vel_in(N))
+            vel = (velocity(load.point) if kind == "force" else load.frame.ang_vel_in(N))
             jacobians[key] = to_u(vel.to_matrix(frame)).jacobian(ss)
         jac = jacobians[key]
         terms = _LoadTerms(kind, vector, jacobian=jac)
