@@ -12,8 +12,10 @@ Run: ``python benchmarks/bench_sweep.py``
 
 from __future__ import annotations
 
+import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -22,6 +24,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 POINTS = 16
+LAST_CPU = [0.0]  # CPU seconds of the last sweep, its worker processes included
 
 
 def _sweep_file(folder: Path, points: int) -> Path:
@@ -53,24 +56,75 @@ assert result.complete
 print(best)
 """
     out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
-                         text=True)
+                         text=True, env={**os.environ, "PYTHONPATH": str(ROOT)})
     return float(out.stdout.split()[-1])
 
 
-def _sweep(path: Path, out: Path, workers: int, cache: Path, points: int = POINTS) -> float:
+def _sweep(path: Path, out: Path, workers: int, cache: Path, points: int = POINTS,
+           checkout: Path = ROOT) -> float:
     """Wall time of ``brim sweep`` in a fresh process, start-up included."""
-    env = {**os.environ, "BRIM_CACHE_DIR": str(cache)}
+    env = {**os.environ, "BRIM_CACHE_DIR": str(cache), "PYTHONPATH": str(checkout)}
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     result = subprocess.run([sys.executable, "-m", "brim_cli", "sweep", str(path), "-o",
                              str(out), "--workers", str(workers), "--no-plots", "--json"],
-                            check=True, capture_output=True, text=True, env=env)
+                            check=True, capture_output=True, text=True, env=env,
+                            cwd=checkout)
     wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    LAST_CPU[0] = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
     counts = json.loads(result.stdout)
     assert counts["computed"] == points and counts["failed"] == 0, counts
     return wall
 
 
+def compare_old(old: str, repeat: int) -> None:
+    """Points per second of the 16-point sweep on ``old`` and on this checkout."""
+    with tempfile.TemporaryDirectory(prefix="brim-bench-sweep-") as scratch:
+        folder = Path(scratch)
+        tree = folder / "old"
+        subprocess.run(["git", "worktree", "add", "--detach", str(tree), old], cwd=ROOT,
+                       check=True, capture_output=True)
+        try:
+            path = _sweep_file(folder, POINTS)
+            checkouts = {"old": (tree, folder / "cache-old"), "new": (ROOT, folder / "cache-new")}
+            for name, (checkout, cache) in checkouts.items():  # derive once, warm the cache
+                _sweep(path, folder / f"warm-{name}", 0, cache, checkout=checkout)
+            walls: dict[tuple[str, int], list[float]] = {}
+            cpus: dict[tuple[str, int], list[float]] = {}
+            runs = 0
+            for _ in range(repeat):
+                for workers in (1, 2):
+                    for name, (checkout, cache) in checkouts.items():
+                        runs += 1
+                        walls.setdefault((name, workers), []).append(_sweep(
+                            path, folder / f"run{runs}", workers, cache, checkout=checkout))
+                        cpus.setdefault((name, workers), []).append(LAST_CPU[0])
+        finally:
+            subprocess.run(["git", "worktree", "remove", "--force", str(tree)], cwd=ROOT,
+                           capture_output=True)
+    print(f"brim sweep, {POINTS} two-second simulations, whole command (best of {repeat}, "
+          f"runs alternated), against {old}:")
+    for workers in (1, 2):
+        best = {name: min(walls[name, workers]) for name in ("old", "new")}
+        print(f"  {workers} worker(s): {old} {POINTS / best['old']:.2f} points/s "
+              f"({best['old']:.1f} s), this {POINTS / best['new']:.2f} points/s "
+              f"({best['new']:.1f} s): {best['old'] / best['new']:.1f}x; every run (s): old "
+              + " ".join(f"{v:.1f}" for v in walls["old", workers]) + ", this "
+              + " ".join(f"{v:.1f}" for v in walls["new", workers]))
+        cpu = {name: min(cpus[name, workers]) for name in ("old", "new")}
+        print(f"    CPU time of the command and its workers: {old} {cpu['old']:.1f} s, "
+              f"this {cpu['new']:.1f} s: {cpu['old'] / cpu['new']:.1f}x")
+
+
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--old", metavar="REV", help="also run the sweeps on REV")
+    parser.add_argument("--repeat", type=int, default=2, help="timed runs of each (--old)")
+    args = parser.parse_args()
+    if args.old:
+        compare_old(args.old, args.repeat)
+        print()
     with tempfile.TemporaryDirectory() as scratch:
         folder = Path(scratch)
         cache = folder / "cache"
