@@ -175,7 +175,10 @@ def _local(payload: SweepPayload, points: list[dict[str, Any]], workers: int
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
-    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
+    # Forked workers start with the parent's imports (sympy, CasADi, brim_cli: seconds
+    # each in a spawned interpreter) and its compiled payload; spawn where fork is missing.
+    method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
+    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context(method),
                              initializer=init_local_worker, initargs=(payload,)) as pool:
         futures = [pool.submit(run_local_point, point) for point in points]
         try:
