@@ -166,3 +166,21 @@ def test_parameter_set_file(tmp_path):
     bundled = build_model(load_model_file(ROOT / "models" / "benchmark_whipple.yaml"))
     for symbol, value in bundled.values.items():
         assert from_set.values[symbol] == pytest.approx(value, rel=1e-12), symbol
+
+
+def test_bundled_parameter_values_are_kept_in_the_cache(monkeypatch):
+    # The second build of a file reads the values its bicycleparameters entry gave from
+    # the cache: bicycleparameters (seconds of imports) is not even loaded.
+    import brim_cli.model_files.build as build
+
+    path = ROOT / "models" / "benchmark_whipple.yaml"
+    first = build_model(load_model_file(path))
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("the data set was loaded again")
+
+    monkeypatch.setattr(build, "load_bicycle", refuse)
+    second = build_model(load_model_file(path))
+    assert {str(k): v for k, v in second.values.items()} == \
+        {str(k): v for k, v in first.values.items()}
+    assert second.sources == first.sources

@@ -241,18 +241,25 @@ def _read_parameter_entries(built: BuiltModel, out: _Collector, *,
         if "bicycle" in entry:
             data = entry.get("data")
             try:
-                if i not in loaded_bicycles:
-                    loaded_bicycles[i] = load_bicycle(
-                        entry["bicycle"], rider=entry.get("rider"),
-                        path=(base / data) if data else None)
-                bicycle = loaded_bicycles[i]
                 source = f"bicycle {entry['bicycle']}" + (
                     f" with rider {entry['rider']}" if entry.get("rider") else "")
                 options = {"include_rider": bool(entry.get("include_rider", False))}
                 if known_values is not None:
                     options["known_values"] = known_values
-                take(root.get_param_values(bicycle, **options), source, (*path, "bicycle"),
-                     bicycle)
+                stored = _stored_values(loaded, entry, base, known_values)
+                cached = stored.read(known) if stored is not None else None
+                if cached is not None:  # bicycleparameters need not even be imported
+                    take(cached[0], source, (*path, "bicycle"), cached[1])
+                    continue
+                if i not in loaded_bicycles:
+                    loaded_bicycles[i] = load_bicycle(
+                        entry["bicycle"], rider=entry.get("rider"),
+                        path=(base / data) if data else None)
+                bicycle = loaded_bicycles[i]
+                new_values = root.get_param_values(bicycle, **options)
+                if stored is not None:
+                    stored.write(new_values, gravity_given(bicycle))
+                take(new_values, source, (*path, "bicycle"), bicycle)
             except BicycleParameterError as exc:
                 key = "bicycle"
                 if "rider" in str(exc) and "rider" in entry:
@@ -308,6 +315,89 @@ def _read_parameter_entries(built: BuiltModel, out: _Collector, *,
                 out.add(built.origins.get(symbol, ("parameters",)),
                         f"{_name(symbol)} = {value:g}: {info.description.rstrip('.').lower()} "
                         "must be above zero")
+
+
+class _StoredValues:
+    """The values a bicycleparameters entry gave, kept in the derivation cache.
+
+    Loading a data set imports bicycleparameters (with matplotlib and SciPy's
+    optimizers: seconds, most of a cached ``brim sweep``'s or ``brim simulate``'s
+    start-up) and, with a rider, runs yeadon. The values depend only on the data
+    files, the model section, the values known before and the code, which the key
+    covers; a data set that fails is never stored.
+    """
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+
+    def read(self, known: dict[str, sm.Basic]) -> tuple[ParameterValues, Any] | None:
+        import json
+
+        try:
+            data = json.loads(self.path.read_text(encoding="utf-8"))
+            values = ParameterValues({known[name]: float(v)
+                                      for name, v in data["values"].items()})
+            values.unavailable = {known[name]: str(reason)
+                                  for name, reason in data["unavailable"].items()}
+            g = data["g"]
+        except (OSError, ValueError, KeyError, TypeError):
+            return None
+        return values, (None if g is None else _ParameterSet("stored", {"g": float(g)}))
+
+    def write(self, values: ParameterValues, g: float | None) -> None:
+        import json
+        import tempfile
+
+        try:
+            data = {"values": {_name(s): float(v) for s, v in values.items()},
+                    "unavailable": {_name(s): str(r) for s, r in values.unavailable.items()},
+                    "g": g}
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            handle, scratch = tempfile.mkstemp(dir=self.path.parent, prefix=".tmp-")
+            with os.fdopen(handle, "w", encoding="utf-8") as stream:
+                json.dump(data, stream)
+            os.replace(scratch, self.path)
+        except (OSError, TypeError, ValueError):
+            pass  # a cache only
+
+
+def _stored_values(loaded: LoadedFile, entry: dict, base: Path,
+                   known_values: dict | None) -> _StoredValues | None:
+    """Where the values of a ``bicycle:`` entry are kept (None: not kept)."""
+    import hashlib
+    import json
+    from importlib import metadata
+
+    from brim_cli.model_files.derive import _versions, cache_dir
+    from brim_cli.parameters import data_path
+
+    try:
+        folder = (base / entry["data"]) if entry.get("data") else data_path()
+        digest = hashlib.sha256()
+        parts = [folder / "bicycles" / str(entry["bicycle"])]
+        if entry.get("rider"):
+            parts.append(folder / "riders" / str(entry["rider"]))
+        for part in parts:
+            for path in sorted(part.rglob("*")):
+                if path.is_file():
+                    digest.update(path.relative_to(folder).as_posix().encode())
+                    digest.update(path.read_bytes())
+        packages = {}
+        for name in ("bicycleparameters", "yeadon", "DynamicistToolKit"):
+            try:
+                packages[name] = metadata.version(name)
+            except metadata.PackageNotFoundError:
+                packages[name] = None
+        key = json.dumps({
+            "entry": {k: entry.get(k) for k in ("bicycle", "rider", "include_rider")},
+            "data": digest.hexdigest(), "model": loaded.data.get("model"),
+            "known": None if known_values is None else sorted(
+                (_name(s), float(v)) for s, v in known_values.items()),
+            "versions": _versions(), "packages": packages}, sort_keys=True, default=str)
+    except (OSError, TypeError, ValueError):
+        return None
+    return _StoredValues(cache_dir() / "parameters" /
+                         f"{hashlib.sha256(key.encode()).hexdigest()[:32]}.json")
 
 
 def _read_parameter_set(base: Path, name: str, path: KeyPath, out: _Collector
