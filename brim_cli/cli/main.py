@@ -18,8 +18,8 @@ import typer
 from brim_cli import limits
 from brim_cli.cli.common import (  # noqa: F401  (parse_speeds re-exported)
     Findings, SimulationStopped, StagedOutputs, UsageError, app, check_input_file,
-    check_output_folder, finite, handle_errors, load_and_build, parse_speeds, progress,
-    write_outputs)
+    check_output_folder, file_problems, finite, handle_errors, load_and_build, load_file,
+    parse_speeds, progress, write_outputs)
 
 __all__ = ["app", "main"]
 
@@ -208,9 +208,11 @@ def simulate(
     (the rest is written); 130 interrupted (nothing is written).
     """
     from brim_cli.model_files import FileError
+    from brim_cli.model_files.build import build_model
     from brim_cli.model_files.derive import derive as derive_model
+    from brim_cli.model_files.prepared import read_prepared, simulation_part, write_prepared
     from brim_cli.simulation import InitializationError
-    from brim_cli.simulation.run import OutputError, prepare, write_results
+    from brim_cli.simulation.run import OutputError, prepare, prepare_recorded, write_results
 
     finite(duration, "--duration", positive=True, unit="seconds")
     if max_rows is not None and max_rows < 1:
@@ -219,11 +221,30 @@ def simulate(
     check_input_file(file)
     check_output_folder(output, inputs=(file,))
     start = time.perf_counter()
-    built = load_and_build(file)
-    derived = derive_model(built, use_cache=not no_cache, progress=progress)
     unchanged = f"nothing was written to {output}"
+    loaded = load_file(file)
+    prepared, remember = None, None
+    if not no_cache:  # a file that went through before: no symbolic model (see prepared.py)
+        animation = (loaded.data.get("simulation") or {}).get("animation") or {}
+        restore = time.perf_counter()
+        prepared = read_prepared(loaded, simulation=True, drawing=not no_animation
+                                 and animation.get("enabled", True))
+        restore = time.perf_counter() - restore
+    if prepared is not None:
+        progress(f"equations of motion from the cache ({prepared.folder})")
+    else:
+        with file_problems(file):
+            built = build_model(loaded)
+        derived = derive_model(built, use_cache=not no_cache, progress=progress)
     try:
-        run = prepare(derived)
+        if prepared is not None:
+            run = prepare_recorded(loaded, prepared, restore)
+        else:
+            run = prepare(derived)
+            if not no_cache:
+                remember = lambda: write_prepared(  # noqa: E731
+                    loaded, derived.key, derived.numeric, built.values, run.motion, built.root,
+                    simulation_part(built, derived.numeric, run.drawing))
         times = run.times(duration)
     except FileError as exc:
         for diagnostic in exc.diagnostics:
@@ -267,6 +288,8 @@ def simulate(
         written = outputs.commit(made)
     for path in written:
         progress(f"wrote {path}")
+    if remember is not None:
+        remember()  # the file and its model are fine: the next run needs no model
     if as_json:
         print(metadata, end="")
     if result.status == "failed":

@@ -8,6 +8,15 @@ whole path without a problem, a `PreparedModel` records the outcome: the
 parameter values in the order of the numeric equations, the `UprightMotion`,
 and the model's type and name. A later run of the same inputs reads it instead.
 
+``brim simulate`` adds what its outputs need of the model (`simulation_part`):
+every parameter value by name (metadata.json, expression controllers, the
+drawing), the description of every state, input and reaction (the columns of
+metadata.json), and the drawing of the animation as generated numeric code of
+the states, inputs and parameters with each item's style
+(`brim_cli.simulation.plotter.Plotter.drawing_record`). A run with the record
+builds no symbolic model; its outputs are the same as the whole path's.
+``BRIM_NO_PREPARED=1`` ignores every record (benchmarks compare the two paths).
+
 The record is keyed by everything the build and its checks read, so an entry
 can only be the result of the same work:
 
@@ -38,9 +47,10 @@ from typing import Any
 from brim_cli import limits
 from brim_cli.model_files.loader import LoadedFile
 
-__all__ = ["PreparedModel", "read_prepared", "write_prepared"]
+__all__ = ["PreparedModel", "RecordedModel", "read_prepared", "simulation_part",
+           "write_prepared"]
 
-FORMAT = 1
+FORMAT = 2
 
 
 @dataclass
@@ -53,6 +63,62 @@ class PreparedModel:
     model_type: str
     model_name: str
     folder: Path  # the derivation's cache entry
+    simulation: dict | None = None  # `simulation_part`, when a simulate run recorded it
+
+
+class _Root:
+    """The name of the model, which is all the outputs read of its root."""
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+
+
+class RecordedModel:
+    """What ``brim simulate`` reads of a `BuiltModel`, from a prepared record.
+
+    ``values`` holds every parameter value: the symbols of the numeric equations
+    and, for the other values (read only by name), plain symbols of the same name.
+    """
+
+    def __init__(self, loaded: LoadedFile, prepared: PreparedModel) -> None:
+        import sympy as sm
+
+        part = prepared.simulation or {}
+        by_name = {str(s): s for s in prepared.numeric.parameters}
+        self.file = loaded
+        self.root = _Root(prepared.model_name)
+        self.values = {by_name.get(name) or sm.Symbol(name): float(value)
+                       for name, value in part["values"]}
+        self.vectors: list = []  # drawn by the recorded drawing
+        self.drawing: dict | None = part.get("drawing")
+        self._descriptions: dict[str, str] = part["descriptions"]
+
+    def describe(self, symbol: Any) -> str:
+        """Description of a state, input or reaction, as the built model gave it."""
+        return self._descriptions.get(_name(symbol), "")
+
+
+def _name(symbol: Any) -> str:
+    import sympy as sm
+
+    return symbol.func.__name__ if isinstance(symbol, sm.core.function.AppliedUndef) \
+        else str(symbol)
+
+
+def simulation_part(built: Any, numeric: Any, drawing: dict | None) -> dict | None:
+    """What a simulate run with the record needs of ``built`` (None when its values
+    cannot be identified by name)."""
+    import sympy as sm
+
+    keys = sorted(built.values, key=str)
+    names = [str(s) for s in keys]
+    if len(set(names)) != len(names) or any(type(s) is not sm.Symbol for s in keys
+                                             if s not in set(numeric.parameters)):
+        return None
+    signals = [*numeric.state, *numeric.inputs, *numeric.reactions]
+    return {"values": [[str(s), float(built.values[s])] for s in keys],
+            "descriptions": {_name(s): built.describe(s) for s in signals},
+            "drawing": drawing}
 
 
 def _fingerprint_tree(root: Path, digest: Any) -> None:
@@ -125,10 +191,20 @@ def _path(folder: Path, key: str) -> Path:
     return folder / f"prepared-{key}.json"
 
 
-def read_prepared(loaded: LoadedFile) -> PreparedModel | None:
-    """The recorded outcome for this file's inputs, or None (never an error)."""
-    from brim_cli.dynamics import NumericEquationsOfMotion
-    from brim_cli.dynamics.stability import UprightMotion
+def _disabled() -> bool:
+    return os.environ.get("BRIM_NO_PREPARED", "") not in ("", "0")
+
+
+def read_prepared(loaded: LoadedFile, *, simulation: bool = False,
+                  drawing: bool = False) -> PreparedModel | None:
+    """The recorded outcome for this file's inputs, or None (never an error).
+
+    ``simulation`` asks for a record that a simulate run completed (`simulation_part`),
+    ``drawing`` for one with the animation's drawing too; without ``simulation`` the
+    model must have a forward speed (``brim eig``).
+    """
+    if _disabled():
+        return None
     from brim_cli.model_files.derive import cache_dir, derivation_key, read_numeric
 
     key = derivation_key(loaded.data)
@@ -136,31 +212,77 @@ def read_prepared(loaded: LoadedFile) -> PreparedModel | None:
     try:
         record = json.loads(_path(folder / "prepared", record_key(loaded, key)).read_text(
             encoding="utf-8"))
+        if not isinstance(record, dict) or record.get("format") != FORMAT:
+            return None
+        part = record.get("simulation")
+        if simulation and not (isinstance(part, dict) and (part.get("drawing") or not drawing)):
+            return None
+        if not simulation and record["motion"]["forward"] is None:
+            return None
         numeric_record = read_numeric(folder)
-    except (OSError, ValueError):
-        return None
-    if numeric_record is None or record.get("format") != FORMAT:
-        return None
+        if numeric_record is None:
+            return None
+        return _restore(record, numeric_record, folder)
+    except (OSError, ValueError, KeyError, TypeError, AttributeError, IndexError,
+            SyntaxError):
+        return None  # an unreadable, corrupt or foreign record: the whole path
+
+
+def _restore(record: dict, numeric_record: dict, folder: Path) -> PreparedModel | None:
+    from brim_cli.dynamics import NumericEquationsOfMotion
+    from brim_cli.dynamics.stability import UprightMotion
+
     numeric = NumericEquationsOfMotion.from_dict(numeric_record)
     by_name = {str(s): s for s in numeric.parameters}
     if sorted(by_name) != sorted(record["values"]) or len(by_name) != len(numeric.parameters):
         return None
     values = {by_name[name]: float(value) for name, value in record["values"].items()}
     m = record["motion"]
-    motion = UprightMotion(m["source"], m["n_states"], m["description"], m["forward"],
-                           m["roll"], tuple(m["velocity"]) if m["velocity"] else None)
-    return PreparedModel(numeric, values, motion, record["model_type"], record["model_name"],
-                         folder)
+    motion = UprightMotion(str(m["source"]), int(m["n_states"]), str(m["description"]),
+                           m["forward"], m["roll"],
+                           tuple(m["velocity"]) if m["velocity"] else None)
+    part = record.get("simulation")
+    if part is not None:  # checked here, so that a corrupt part is no record at all
+        names = [name for name, _ in part["values"]]
+        if not set(by_name) <= set(names) or not isinstance(part["descriptions"], dict):
+            return None
+        for _, value in part["values"]:
+            float(value)
+        drawing = part.get("drawing")
+        if drawing is not None:  # code that does not compile, or items it does not fit
+            from brim_cli.dynamics.runtime import compile_function
+
+            compile_function(drawing["source"], drawing["name"])
+            sizes = [3 * int(item["line"]) if "line" in item else 7 for item in
+                     drawing["items"]] + [6 for _ in drawing["arrows"]]
+            if sum(sizes) != int(drawing["n_outputs"]):
+                return None
+    return PreparedModel(numeric, values, motion, str(record["model_type"]),
+                         str(record["model_name"]), folder, part)
 
 
 def write_prepared(loaded: LoadedFile, derivation_key: str, numeric: Any,
-                   values: Any, motion: Any, model: Any) -> None:
-    """Record a file that went through the whole path without a problem (best effort)."""
+                   values: Any, motion: Any, model: Any, simulation: dict | None = None
+                   ) -> None:
+    """Record a file that went through the whole path without a problem (best effort).
+
+    ``simulation`` is the `simulation_part` of a simulate run; a record that has one
+    keeps it when a later run (``brim eig``) writes without one.
+    """
     from brim_cli.model_files.derive import cache_dir
 
+    if _disabled():
+        return
     names = [str(s) for s in numeric.parameters]
-    if len(set(names)) != len(names) or motion.forward is None:
+    if len(set(names)) != len(names) or (motion.forward is None and simulation is None):
         return  # names that do not identify a symbol, or nothing to sweep: no record
+    folder = cache_dir() / derivation_key / "prepared"
+    target = _path(folder, record_key(loaded, derivation_key))
+    if simulation is None:
+        try:
+            simulation = json.loads(target.read_text(encoding="utf-8")).get("simulation")
+        except (OSError, ValueError, AttributeError):
+            simulation = None
     record = {
         "format": FORMAT, "model_type": type(model).__name__, "model_name": model.name,
         "values": {str(s): float(values[s]) for s in numeric.parameters},
@@ -168,9 +290,8 @@ def write_prepared(loaded: LoadedFile, derivation_key: str, numeric: Any,
                    "description": motion.description, "forward": motion.forward,
                    "roll": motion.roll,
                    "velocity": list(motion.velocity) if motion.velocity else None},
+        "simulation": simulation,
     }
-    folder = cache_dir() / derivation_key / "prepared"
-    target = _path(folder, record_key(loaded, derivation_key))
     try:
         folder.mkdir(parents=True, exist_ok=True)
         scratch = target.with_name(f".{target.name}.{os.getpid()}")

@@ -107,6 +107,44 @@ class Plotter:
         """A plotter of a defined model (as in the tutorial)."""
         return cls(model, ax)
 
+    # A drawing without its model -------------------------------------------------------
+    def drawing_record(self) -> dict[str, Any]:
+        """What `from_record` needs to draw as this plotter does, as JSON data: the
+        generated position code (after `lambdify_system`) and each item's style."""
+        if self._function is None:
+            raise RuntimeError("Call lambdify_system first.")
+        items = [{"line": len(item.points), "color": item.color, "width": item.width}
+                 if isinstance(item, Line) else
+                 {"circle": 1, "color": item.color, "width": item.width}
+                 for item in self.items]
+        return {"source": self._function.source, "name": self._function.name,
+                "n_outputs": self._function.n_outputs, "items": items,
+                "arrows": [{"name": a.name, "color": a.color, "scale": a.scale}
+                           for a in self.arrows],
+                "skipped": list(self.skipped)}
+
+    @classmethod
+    def from_record(cls, record: dict[str, Any], ax: Any) -> Plotter:
+        """A plotter that draws a `drawing_record` in ``ax``, with no model and no
+        symbolic work: positions, frames and arrows exist only as the generated code,
+        whose arguments are the ones `lambdify_system` was given."""
+        from brim_cli.dynamics.runtime import CompiledFunction
+
+        self = cls.__new__(cls)
+        self.model, self.ax = None, ax
+        self.items = [Line([None] * int(item["line"]), item["color"], float(item["width"]))
+                      if "line" in item else
+                      Circle(None, None, None, item["color"], float(item["width"]))
+                      for item in record["items"]]
+        self.arrows = [_Arrow(None, None, a["name"], a["color"], float(a["scale"]))
+                       for a in record["arrows"]]
+        self.skipped = list(record["skipped"])
+        self._function = CompiledFunction(record["source"], record["name"],
+                                          int(record["n_outputs"]))
+        self._values, self._artists, self._lines, self._label = None, [], [], None
+        self._positions, self._batched = {}, None
+        return self
+
     def add_vector(self, vector: Vector, point: Point, name: str = "", color: str = "r",
                    scale: float = 1.0) -> None:
         """Draw ``scale * vector`` as an arrow at ``point``."""

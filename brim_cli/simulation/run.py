@@ -1,7 +1,9 @@
 """Running the ``simulation:`` section of a model file and writing its results.
 
 `prepare` sets up a `Simulator` from a derived model file (initial conditions
-by name, controllers, the fall event); `write_results` makes
+by name, controllers, the fall event), `prepare_recorded` the same from a
+prepared record (`brim_cli.model_files.prepared`) without a symbolic model;
+`write_results` makes
 ``trajectory.csv``, ``metadata.json``, PNG plots and the animation in a scratch
 folder, which ``brim simulate`` moves into place only when all are made.
 """
@@ -30,7 +32,7 @@ from brim_cli.simulation.controllers import (
     ControllerError, SignalContext, bind_inputs, controller_from_dict)
 from brim_cli.simulation.simulator import InitializationError, SimulationResult, Simulator
 
-__all__ = ["PreparedRun", "prepare", "write_animation", "write_results"]
+__all__ = ["PreparedRun", "prepare", "prepare_recorded", "write_animation", "write_results"]
 
 
 
@@ -43,6 +45,8 @@ class PreparedRun:
     simulator: Simulator
     guess: dict[sm.Basic, float]
     roll: sm.Basic | None
+    motion: Any = None  # the UprightMotion the simulator was set up with
+    drawing: dict | None = None  # the animation's drawing, once made (see Plotter.drawing_record)
 
     @property
     def solver(self) -> dict[str, Any]:
@@ -123,17 +127,35 @@ def prepare(derived: Derived) -> PreparedRun:
     """
     from brim_cli.dynamics.stability import UprightMotion
 
+    return _prepared_run(derived, UprightMotion.of(derived.built.root, derived.numeric))
+
+
+def _prepared_run(derived: Derived, motion: Any) -> PreparedRun:
     built = derived.built
     loaded = built.file
     settings = loaded.data.get("simulation")
     if not settings:
         raise FileError([loaded.diagnostic((), "the model file has no 'simulation' section "
                                                "(see docs/model_files.md)")])
-    motion = UprightMotion.of(built.root, derived.numeric)
     simulator = simulator_for(derived.numeric, motion, built.values, settings,
                               loaded.path.parent, loaded.diagnostic)
     return PreparedRun(derived, settings, simulator, dict(simulator.initial_conditions),
-                       None if motion.roll is None else derived.numeric.state[motion.roll])
+                       None if motion.roll is None else derived.numeric.state[motion.roll],
+                       motion, getattr(built, "drawing", None))
+
+
+def prepare_recorded(loaded: Any, prepared: Any, restore: float = 0.0) -> PreparedRun:
+    """`prepare` from a prepared record (`brim_cli.model_files.prepared.read_prepared`
+    with ``simulation=True``) of ``loaded``: no model is built; ``restore`` is the time
+    the record took to read, reported as the derivation's (as a cached `derive` does).
+
+    Raises as `prepare` does.
+    """
+    from brim_cli.model_files.prepared import RecordedModel
+
+    derived = Derived(RecordedModel(loaded, prepared), prepared.numeric,  # type: ignore[arg-type]
+                      prepared.folder.name, True, {"restore": restore})
+    return _prepared_run(derived, prepared.motion)
 
 
 def starts_fallen(roll: str, value: float, limit: float) -> str | None:
@@ -351,19 +373,25 @@ def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun
 def _animation(folder: Path, run: PreparedRun, result: SimulationResult,
                fps: float, notes: list[str]) -> list[str]:
     history = run.simulator.input_history(result.t, result.x)
-    return write_animation(folder, run.derived.built, run.simulator.numeric, result.t,
-                           result.x, history, fps, notes)
+    kept: dict[str, Any] = {}
+    written = write_animation(folder, run.derived.built, run.simulator.numeric, result.t,
+                              result.x, history, fps, notes, keep=kept)
+    run.drawing = kept.get("drawing", run.drawing)
+    return written
 
 
 def write_animation(folder: Path, built: Any, numeric: Any, t: np.ndarray, x: np.ndarray,
-                    inputs: np.ndarray, fps: float, notes: list[str]) -> list[str]:
+                    inputs: np.ndarray, fps: float, notes: list[str],
+                    keep: dict[str, Any] | None = None) -> list[str]:
     """The 3D animation of a trajectory: ``animation.gif`` (and ``animation.mp4``
     with ffmpeg) in ``folder``; returns the file names.
 
     ``built`` is the `BuiltModel` (drawing and parameter values), ``t`` the
     times (n_t,), ``x`` the states (n_states, n_t) and ``inputs`` the inputs
     (n_inputs, n_t), both interpolated linearly between the times. Notes on
-    what could not be drawn are appended to ``notes``.
+    what could not be drawn are appended to ``notes``. A ``built`` with a ``drawing``
+    (`brim_cli.model_files.prepared.RecordedModel`) is drawn from it; otherwise
+    ``keep["drawing"]`` receives the drawing made (`Plotter.drawing_record`).
     """
     import matplotlib
 
@@ -377,13 +405,20 @@ def write_animation(folder: Path, built: Any, numeric: Any, t: np.ndarray, x: np
     parameters = sorted(values, key=str)
     p = [values[s] for s in parameters]
     figure, ax = plt.subplots(subplot_kw={"projection": "3d"}, figsize=(7, 6))
-    plotter = Plotter(built.root, ax)
-    for vector in built.vectors:  # resolved and checked by build_model
-        plotter.add_vector(vector["vector"], vector["point"], vector["name"], vector["color"],
-                           vector["scale"])
-    # Geometry the equations do not need may lack values (the Benchmark bicycle has no
-    # saddle or hand-grip positions): draw what can be drawn and say what was left out.
-    plotter.lambdify_system((numeric.state, numeric.inputs, parameters), skip_unknown=True)
+    if getattr(built, "drawing", None) is not None:
+        plotter = Plotter.from_record(built.drawing, ax)
+    else:
+        plotter = Plotter(built.root, ax)
+        for vector in built.vectors:  # resolved and checked by build_model
+            plotter.add_vector(vector["vector"], vector["point"], vector["name"],
+                               vector["color"], vector["scale"])
+        # Geometry the equations do not need may lack values (the Benchmark bicycle has
+        # no saddle or hand-grip positions): draw what can be drawn and say what was left
+        # out.
+        plotter.lambdify_system((numeric.state, numeric.inputs, parameters),
+                                skip_unknown=True)
+        if keep is not None:
+            keep["drawing"] = plotter.drawing_record()
     if plotter.skipped:
         notes.append("animation: parts that need values for "
                      f"{', '.join(plotter.skipped)} are not drawn")
