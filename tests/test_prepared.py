@@ -51,3 +51,124 @@ def test_a_record_does_not_hide_a_problem_of_the_file(tmp_path, capsys):
     code, out, _ = _eig(capsys, path)
     assert code == 1
     assert "simulation.initial_conditions.forwrd_speed" in out and "whipple.yaml:" in out
+
+
+def _simulate(capsys, path: Path, out: Path, *extra: str) -> tuple[int, str]:
+    code = main(["simulate", str(path), "-o", str(out), "--duration", "0.6", *extra])
+    _, err = capsys.readouterr()
+    return code, err
+
+
+def _table(folder: Path) -> tuple[list[str], list[list[float]]]:
+    rows = (folder / "trajectory.csv").read_text().splitlines()
+    return rows[0].split(","), [[float(v) for v in row.split(",")] for row in rows[1:]]
+
+
+def _no_model(monkeypatch) -> list[int]:
+    """Count the symbolic builds of a model file from now on."""
+    import brim_cli.model_files.build as build
+
+    built: list[int] = []
+    original = build.build_model
+
+    def counted(*args, **kwargs):
+        built.append(1)
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr(build, "build_model", counted)
+    return built
+
+
+def test_simulate_from_the_record_makes_the_outputs_of_the_whole_path(
+        tmp_path, capsys, monkeypatch):
+    path = tmp_path / "whipple.yaml"
+    shutil.copy(MODELS / "whipple_tutorial.yaml", path)
+    built = _no_model(monkeypatch)
+    assert _simulate(capsys, path, tmp_path / "whole")[0] == 0  # writes the record
+    assert len(built) == 1
+    assert _simulate(capsys, path, tmp_path / "record")[0] == 0
+    assert len(built) == 1  # no model built: everything came from the record
+    columns, whole = _table(tmp_path / "whole")
+    assert _table(tmp_path / "record")[0] == columns
+    record = _table(tmp_path / "record")[1]
+    assert len(record) == len(whole)
+    assert max(abs(a - b) for r, w in zip(record, whole) for a, b in zip(r, w)) <= 1e-12
+    first, second = (json.loads((tmp_path / k / "metadata.json").read_text())
+                     for k in ("whole", "record"))
+    assert sorted(first) == sorted(second)
+    for key in ("model", "model_hash", "parameters", "columns", "notes", "files",
+                "initial_state", "inputs", "solver", "status"):
+        assert first[key] == second[key], key
+    for name in ("animation.gif", "coordinates.png", "speeds.png", "inputs.png"):
+        assert (tmp_path / "whole" / name).read_bytes() == \
+            (tmp_path / "record" / name).read_bytes(), name
+    # Without the animation the record serves too; BRIM_NO_PREPARED ignores it.
+    assert _simulate(capsys, path, tmp_path / "plain", "--no-animation")[0] == 0
+    assert len(built) == 1
+    monkeypatch.setenv("BRIM_NO_PREPARED", "1")
+    assert _simulate(capsys, path, tmp_path / "again")[0] == 0
+    assert len(built) == 2
+
+
+def test_a_changed_model_file_is_built_again_and_simulates_the_change(
+        tmp_path, capsys, monkeypatch):
+    path = tmp_path / "whipple.yaml"
+    shutil.copy(MODELS / "whipple_tutorial.yaml", path)
+    built = _no_model(monkeypatch)
+    assert _simulate(capsys, path, tmp_path / "first")[0] == 0
+    assert _simulate(capsys, path, tmp_path / "first-again")[0] == 0
+    assert len(built) == 1
+    path.write_text(path.read_text().replace("forward_speed: 3.0", "forward_speed: 3.5"))
+    assert _simulate(capsys, path, tmp_path / "changed")[0] == 0
+    assert len(built) == 2
+    assert _table(tmp_path / "changed")[1] != _table(tmp_path / "first")[1]
+    # The changed file now has its own record.
+    assert _simulate(capsys, path, tmp_path / "changed-again")[0] == 0
+    assert len(built) == 2
+    assert _table(tmp_path / "changed-again") == _table(tmp_path / "changed")
+
+
+def test_a_corrupt_or_stale_record_falls_back_to_the_whole_path_silently(
+        tmp_path, capsys, monkeypatch, _private_cache):
+    path = tmp_path / "whipple.yaml"
+    shutil.copy(MODELS / "whipple_tutorial.yaml", path)
+    path.write_text(path.read_text().replace("duration: 2.5", "duration: 2.4"))  # own record
+    before = set(_records(_private_cache))
+    built = _no_model(monkeypatch)
+    assert _simulate(capsys, path, tmp_path / "whole", "--no-animation")[0] == 0
+    (record,) = set(_records(_private_cache)) - before
+    good = json.loads(record.read_text())
+    assert good["simulation"]["drawing"] is None  # no animation made, none recorded
+    _, reference = _table(tmp_path / "whole")
+    drawing_needed = _simulate(capsys, path, tmp_path / "drawn")
+    assert drawing_needed[0] == 0 and len(built) == 2  # the animation needs the drawing
+    good = json.loads(record.read_text())
+    assert good["simulation"]["drawing"] is not None
+    broken = {
+        "not json": "{",
+        "not a record": "[1, 2]",
+        "other format": json.dumps({**good, "format": 0}),
+        "no values": json.dumps({**good, "simulation": {**good["simulation"], "values": []}}),
+        "bad value": json.dumps({**good, "simulation": {
+            **good["simulation"], "values": [[n, "x"] for n, _ in
+                                             good["simulation"]["values"]]}}),
+        "drawing that does not compile": json.dumps({**good, "simulation": {
+            **good["simulation"], "drawing": {**good["simulation"]["drawing"],
+                                              "source": "def positions(x, r, p:\n"}}}),
+        "drawing of other items": json.dumps({**good, "simulation": {
+            **good["simulation"], "drawing": {**good["simulation"]["drawing"],
+                                              "n_outputs": 1}}}),
+        "no motion": json.dumps({k: v for k, v in good.items() if k != "motion"}),
+    }
+    for n, (why, text) in enumerate(broken.items()):
+        record.write_text(text)
+        code, err = _simulate(capsys, path, tmp_path / f"run-{n}", "--no-animation",
+                              "--no-plots")
+        assert code == 0, why
+        assert "Traceback" not in err and "error" not in err.lower(), why
+        assert len(built) == 3 + n, why  # the whole path ran
+        assert _table(tmp_path / f"run-{n}")[1] == reference, why
+        # ... and wrote a good record, which the next run reads
+        assert _simulate(capsys, path, tmp_path / f"next-{n}", "--no-animation",
+                         "--no-plots")[0] == 0
+        assert len(built) == 3 + n, why

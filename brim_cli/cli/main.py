@@ -210,7 +210,8 @@ def simulate(
     from brim_cli.model_files import FileError
     from brim_cli.model_files.build import build_model
     from brim_cli.model_files.derive import derive as derive_model
-    from brim_cli.model_files.prepared import read_prepared, simulation_part, write_prepared
+    from brim_cli.model_files.prepared import (
+        read_prepared, record_key, simulation_part, write_prepared)
     from brim_cli.simulation import InitializationError
     from brim_cli.simulation.run import OutputError, prepare, prepare_recorded, write_results
 
@@ -242,9 +243,10 @@ def simulate(
         else:
             run = prepare(derived)
             if not no_cache:
+                key = record_key(loaded, derived.key)  # before --duration changes the data
                 remember = lambda: write_prepared(  # noqa: E731
                     loaded, derived.key, derived.numeric, built.values, run.motion, built.root,
-                    simulation_part(built, derived.numeric, run.drawing))
+                    simulation_part(built, derived.numeric, run.drawing), key)
         times = run.times(duration)
     except FileError as exc:
         for diagnostic in exc.diagnostics:

@@ -262,12 +262,14 @@ def _restore(record: dict, numeric_record: dict, folder: Path) -> PreparedModel 
 
 
 def write_prepared(loaded: LoadedFile, derivation_key: str, numeric: Any,
-                   values: Any, motion: Any, model: Any, simulation: dict | None = None
-                   ) -> None:
+                   values: Any, motion: Any, model: Any, simulation: dict | None = None,
+                   key: str | None = None) -> None:
     """Record a file that went through the whole path without a problem (best effort).
 
     ``simulation`` is the `simulation_part` of a simulate run; a record that has one
-    keeps it when a later run (``brim eig``) writes without one.
+    keeps it when a later run (``brim eig``) writes without one. ``key`` is the
+    `record_key` of ``loaded`` taken before the run (which may change its data, e.g.
+    ``--duration``); by default it is taken now.
     """
     from brim_cli.model_files.derive import cache_dir
 
@@ -277,7 +279,7 @@ def write_prepared(loaded: LoadedFile, derivation_key: str, numeric: Any,
     if len(set(names)) != len(names) or (motion.forward is None and simulation is None):
         return  # names that do not identify a symbol, or nothing to sweep: no record
     folder = cache_dir() / derivation_key / "prepared"
-    target = _path(folder, record_key(loaded, derivation_key))
+    target = _path(folder, key or record_key(loaded, derivation_key))
     if simulation is None:
         try:
             simulation = json.loads(target.read_text(encoding="utf-8")).get("simulation")
