@@ -397,7 +397,6 @@ def write_animation(folder: Path, built: Any, numeric: Any, t: np.ndarray, x: np
 
     matplotlib.use("Agg", force=True)
     import matplotlib.pyplot as plt
-    from scipy.interpolate import interp1d
 
     from brim_cli.simulation.plotter import Plotter, write_gif
 
@@ -424,8 +423,13 @@ def write_animation(folder: Path, built: Any, numeric: Any, t: np.ndarray, x: np
                      f"{', '.join(plotter.skipped)} are not drawn")
     history = np.asarray(inputs, dtype=float).reshape(len(numeric.inputs), len(t))
     if len(t) > 1:
-        state_at = interp1d(t, x, axis=1)
-        input_at = interp1d(t, history, axis=1) if len(history) else (lambda t: [])
+        def linear(rows: np.ndarray) -> Callable[[Any], np.ndarray]:
+            # np.interp row by row: scipy.interpolate costs 0.3 s or more to import
+            return lambda at: np.array([np.interp(at, t, row) for row in rows]).reshape(
+                len(rows), np.size(at))
+
+        state_at = linear(x)
+        input_at = linear(history) if len(history) else (lambda t: [])
     else:  # pragma: no cover - a run stopped at once
         def state_at(t: Any) -> np.ndarray:
             return np.repeat(x[:, :1], np.size(t), axis=1)

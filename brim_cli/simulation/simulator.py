@@ -30,7 +30,6 @@ from typing import Any
 
 import numpy as np
 import sympy as sm
-from scipy.integrate import solve_ivp
 
 from brim_cli import interrupts
 from brim_cli.dynamics import (
@@ -333,6 +332,9 @@ class Simulator:
             event.terminal = True  # type: ignore[attr-defined]
             event.__name__ = name
             events.append(event)
+        # scipy.integrate costs 0.5-1 s to import: only the scipy paths load it
+        from scipy.integrate import solve_ivp
+
         start = time.perf_counter()
         states = [y0.copy()]
         reached = [grid[0]]
