@@ -256,7 +256,9 @@ def test_a_fallen_bicycle_is_a_result_and_replaces_the_files(capsys, tmp_path, e
     assert (earlier / "coordinates.png").read_bytes() == b"\x89PNG earlier"
 
 
-def test_an_interrupted_simulation_writes_nothing(capsys, earlier, monkeypatch):
+@pytest.mark.parametrize("extra", [["--no-animation"], ["--duration", "0.2"]],
+                         ids=["plots alone", "plots beside the animation"])
+def test_an_interrupted_simulation_writes_nothing(capsys, earlier, monkeypatch, extra):
     import brim_cli.simulation.run as run_module
 
     def interrupt(*args, **kwargs):
@@ -264,7 +266,7 @@ def test_an_interrupted_simulation_writes_nothing(capsys, earlier, monkeypatch):
 
     monkeypatch.setattr(run_module, "_plots", interrupt)
     before = snapshot(earlier)
-    refused(capsys, ["simulate", str(DISC), "-o", str(earlier), "--no-animation"], 130,
+    refused(capsys, ["simulate", str(DISC), "-o", str(earlier), *extra], 130,
             "interrupted", "no output of this run was written")
     assert snapshot(earlier) == before
     assert [p.name for p in earlier.parent.iterdir() if p.name.startswith(".")] == []

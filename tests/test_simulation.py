@@ -391,6 +391,24 @@ def test_a_failing_plot_keeps_the_simulation(tmp_path, monkeypatch, capsys):
     assert metadata["complete"] and "no fonts" in metadata["notes"][0]
 
 
+def test_plots_drawn_beside_the_animation_report_their_failure(tmp_path, monkeypatch,
+                                                               capsys):
+    """With the animation, the plots are drawn by a forked child: its error is reported
+    as the serial path reports it, and the animation is kept."""
+    import brim_cli.simulation.run as run_module
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("no fonts")
+
+    monkeypatch.setattr(run_module, "_plots", broken)
+    out = tmp_path / "out"
+    assert main(["simulate", str(MODELS / "rolling_disc.yaml"), "-o", str(out),
+                 "--duration", "0.3"]) == 3
+    assert "the plots could not be made: RuntimeError: no fonts" in capsys.readouterr().err
+    assert {p.name for p in out.iterdir()} == {"trajectory.csv", "animation.gif",
+                                               "metadata.json"}
+
+
 def test_initialization_error_names_the_guess(benchmark_whipple):
     d = benchmark_whipple
     values = dict(d.values)

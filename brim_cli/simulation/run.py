@@ -486,6 +486,74 @@ def _write_mp4(path: Path, plotter: Any, frames: np.ndarray, states: np.ndarray,
         raise RuntimeError(f"ffmpeg exited with {encoder.returncode}")
 
 
+class _Background:
+    """``_plots`` in a forked child; `join` returns its file names or raises its error."""
+
+    def __init__(self, make: Callable[[], list[str]]) -> None:
+        import os
+
+        read, write = os.pipe()
+        self.pid: int | None = os.fork()
+        if self.pid == 0:  # the child: draw, report through the pipe, and leave at once
+            os.close(read)
+            try:
+                report = {"made": make()}
+            except BaseException as exc:  # noqa: BLE001 - reported to the parent
+                report = {"error": type(exc).__name__, "message": str(exc)}
+            try:
+                os.write(write, json.dumps(report).encode())
+            finally:
+                os._exit(0)
+        os.close(write)
+        self._read = read
+
+    def join(self) -> list[str]:
+        import os
+
+        chunks = []
+        while chunk := os.read(self._read, 65536):
+            chunks.append(chunk)
+        os.close(self._read)
+        _, status = os.waitpid(self.pid, 0)
+        self.pid = None
+        try:
+            report = json.loads(b"".join(chunks))
+        except ValueError:
+            raise RuntimeError(f"the drawing process stopped (status {status})") from None
+        if report.get("error") == "KeyboardInterrupt":
+            raise KeyboardInterrupt
+        if "error" in report:
+            raise type(report["error"], (RuntimeError,), {})(report["message"])
+        return list(report["made"])
+
+    def stop(self) -> None:
+        """End the child if it is still there (the parent failed or was interrupted)."""
+        import os
+        import signal
+
+        if self.pid is not None:
+            try:
+                os.kill(self.pid, signal.SIGKILL)
+                os.waitpid(self.pid, 0)
+            except OSError:
+                pass
+            os.close(self._read)
+            self.pid = None
+
+
+def _plots_in_background(folder: Path, columns: list[str], table: np.ndarray,
+                         run: PreparedRun) -> _Background | None:
+    """The plots drawn by a forked child (None where there is no fork, or one core)."""
+    import os
+
+    if not hasattr(os, "fork") or (os.cpu_count() or 1) < 2:
+        return None
+    try:
+        return _Background(lambda: _plots(folder, columns, table, run))
+    except OSError:
+        return None
+
+
 class OutputError(RuntimeError):
     """Some outputs (plots, animation) could not be made; ``written`` are the others."""
 
@@ -532,12 +600,25 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
             failures.append(f"the {what} could not be made: {type(exc).__name__}: {exc}")
             return []
 
-    if plots:
-        made += optional("plots", lambda: _plots(scratch, columns, table, run))
     settings = run.settings
-    if animation and settings.get("animation", {}).get("enabled", True):
-        fps = float(settings.get("animation", {}).get("fps", 25.0))
-        made += optional("animation", lambda: _animation(scratch, run, result, fps, notes))
+    animate = animation and settings.get("animation", {}).get("enabled", True)
+    # The plots and the animation are independent drawings of about the same cost: with
+    # both, the plots are drawn by a forked copy of this process, beside the animation.
+    background = _plots_in_background(scratch, columns, table, run) if plots and animate \
+        else None
+    try:
+        if plots and background is None:
+            made += optional("plots", lambda: _plots(scratch, columns, table, run))
+        if animate:
+            fps = float(settings.get("animation", {}).get("fps", 25.0))
+            drawn = optional("animation", lambda: _animation(scratch, run, result, fps, notes))
+        if background is not None:
+            made += optional("plots", background.join)
+        if animate:
+            made += drawn
+    finally:
+        if background is not None:
+            background.stop()
     notes += failures
     built = run.derived.built
     metadata = {
