@@ -115,7 +115,8 @@ class CompiledIntegration:
         self.numeric, self.solver = numeric, solver
         self.p = np.asarray(p, dtype=float)
         self.rtol, self.atol, self.max_step = float(rtol), float(atol), float(max_step)
-        compiled = numeric.compiled
+        from brim_cli.dynamics.function_store import model_function
+
         n = numeric.n_q + numeric.n_u
         self.n = n
         t, x = casadi.MX.sym("t"), casadi.MX.sym("x", n)
@@ -145,8 +146,10 @@ class CompiledIntegration:
         self.n_controller_states = len(signals.states)
         z = casadi.vertcat(*signals.states) if signals.states else casadi.MX(0, 1)
         z_rate = casadi.vertcat(*signals.rates) if signals.rates else casadi.MX(0, 1)
-        xdot = compiled.function("rhs")(t, x, r, p_sym)
-        dependent = compiled.dependent
+        # The stored functions: no graph is built when they are on disk (0.8 s for the
+        # tutorial bicycle-rider, see brim_cli.dynamics.function_store)
+        xdot = model_function(numeric, "rhs")(t, x, r, p_sym)
+        dependent = _dependent(numeric)
         self.dependent = dependent
         self.independent = [i for i in range(n) if i not in dependent]
         self._inputs_of = casadi.Function("inputs", [t, x, z, p_sym], [r])
@@ -166,7 +169,7 @@ class CompiledIntegration:
             for k, i in enumerate(dependent):
                 parts[i] = xa[k]
             full = casadi.vertcat(*parts)
-            residual = compiled.function("constraints")(t, full, p_sym)[0]
+            residual = model_function(numeric, "constraints")(t, full, p_sym)[0]
             ode = casadi.substitute(casadi.vertcat(xdot[ind], z_rate), x, full)
             self._dae = {"x": casadi.vertcat(xd, z), "z": xa, "t": t, "p": p_sym,
                          "ode": ode, "alg": casadi.substitute(residual, x, full)}
@@ -474,6 +477,13 @@ def _solver_message(exc: Exception) -> str:
     return text.splitlines()[-1].strip() if text else type(exc).__name__
 
 
+def _dependent(numeric: Any) -> list[int]:
+    """`CompiledModel.dependent` from the spec, without building the graph."""
+    spec, nq = numeric.spec, numeric.n_q
+    return [*spec.get("dependent_coordinates", []),
+            *[nq + i for i in spec.get("dependent_speeds", [])]]
+
+
 class _ConsistentOutputs:
     """Constraint residuals of many states at once, and the states moved onto the
     constraints (least-norm Gauss-Newton steps, every output time in one mapped
@@ -481,9 +491,10 @@ class _ConsistentOutputs:
 
     def __init__(self, numeric: Any, dependent: list[int]) -> None:
         self.dependent = dependent
+        from brim_cli.dynamics.function_store import model_function
+
         self.n = numeric.n_q + numeric.n_u
-        compiled = numeric.compiled
-        self._constraints = compiled.function("constraints")
+        self._constraints = model_function(numeric, "constraints")
 
     def residual(self, grid: np.ndarray, x: np.ndarray, p: np.ndarray) -> float:
         if not self.dependent or not len(grid):
