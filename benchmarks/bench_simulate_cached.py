@@ -16,6 +16,9 @@ must agree (to 1e-12) and the metadata must have the same keys. Also prints
 where the time of the best ``record`` run went (metadata.json's timings and the
 import of brim_cli, measured alone). The issue's target: under 5 s in all.
 
+The CPU time (user + system, the forked plot drawer included) of the best run is
+printed too: on a shared machine it moves less than the wall time.
+
 Run: ``python benchmarks/bench_simulate_cached.py [--repeat 3] [--old ea2b05d]``
 """
 
@@ -25,6 +28,7 @@ import argparse
 import csv
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -36,13 +40,20 @@ FILE = "models/bicycle_rider_tutorial.yaml"
 TARGET = 5.0
 
 
+CPU: dict[str, list[float]] = {}
+
+
 def _run(checkout: Path, cache: Path, out: Path, extra: dict[str, str]) -> tuple[float, dict]:
     environment = {**os.environ, "PYTHONPATH": str(checkout), "BRIM_CACHE_DIR": str(cache),
                    **extra}
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     subprocess.run([sys.executable, "-m", "brim_cli", "simulate", FILE, "-o", str(out)],
                    cwd=checkout, env=environment, check=True, capture_output=True)
     wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    CPU.setdefault(str(checkout) + str(extra), []).append(
+        after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime)
     return wall, json.loads((out / "metadata.json").read_text())
 
 
@@ -105,8 +116,11 @@ def main() -> None:
     print(f"brim simulate {FILE} -o DIR (derivation cached; best of {args.repeat}, runs "
           "alternated; trajectories agree to 1e-12)")
     for name, value in best.items():
-        print(f"  {name:10s} {value:6.2f} s   {best['whole'] / value:5.2f}x of whole   every "
-              "run: " + " ".join(f"{v:.2f}" for v in walls[name]))
+        checkout, _, extra = ways[name]
+        cpu = min(CPU[str(checkout) + str(extra)][1:])  # the warm-up run left out
+        print(f"  {name:10s} {value:6.2f} s   {best['whole'] / value:5.2f}x of whole   "
+              f"CPU {cpu:5.2f} s (children included)   every run: "
+              + " ".join(f"{v:.2f}" for v in walls[name]))
     timings = metadata["record"]["wall_time_s"]
     print(f"  the best record run: import brim_cli.cli.main alone {imports['record']:.2f} s, "
           f"simulation {timings['simulation']:.2f} s, outputs (CSV, plots, GIF) "
