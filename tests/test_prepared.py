@@ -97,8 +97,8 @@ def test_simulate_from_the_record_makes_the_outputs_of_the_whole_path(
                      for k in ("whole", "record"))
     assert sorted(first) == sorted(second)
     for key in ("model", "model_hash", "parameters", "columns", "notes", "files",
-                "initial_state", "inputs", "solver", "status"):
-        assert first[key] == second[key], key
+                "initial_state", "inputs", "solver", "status", "model_file"):
+        assert json.dumps(first[key]) == json.dumps(second[key]), key  # as written
     for name in ("animation.gif", "coordinates.png", "speeds.png", "inputs.png"):
         assert (tmp_path / "whole" / name).read_bytes() == \
             (tmp_path / "record" / name).read_bytes(), name

@@ -87,8 +87,8 @@ class RecordedModel:
         by_name = {str(s): s for s in prepared.numeric.parameters}
         self.file = loaded
         self.root = _Root(prepared.model_name)
-        self.values = {by_name.get(name) or sm.Symbol(name): float(value)
-                       for name, value in part["values"]}
+        self.values = {by_name[name] if name in by_name else sm.Symbol(name): value
+                       for name, value in part["values"]}  # as given: 9 stays 9
         self.vectors: list = []  # drawn by the recorded drawing
         self.drawing: dict | None = part.get("drawing")
         self._descriptions: dict[str, str] = part["descriptions"]
@@ -105,6 +105,11 @@ def _name(symbol: Any) -> str:
         else str(symbol)
 
 
+def _number(value: Any) -> int | float:
+    """A value as metadata.json of the whole path writes it (an int stays an int)."""
+    return value if type(value) is int else float(value)
+
+
 def simulation_part(built: Any, numeric: Any, drawing: dict | None) -> dict | None:
     """What a simulate run with the record needs of ``built`` (None when its values
     cannot be identified by name)."""
@@ -116,7 +121,7 @@ def simulation_part(built: Any, numeric: Any, drawing: dict | None) -> dict | No
                                              if s not in set(numeric.parameters)):
         return None
     signals = [*numeric.state, *numeric.inputs, *numeric.reactions]
-    return {"values": [[str(s), float(built.values[s])] for s in keys],
+    return {"values": [[str(s), _number(built.values[s])] for s in keys],
             "descriptions": {_name(s): built.describe(s) for s in signals},
             "drawing": drawing}
 
@@ -247,7 +252,8 @@ def _restore(record: dict, numeric_record: dict, folder: Path) -> PreparedModel 
         if not set(by_name) <= set(names) or not isinstance(part["descriptions"], dict):
             return None
         for _, value in part["values"]:
-            float(value)
+            if type(value) not in (int, float):
+                return None
         drawing = part.get("drawing")
         if drawing is not None:  # code that does not compile, or items it does not fit
             from brim_cli.dynamics.runtime import compile_function
