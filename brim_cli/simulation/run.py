@@ -1,7 +1,9 @@
 """Running the ``simulation:`` section of a model file and writing its results.
 
 `prepare` sets up a `Simulator` from a derived model file (initial conditions
-by name, controllers, the fall event); `write_results` makes
+by name, controllers, the fall event), `prepare_recorded` the same from a
+prepared record (`brim_cli.model_files.prepared`) without a symbolic model;
+`write_results` makes
 ``trajectory.csv``, ``metadata.json``, PNG plots and the animation in a scratch
 folder, which ``brim simulate`` moves into place only when all are made.
 """
@@ -30,7 +32,7 @@ from brim_cli.simulation.controllers import (
     ControllerError, SignalContext, bind_inputs, controller_from_dict)
 from brim_cli.simulation.simulator import InitializationError, SimulationResult, Simulator
 
-__all__ = ["PreparedRun", "prepare", "write_animation", "write_results"]
+__all__ = ["PreparedRun", "prepare", "prepare_recorded", "write_animation", "write_results"]
 
 
 
@@ -43,6 +45,8 @@ class PreparedRun:
     simulator: Simulator
     guess: dict[sm.Basic, float]
     roll: sm.Basic | None
+    motion: Any = None  # the UprightMotion the simulator was set up with
+    drawing: dict | None = None  # the animation's drawing, once made (see Plotter.drawing_record)
 
     @property
     def solver(self) -> dict[str, Any]:
@@ -123,17 +127,35 @@ def prepare(derived: Derived) -> PreparedRun:
     """
     from brim_cli.dynamics.stability import UprightMotion
 
+    return _prepared_run(derived, UprightMotion.of(derived.built.root, derived.numeric))
+
+
+def _prepared_run(derived: Derived, motion: Any) -> PreparedRun:
     built = derived.built
     loaded = built.file
     settings = loaded.data.get("simulation")
     if not settings:
         raise FileError([loaded.diagnostic((), "the model file has no 'simulation' section "
                                                "(see docs/model_files.md)")])
-    motion = UprightMotion.of(built.root, derived.numeric)
     simulator = simulator_for(derived.numeric, motion, built.values, settings,
                               loaded.path.parent, loaded.diagnostic)
     return PreparedRun(derived, settings, simulator, dict(simulator.initial_conditions),
-                       None if motion.roll is None else derived.numeric.state[motion.roll])
+                       None if motion.roll is None else derived.numeric.state[motion.roll],
+                       motion, getattr(built, "drawing", None))
+
+
+def prepare_recorded(loaded: Any, prepared: Any, restore: float = 0.0) -> PreparedRun:
+    """`prepare` from a prepared record (`brim_cli.model_files.prepared.read_prepared`
+    with ``simulation=True``) of ``loaded``: no model is built; ``restore`` is the time
+    the record took to read, reported as the derivation's (as a cached `derive` does).
+
+    Raises as `prepare` does.
+    """
+    from brim_cli.model_files.prepared import RecordedModel
+
+    derived = Derived(RecordedModel(loaded, prepared), prepared.numeric,  # type: ignore[arg-type]
+                      prepared.folder.name, True, {"restore": restore})
+    return _prepared_run(derived, prepared.motion)
 
 
 def starts_fallen(roll: str, value: float, limit: float) -> str | None:
@@ -351,25 +373,30 @@ def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun
 def _animation(folder: Path, run: PreparedRun, result: SimulationResult,
                fps: float, notes: list[str]) -> list[str]:
     history = run.simulator.input_history(result.t, result.x)
-    return write_animation(folder, run.derived.built, run.simulator.numeric, result.t,
-                           result.x, history, fps, notes)
+    kept: dict[str, Any] = {}
+    written = write_animation(folder, run.derived.built, run.simulator.numeric, result.t,
+                              result.x, history, fps, notes, keep=kept)
+    run.drawing = kept.get("drawing", run.drawing)
+    return written
 
 
 def write_animation(folder: Path, built: Any, numeric: Any, t: np.ndarray, x: np.ndarray,
-                    inputs: np.ndarray, fps: float, notes: list[str]) -> list[str]:
+                    inputs: np.ndarray, fps: float, notes: list[str],
+                    keep: dict[str, Any] | None = None) -> list[str]:
     """The 3D animation of a trajectory: ``animation.gif`` (and ``animation.mp4``
     with ffmpeg) in ``folder``; returns the file names.
 
     ``built`` is the `BuiltModel` (drawing and parameter values), ``t`` the
     times (n_t,), ``x`` the states (n_states, n_t) and ``inputs`` the inputs
     (n_inputs, n_t), both interpolated linearly between the times. Notes on
-    what could not be drawn are appended to ``notes``.
+    what could not be drawn are appended to ``notes``. A ``built`` with a ``drawing``
+    (`brim_cli.model_files.prepared.RecordedModel`) is drawn from it; otherwise
+    ``keep["drawing"]`` receives the drawing made (`Plotter.drawing_record`).
     """
     import matplotlib
 
     matplotlib.use("Agg", force=True)
     import matplotlib.pyplot as plt
-    from scipy.interpolate import interp1d
 
     from brim_cli.simulation.plotter import Plotter, write_gif
 
@@ -377,20 +404,32 @@ def write_animation(folder: Path, built: Any, numeric: Any, t: np.ndarray, x: np
     parameters = sorted(values, key=str)
     p = [values[s] for s in parameters]
     figure, ax = plt.subplots(subplot_kw={"projection": "3d"}, figsize=(7, 6))
-    plotter = Plotter(built.root, ax)
-    for vector in built.vectors:  # resolved and checked by build_model
-        plotter.add_vector(vector["vector"], vector["point"], vector["name"], vector["color"],
-                           vector["scale"])
-    # Geometry the equations do not need may lack values (the Benchmark bicycle has no
-    # saddle or hand-grip positions): draw what can be drawn and say what was left out.
-    plotter.lambdify_system((numeric.state, numeric.inputs, parameters), skip_unknown=True)
+    if getattr(built, "drawing", None) is not None:
+        plotter = Plotter.from_record(built.drawing, ax)
+    else:
+        plotter = Plotter(built.root, ax)
+        for vector in built.vectors:  # resolved and checked by build_model
+            plotter.add_vector(vector["vector"], vector["point"], vector["name"],
+                               vector["color"], vector["scale"])
+        # Geometry the equations do not need may lack values (the Benchmark bicycle has
+        # no saddle or hand-grip positions): draw what can be drawn and say what was left
+        # out.
+        plotter.lambdify_system((numeric.state, numeric.inputs, parameters),
+                                skip_unknown=True)
+        if keep is not None:
+            keep["drawing"] = plotter.drawing_record()
     if plotter.skipped:
         notes.append("animation: parts that need values for "
                      f"{', '.join(plotter.skipped)} are not drawn")
     history = np.asarray(inputs, dtype=float).reshape(len(numeric.inputs), len(t))
     if len(t) > 1:
-        state_at = interp1d(t, x, axis=1)
-        input_at = interp1d(t, history, axis=1) if len(history) else (lambda t: [])
+        def linear(rows: np.ndarray) -> Callable[[Any], np.ndarray]:
+            # np.interp row by row: scipy.interpolate costs 0.3 s or more to import
+            return lambda at: np.array([np.interp(at, t, row) for row in rows]).reshape(
+                len(rows), np.size(at))
+
+        state_at = linear(x)
+        input_at = linear(history) if len(history) else (lambda t: [])
     else:  # pragma: no cover - a run stopped at once
         def state_at(t: Any) -> np.ndarray:
             return np.repeat(x[:, :1], np.size(t), axis=1)
@@ -447,6 +486,74 @@ def _write_mp4(path: Path, plotter: Any, frames: np.ndarray, states: np.ndarray,
         raise RuntimeError(f"ffmpeg exited with {encoder.returncode}")
 
 
+class _Background:
+    """``_plots`` in a forked child; `join` returns its file names or raises its error."""
+
+    def __init__(self, make: Callable[[], list[str]]) -> None:
+        import os
+
+        read, write = os.pipe()
+        self.pid: int | None = os.fork()
+        if self.pid == 0:  # the child: draw, report through the pipe, and leave at once
+            os.close(read)
+            try:
+                report = {"made": make()}
+            except BaseException as exc:  # noqa: BLE001 - reported to the parent
+                report = {"error": type(exc).__name__, "message": str(exc)}
+            try:
+                os.write(write, json.dumps(report).encode())
+            finally:
+                os._exit(0)
+        os.close(write)
+        self._read = read
+
+    def join(self) -> list[str]:
+        import os
+
+        chunks = []
+        while chunk := os.read(self._read, 65536):
+            chunks.append(chunk)
+        os.close(self._read)
+        _, status = os.waitpid(self.pid, 0)
+        self.pid = None
+        try:
+            report = json.loads(b"".join(chunks))
+        except ValueError:
+            raise RuntimeError(f"the drawing process stopped (status {status})") from None
+        if report.get("error") == "KeyboardInterrupt":
+            raise KeyboardInterrupt
+        if "error" in report:
+            raise type(report["error"], (RuntimeError,), {})(report["message"])
+        return list(report["made"])
+
+    def stop(self) -> None:
+        """End the child if it is still there (the parent failed or was interrupted)."""
+        import os
+        import signal
+
+        if self.pid is not None:
+            try:
+                os.kill(self.pid, signal.SIGKILL)
+                os.waitpid(self.pid, 0)
+            except OSError:
+                pass
+            os.close(self._read)
+            self.pid = None
+
+
+def _plots_in_background(folder: Path, columns: list[str], table: np.ndarray,
+                         run: PreparedRun) -> _Background | None:
+    """The plots drawn by a forked child (None where there is no fork, or one core)."""
+    import os
+
+    if not hasattr(os, "fork") or (os.cpu_count() or 1) < 2:
+        return None
+    try:
+        return _Background(lambda: _plots(folder, columns, table, run))
+    except OSError:
+        return None
+
+
 class OutputError(RuntimeError):
     """Some outputs (plots, animation) could not be made; ``written`` are the others."""
 
@@ -493,12 +600,25 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
             failures.append(f"the {what} could not be made: {type(exc).__name__}: {exc}")
             return []
 
-    if plots:
-        made += optional("plots", lambda: _plots(scratch, columns, table, run))
     settings = run.settings
-    if animation and settings.get("animation", {}).get("enabled", True):
-        fps = float(settings.get("animation", {}).get("fps", 25.0))
-        made += optional("animation", lambda: _animation(scratch, run, result, fps, notes))
+    animate = animation and settings.get("animation", {}).get("enabled", True)
+    # The plots and the animation are independent drawings of about the same cost: with
+    # both, the plots are drawn by a forked copy of this process, beside the animation.
+    background = _plots_in_background(scratch, columns, table, run) if plots and animate \
+        else None
+    try:
+        if plots and background is None:
+            made += optional("plots", lambda: _plots(scratch, columns, table, run))
+        if animate:
+            fps = float(settings.get("animation", {}).get("fps", 25.0))
+            drawn = optional("animation", lambda: _animation(scratch, run, result, fps, notes))
+        if background is not None:
+            made += optional("plots", background.join)
+        if animate:
+            made += drawn
+    finally:
+        if background is not None:
+            background.stop()
     notes += failures
     built = run.derived.built
     metadata = {
