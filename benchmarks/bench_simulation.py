@@ -114,7 +114,7 @@ def main() -> None:
               f"{reference:.0f} s measured in this run: {reference / total:.1f}x faster "
               "(target: 20x)")
     print(f"bicycle-rider with the derived model cached: {rows[1]['cached_s']:.1f} s "
-          "(target: under 10 s)")
+          "(target: under 5 s)")
 
 
 if __name__ == "__main__":
