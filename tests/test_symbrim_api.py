@@ -57,7 +57,7 @@ def classes():
         yield FlatKnifeEdgeTire, RollingResistance
 
 
-def bicycle(tire_cls, load_group_cls):
+def bicycle(tire_cls=NonHolonomicTire, load_group_cls=None):
     bike = WhippleBicycle("bike")
     bike.ground = FlatGround("ground")
     bike.rear_frame = RigidRearFrame("rear_frame")
@@ -66,7 +66,8 @@ def bicycle(tire_cls, load_group_cls):
     bike.front_wheel = KnifeEdgeWheel("front_wheel")
     bike.rear_tire = tire_cls("rear_tire")
     bike.front_tire = NonHolonomicTire("front_tire")
-    bike.rear_tire.add_load_groups(load_group_cls("resistance"))
+    if load_group_cls is not None:
+        bike.rear_tire.add_load_groups(load_group_cls("resistance"))
     return bike
 
 
@@ -160,14 +161,7 @@ def test_get_inertia_vals_from_yeadon_turns_z_up_into_z_down():
 
 
 def test_a_new_split_can_be_assigned_in_either_order():
-    bike = WhippleBicycle("bike")
-    bike.ground = FlatGround("ground")
-    bike.rear_frame = RigidRearFrame("rear_frame")
-    bike.front_frame = RigidFrontFrame("front_frame")
-    bike.rear_wheel = KnifeEdgeWheel("rear_wheel")
-    bike.front_wheel = KnifeEdgeWheel("front_wheel")
-    bike.rear_tire = NonHolonomicTire("rear_tire")
-    bike.front_tire = NonHolonomicTire("front_tire")
+    bike = bicycle()
     bike.define_all()
     system = bike.to_system()
     pitch, rear_wheel = bike.q[4], bike.q[5]

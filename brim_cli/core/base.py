@@ -814,29 +814,22 @@ class ModelSystem(System):
     # other side, so a new split can be given in either order, as in SymBRiM, whose
     # System starts with every coordinate independent. sympy's setters keep the
     # other side and raise on a coordinate named on both.
-    @System.q_ind.setter
-    def q_ind(self, q_ind: Any) -> None:
-        new = self._objects_to_list(q_ind)
-        self._q_dep = sm.ImmutableMatrix([q for q in self._q_dep if q not in new])
-        System.q_ind.fset(self, new)
+    def _moving_setter(side: str, other: str) -> property:  # noqa: N805 - class body
+        inherited = getattr(System, side)
 
-    @System.q_dep.setter
-    def q_dep(self, q_dep: Any) -> None:
-        new = self._objects_to_list(q_dep)
-        self._q_ind = sm.ImmutableMatrix([q for q in self._q_ind if q not in new])
-        System.q_dep.fset(self, new)
+        def setter(self: ModelSystem, value: Any) -> None:
+            new = self._objects_to_list(value)
+            kept = [v for v in getattr(self, f"_{other}") if v not in new]
+            setattr(self, f"_{other}", sm.ImmutableMatrix(kept))
+            inherited.fset(self, new)
 
-    @System.u_ind.setter
-    def u_ind(self, u_ind: Any) -> None:
-        new = self._objects_to_list(u_ind)
-        self._u_dep = sm.ImmutableMatrix([u for u in self._u_dep if u not in new])
-        System.u_ind.fset(self, new)
+        return inherited.setter(setter)
 
-    @System.u_dep.setter
-    def u_dep(self, u_dep: Any) -> None:
-        new = self._objects_to_list(u_dep)
-        self._u_ind = sm.ImmutableMatrix([u for u in self._u_ind if u not in new])
-        System.u_dep.fset(self, new)
+    q_ind = _moving_setter("q_ind", "q_dep")
+    q_dep = _moving_setter("q_dep", "q_ind")
+    u_ind = _moving_setter("u_ind", "u_dep")
+    u_dep = _moving_setter("u_dep", "u_ind")
+    del _moving_setter
 
 
 def _unique_add(existing: Iterable[Any], new: Iterable[Any]) -> list[Any]:

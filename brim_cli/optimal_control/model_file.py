@@ -166,8 +166,6 @@ def problem_from_file(derived: Any) -> FileProblem:
             locate(c.key, "give one of node, at and time")
         elif c.values and c.node is None and c.at is None and c.time is None:
             locate(c.key, "values need a node, at: start|end, or a time")
-    if settings["consistent_start"] is False and settings["collocation"] != "backward_euler":
-        locate(("consistent_start",), _free_start(settings["collocation"]))
     duration_entry = settings["duration"]
     if isinstance(duration_entry, dict):
         low, high = duration_entry["min"], duration_entry["max"]
@@ -375,11 +373,6 @@ def _csv_guess(path: Path, problem: OptimalControlProblem, times: np.ndarray | N
     return Guess(x, r, duration, label)
 
 
-def _free_start(collocation: Any) -> str:
-    return (f"a free first node is a backward_euler option: {collocation} imposes the "
-            "constraints at every node; remove consistent_start: false")
-
-
 def check_section(data: dict[str, Any], states: list[str], signals: list[str],
                   constants: list[str], locate: Callable[[tuple, str], None]) -> None:
     """Checks of an optimization section that need only the model's names (for
@@ -405,7 +398,9 @@ def check_section(data: dict[str, Any], states: list[str], signals: list[str],
 
     if data.get("consistent_start") is False and \
             data.get("collocation", "backward_euler") != "backward_euler":
-        locate(("consistent_start",), _free_start(data.get("collocation")))
+        locate(("consistent_start",), "a free first node is a backward_euler option: "
+               f"{data.get('collocation')} imposes the constraints at every node; remove "
+               "consistent_start: false")
     inputs = [n for n in signals if n not in states]
     for i, name in enumerate(data.get("inputs") or []):
         known(name, ("inputs", i), inputs, "an input")
