@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 import sympy as sm
 
+from brim_cli import forked
 from brim_cli.model_files.derive import Derived
 from brim_cli.model_files.loader import suggest
 from brim_cli.model_files.sources import Diagnostic, FileError
@@ -486,72 +487,10 @@ def _write_mp4(path: Path, plotter: Any, frames: np.ndarray, states: np.ndarray,
         raise RuntimeError(f"ffmpeg exited with {encoder.returncode}")
 
 
-class _Background:
-    """``_plots`` in a forked child; `join` returns its file names or raises its error."""
-
-    def __init__(self, make: Callable[[], list[str]]) -> None:
-        import os
-
-        read, write = os.pipe()
-        self.pid: int | None = os.fork()
-        if self.pid == 0:  # the child: draw, report through the pipe, and leave at once
-            os.close(read)
-            try:
-                report = {"made": make()}
-            except BaseException as exc:  # noqa: BLE001 - reported to the parent
-                report = {"error": type(exc).__name__, "message": str(exc)}
-            try:
-                os.write(write, json.dumps(report).encode())
-            finally:
-                os._exit(0)
-        os.close(write)
-        self._read = read
-
-    def join(self) -> list[str]:
-        import os
-
-        chunks = []
-        while chunk := os.read(self._read, 65536):
-            chunks.append(chunk)
-        os.close(self._read)
-        _, status = os.waitpid(self.pid, 0)
-        self.pid = None
-        try:
-            report = json.loads(b"".join(chunks))
-        except ValueError:
-            raise RuntimeError(f"the drawing process stopped (status {status})") from None
-        if report.get("error") == "KeyboardInterrupt":
-            raise KeyboardInterrupt
-        if "error" in report:
-            raise type(report["error"], (RuntimeError,), {})(report["message"])
-        return list(report["made"])
-
-    def stop(self) -> None:
-        """End the child if it is still there (the parent failed or was interrupted)."""
-        import os
-        import signal
-
-        if self.pid is not None:
-            try:
-                os.kill(self.pid, signal.SIGKILL)
-                os.waitpid(self.pid, 0)
-            except OSError:
-                pass
-            os.close(self._read)
-            self.pid = None
-
-
 def _plots_in_background(folder: Path, columns: list[str], table: np.ndarray,
-                         run: PreparedRun) -> _Background | None:
+                         run: PreparedRun) -> forked.Job | None:
     """The plots drawn by a forked child (None where there is no fork, or one core)."""
-    import os
-
-    if not hasattr(os, "fork") or (os.cpu_count() or 1) < 2:
-        return None
-    try:
-        return _Background(lambda: _plots(folder, columns, table, run))
-    except OSError:
-        return None
+    return forked.start(lambda: _plots(folder, columns, table, run))
 
 
 class OutputError(RuntimeError):
