@@ -29,6 +29,7 @@ from typing import Any
 import sympy as sm
 
 import brim_cli
+from brim_cli import forked
 from brim_cli.dynamics import NumericEquationsOfMotion, form_eoms
 from brim_cli.model_files.build import BuiltModel
 
@@ -157,11 +158,21 @@ def derive(built: BuiltModel, *, use_cache: bool = True, progress: Any = None) -
     say("forming the equations of motion")
     eoms = form_eoms(built.system)
     timings["form"] = time.perf_counter() - start
-    start = time.perf_counter()
-    say("generating the numeric code")
-    numeric = eoms.compile()
-    timings["numeric"] = time.perf_counter() - start
-    exports = symbolic_exports(eoms, components=[c.name for c in built.root._walk()])
+    components = [c.name for c in built.root._walk()]
+    # The exported forms (symbolic.json, equations.tex: a second of printing for the
+    # bicycle-rider) are written by a forked copy while this process generates the code.
+    job = forked.start(lambda: symbolic_exports(eoms, components=components))
+    try:
+        start = time.perf_counter()
+        say("generating the numeric code")
+        numeric = eoms.compile()
+        timings["numeric"] = time.perf_counter() - start
+        exports = forked.result(job)
+    finally:
+        if job is not None:
+            job.stop()
+    if exports is None:
+        exports = symbolic_exports(eoms, components=components)
     if use_cache:
         try:
             _write_atomically(folder, {"numeric.json": json.dumps(numeric.to_dict()),
