@@ -27,7 +27,6 @@ from brim_cli import limits
 from brim_cli.model_files.expressions import ExpressionError, evaluate, parse_expression, names_in
 from brim_cli.model_files.loader import LIST_HINT, LoadedFile, suggest
 from brim_cli.model_files.paths import PathError, resolve_path
-from brim_cli.model_files.schema import option_fields
 from brim_cli.model_files.sources import Diagnostic, FileError, KeyPath, read_document
 from brim_cli.parameters import BicycleParameterError, load_bicycle
 from brim_cli.parameters.values import ParameterValues, gravity_given
@@ -98,6 +97,8 @@ class _Collector:
 
 
 def _instantiate(data: dict, path: KeyPath, out: _Collector, made: list) -> Any:
+    from brim_cli.model_files.schema import option_fields
+
     cls = REGISTRY.get(data["type"])
     options = {k: data[k] for k in option_fields(cls) if k in data and data[k] is not None}
     try:
@@ -485,6 +486,19 @@ def build_model(loaded: LoadedFile, *, with_parameters: bool = True) -> BuiltMod
             except ExpressionError as exc:
                 out.add((*path, "symbols", key), str(exc))
     out.check()
+    prefetch = _prefetch_parameters(loaded, root) if with_parameters else None
+    try:
+        return _build_rest(loaded, root, components, paths, out, prefetch, with_parameters)
+    finally:
+        if prefetch is not None:
+            prefetch.stop()
+
+
+def _build_rest(loaded: LoadedFile, root: ModelBase, components: dict, paths: dict,
+                out: _Collector, prefetch: Any, with_parameters: bool) -> BuiltModel:
+    """`build_model` from the kinematics on (``prefetch``: `_prefetch_parameters`)."""
+    from brim_cli import forked
+
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
@@ -518,10 +532,51 @@ def build_model(loaded: LoadedFile, *, with_parameters: bool = True) -> BuiltMod
             built.values[gravity_symbol] = float(entry["value"])  # finite: schema.FiniteFloat
             built.sources[gravity_symbol] = "gravity.value"
     if with_parameters:
+        forked.result(prefetch)  # its values are in the cache now, or it failed: read them below
         with contextlib.redirect_stdout(io.StringIO()):
             _parameter_values(built, out)
         out.check()
     return built
+
+
+def _prefetch_parameters(loaded: LoadedFile, root: ModelBase) -> Any:
+    """Start loading the measured bicycles whose values are not in the cache yet.
+
+    bicycleparameters (its import, the data files, yeadon for a rider) takes one
+    to two seconds, about as long as defining the model's kinematics and
+    constraints, which its values do not depend on. A forked copy of the process
+    therefore loads each such bicycle and writes the values the root gives for
+    it into the parameter cache (`_StoredValues`), where `_parameter_values`
+    finds them. Returns the `brim_cli.forked.Job`, or None (nothing to load, no
+    fork, or a model whose values depend on other values: read in order). A
+    failure is not reported here: the entry is then read again in order, and
+    its error reported at its key.
+    """
+    from brim_cli import forked
+
+    if getattr(root, "param_values_use_known", False) or not forked.available():
+        return None
+    base = loaded.path.parent
+    todo = []
+    for entry in loaded.data.get("parameters") or []:
+        if "bicycle" not in entry:
+            continue
+        stored = _stored_values(loaded, entry, base, None)
+        if stored is not None and not stored.path.is_file():
+            todo.append((entry, stored))
+    if not todo:
+        return None
+
+    def load() -> None:
+        for entry, stored in todo:
+            data = entry.get("data")
+            bicycle = load_bicycle(entry["bicycle"], rider=entry.get("rider"),
+                                   path=(base / data) if data else None)
+            values = root.get_param_values(
+                bicycle, include_rider=bool(entry.get("include_rider", False)))
+            stored.write(values, gravity_given(bicycle))
+
+    return forked.start(load, quiet=True)
 
 
 def _definition_error_path(exc: Exception, paths: dict[str, KeyPath]) -> KeyPath:
