@@ -43,6 +43,7 @@ from the output before.
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import re
 import tempfile
@@ -58,7 +59,23 @@ from brim_cli.simulation.controllers import NotSymbolic, StatefulInput, Symbolic
 
 __all__ = ["COMPILED_SOLVERS", "CompiledIntegration", "IntegrationOutcome"]
 
-_FIRST_BLOCK, _BLOCK = 50, 200  # output times per integrator call
+_BLOCK = 200  # output times per integrator call, at most
+
+
+def _block_size(outputs: int) -> int:
+    """Output times per integrator call for a grid of ``outputs`` after the start.
+
+    Equal blocks of at most `_BLOCK`: one integrator serves them all (setting one up
+    costs 0.5-0.8 s for the tutorial bicycle-rider in the VM, as much as integrating
+    its 2.5 s; 200 outputs take 1.5 s in the VM, 0.2 s native), and a grid that does
+    not divide evenly needs a second one only for its last block. The blocks depend
+    on the grid only, never on timings, so that a run gives the same numbers every
+    time (a sweep's points on any worker).
+
+    >>> _block_size(250), _block_size(200), _block_size(800), _block_size(1001)
+    (125, 200, 200, 167)
+    """
+    return max(1, math.ceil(outputs / math.ceil(max(outputs, 1) / _BLOCK)))
 
 COMPILED_SOLVERS = ("cvodes", "idas")
 
@@ -289,7 +306,7 @@ class CompiledIntegration:
         status, message, steps, evaluations = "complete", "", 0, 0
         columns, reached = [y0[:, None]], 0
         fired: list[dict[str, Any]] = []
-        size = _FIRST_BLOCK
+        size = _block_size(len(grid) - 1)
         while reached < len(grid) - 1 and status == "complete":
             stop = min(reached + size, len(grid) - 1)
             block = grid[reached:stop + 1]
@@ -327,11 +344,6 @@ class CompiledIntegration:
                 status, message = "failed", failure
             if progress is not None:
                 progress(float(grid[reached]))
-            # The blocks depend on the grid only, never on timings, so that a run
-            # gives the same numbers every time (a sweep's points on any worker):
-            # 50 outputs, then 200 at a time (one integrator set up for each size;
-            # the tutorial rider's 200 outputs take 1.5 s in the VM, 0.2 s native).
-            size = _BLOCK
         y = np.concatenate(columns, axis=1)
         grid = grid[:y.shape[1]]
         x = y[:self.n]
