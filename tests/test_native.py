@@ -112,6 +112,7 @@ def test_the_rule_builds_only_when_it_pays(cache):
 def test_building_in_the_background(cache):
     f = _function("later")
     assert native.build_in_background(f)
+    assert not native.build_in_background(f)  # one compiler at a time per library
     path = native.library_path(f)
     for _ in range(300):
         if path.is_file():

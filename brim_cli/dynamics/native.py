@@ -254,7 +254,7 @@ def build_in_background(function: Any, *, flags: tuple[str, ...] = FLAGS) -> boo
     if not enabled() or command is None:
         return False
     path = library_path(function, flags)
-    if path.is_file():
+    if path.is_file() or _build_under_way(path.parent):
         return False
     path.parent.mkdir(parents=True, exist_ok=True)
     scratch = Path(tempfile.mkdtemp(dir=path.parent, prefix=".build-"))
@@ -267,6 +267,18 @@ def build_in_background(function: Any, *, flags: tuple[str, ...] = FLAGS) -> boo
                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                      start_new_session=True)
     return True
+
+
+def _build_under_way(folder: Path) -> bool:
+    """Whether another process is compiling into ``folder`` (its scratch folder is there
+    and younger than the compiler's time limit): a second run started while the
+    first one's compiler works does not start a second compiler beside it."""
+    limit = float(os.environ.get("BRIM_NATIVE_TIMEOUT", "300"))
+    try:
+        return any(time.time() - entry.stat().st_mtime < limit
+                   for entry in folder.glob(".build-*"))
+    except OSError:
+        return False
 
 
 def _vm_seconds_per_call(function: Any) -> float:
