@@ -172,3 +172,46 @@ def test_a_corrupt_or_stale_record_falls_back_to_the_whole_path_silently(
         assert _simulate(capsys, path, tmp_path / f"next-{n}", "--no-animation",
                          "--no-plots")[0] == 0
         assert len(built) == 3 + n, why
+
+
+def test_a_recorded_file_is_not_validated_again_but_a_retyped_value_is(
+        tmp_path, capsys, monkeypatch):
+    """A record is found by the whole data with each value's type, so skipping the
+    schema never lets through data that would not validate: ``schema_version: '1'``
+    (text) where the recorded file had the number is another key, validated, and
+    reported."""
+    from brim_cli.model_files import loader
+
+    path = tmp_path / "whipple.yaml"
+    shutil.copy(MODELS / "whipple_tutorial.yaml", path)
+    assert _eig(capsys, path)[0] == 0
+    validated = []
+    original = loader.validate
+    monkeypatch.setattr(loader, "validate", lambda loaded: validated.append(1) or
+                        original(loaded))
+    first = _eig(capsys, path)
+    assert first[0] == 0 and "from the cache" in first[2] and not validated
+    path.write_text(path.read_text().replace("schema_version: 1", "schema_version: '1'"))
+    code, out, _ = _eig(capsys, path)
+    assert validated and code == 1
+    assert "schema_version" in out and "whipple.yaml:" in out
+
+
+def test_a_recorded_run_builds_no_schema(tmp_path):
+    """The pydantic classes of the schema take half a second to build: a command
+    served by its record does not import the schema module at all."""
+    import os
+    import subprocess
+    import sys
+
+    path = tmp_path / "whipple.yaml"
+    shutil.copy(MODELS / "whipple_tutorial.yaml", path)
+    env = {**os.environ, "BRIM_CACHE_DIR": str(tmp_path / "cache")}
+    command = [sys.executable, "-c", "import sys; from brim_cli.cli.main import main; "
+               f"code = main(['eig', {str(path)!r}, '--speeds', '5']); "
+               "print('schema' if 'brim_cli.model_files.schema' in sys.modules else 'none'); "
+               "sys.exit(code)"]
+    first = subprocess.run(command, env=env, capture_output=True, text=True, timeout=300)
+    second = subprocess.run(command, env=env, capture_output=True, text=True, timeout=300)
+    assert first.returncode == 0 and first.stdout.split()[-1] == "schema"
+    assert second.returncode == 0 and second.stdout.split()[-1] == "none", second.stderr

@@ -34,7 +34,8 @@ import typer
 
 __all__ = ["Findings", "SimulationStopped", "StagedOutputs", "UsageError", "app",
            "check_input_file", "check_output_folder", "file_problems", "finite",
-           "handle_errors", "load_and_build", "load_file", "parse_speeds", "progress", "write_outputs"]
+           "handle_errors", "load_and_build", "load_file", "parse_speeds", "progress", "read_file",
+           "validate_file", "write_outputs"]
 
 app = typer.Typer(
     name="brim", help="Symbolic bicycle-rider models: equations of motion, stability.",
@@ -201,11 +202,26 @@ def load_and_build(path: str, with_parameters: bool = True):
 def load_file(path: str):
     """Read and validate a model file (the schema, no model built); problems as in
     `load_and_build`."""
-    from brim_cli.model_files.loader import load_model_file
+    return validate_file(read_file(path))
+
+
+def read_file(path: str):
+    """Read a model file and resolve its includes, not yet validated (see
+    `brim_cli.model_files.loader.read_model_file`); problems as in `load_and_build`."""
+    from brim_cli.model_files.loader import read_model_file
 
     check_input_file(path)
     with file_problems(path):
-        return load_model_file(path)
+        return read_model_file(path)
+
+
+def validate_file(loaded: Any):
+    """A `read_file` result validated against the schema; problems as in
+    `load_and_build`."""
+    from brim_cli.model_files.loader import validate
+
+    with file_problems(str(loaded.path)):
+        return validate(loaded)
 
 
 @contextlib.contextmanager

@@ -21,7 +21,8 @@ import typer
 from brim_cli import limits
 from brim_cli.cli.common import (
     Findings, UsageError, app, check_input_file, check_output_folder, file_problems, finite,
-    handle_errors, load_and_build, load_file, parse_speeds, progress, write_outputs)
+    handle_errors, load_and_build, parse_speeds, progress, read_file, validate_file,
+    write_outputs)
 
 __all__ = ["eig", "linearize"]
 
@@ -64,20 +65,21 @@ def _file_model(file: str, motion_only: bool = False) -> tuple:
 
     With ``motion_only`` (``brim eig``) a file whose inputs went through the whole
     path before without a problem is not built again: its model is then its
-    `UprightMotion` (`brim_cli.model_files.prepared`). The file is read and validated
-    against the schema every time.
+    `UprightMotion` (`brim_cli.model_files.prepared`), and the file, whose data
+    the record's key holds, is not validated again; every other file is validated.
     """
     from brim_cli.model_files.build import build_model
     from brim_cli.model_files.derive import derive
     from brim_cli.model_files.prepared import read_prepared, write_prepared
 
     if motion_only:
-        loaded = load_file(file)
+        loaded = read_file(file)
         prepared = read_prepared(loaded)
         if prepared is not None:
             progress(f"equations of motion from the cache ({prepared.folder})")
             where = f"{prepared.model_type} {prepared.model_name!r} from {file}"
             return prepared.motion, prepared.numeric, prepared.values, None, where, None
+        loaded = validate_file(loaded)
         with file_problems(file):
             built = build_model(loaded)
     else:

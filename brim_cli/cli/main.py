@@ -18,8 +18,8 @@ import typer
 from brim_cli import limits
 from brim_cli.cli.common import (  # noqa: F401  (parse_speeds re-exported)
     Findings, SimulationStopped, StagedOutputs, UsageError, app, check_input_file,
-    check_output_folder, file_problems, finite, handle_errors, load_and_build, load_file,
-    parse_speeds, progress, write_outputs)
+    check_output_folder, file_problems, finite, handle_errors, load_and_build,
+    parse_speeds, progress, read_file, validate_file, write_outputs)
 
 __all__ = ["app", "main"]
 
@@ -178,6 +178,13 @@ def derive(
     print(f"  generated code: {summary['operations']} operations ({source})")
 
 
+def _animation_enabled(data: Any) -> bool:
+    """Whether a model file's data (not yet validated) asks for the animation."""
+    simulation = data.get("simulation") if isinstance(data, dict) else None
+    animation = simulation.get("animation") if isinstance(simulation, dict) else None
+    return not isinstance(animation, dict) or animation.get("enabled", True) is not False
+
+
 @app.command("simulate")
 @handle_errors
 def simulate(
@@ -223,17 +230,17 @@ def simulate(
     check_output_folder(output, inputs=(file,))
     start = time.perf_counter()
     unchanged = f"nothing was written to {output}"
-    loaded = load_file(file)
+    loaded = read_file(file)
     prepared, remember = None, None
     if not no_cache:  # a file that went through before: no symbolic model (see prepared.py)
-        animation = (loaded.data.get("simulation") or {}).get("animation") or {}
         restore = time.perf_counter()
         prepared = read_prepared(loaded, simulation=True, drawing=not no_animation
-                                 and animation.get("enabled", True))
+                                 and _animation_enabled(loaded.data))
         restore = time.perf_counter() - restore
     if prepared is not None:
         progress(f"equations of motion from the cache ({prepared.folder})")
     else:
+        loaded = validate_file(loaded)
         with file_problems(file):
             built = build_model(loaded)
         derived = derive_model(built, use_cache=not no_cache, progress=progress)

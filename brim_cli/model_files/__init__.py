@@ -2,14 +2,33 @@
 
 `load_model_file` reads and validates a file, `build_model` turns it into a
 defined model with its System and parameter values.
+
+The names are imported when first used, so that a command whose file went
+through before (`brim_cli.model_files.prepared`) loads neither the schema
+(pydantic) nor the model builder.
 """
 
-from brim_cli.model_files.build import BuiltModel, build_model
-from brim_cli.model_files.expressions import ExpressionError, parse_expression
-from brim_cli.model_files.loader import LoadedFile, load_model_file
-from brim_cli.model_files.schema import SCHEMA_VERSION, json_schema, json_schema_text
-from brim_cli.model_files.sources import Diagnostic, FileError, Location
+from importlib import import_module
+from typing import Any
 
-__all__ = ["SCHEMA_VERSION", "BuiltModel", "Diagnostic", "ExpressionError", "FileError",
-           "LoadedFile", "Location", "build_model", "json_schema", "json_schema_text",
-           "load_model_file", "parse_expression"]
+_WHERE = {
+    "BuiltModel": "build", "build_model": "build",
+    "ExpressionError": "expressions", "parse_expression": "expressions",
+    "LoadedFile": "loader", "load_model_file": "loader",
+    "SCHEMA_VERSION": "schema", "json_schema": "schema", "json_schema_text": "schema",
+    "Diagnostic": "sources", "FileError": "sources", "Location": "sources",
+}
+
+__all__ = sorted(_WHERE)
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _WHERE:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(import_module(f"{__name__}.{_WHERE[name]}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *_WHERE])

@@ -12,15 +12,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from pydantic import BaseModel, ValidationError
-
-from brim_cli.core import REGISTRY
 from brim_cli import limits
-from brim_cli.model_files.schema import SCHEMA_VERSION, entry_model, model_file_class
+from brim_cli.core import REGISTRY
 from brim_cli.model_files.sources import (
     Diagnostic, Document, FileError, KeyPath, Location, format_path, locate, read_document)
 
-__all__ = ["LoadedFile", "load_model_file", "suggest"]
+__all__ = ["LoadedFile", "load_model_file", "read_model_file", "suggest", "validate"]
 
 MAX_DIAGNOSTICS = 200
 """Validation problems reported for one file (the rest are counted)."""
@@ -35,12 +32,13 @@ def suggest(name: str, choices: Any) -> str:
 
 @dataclass
 class LoadedFile:
-    """A validated model file: raw data, where each key is, and the validated model."""
+    """A model file: raw data, where each key is, and the validated model (None when
+    only read, `read_model_file`)."""
 
     path: Path
     data: dict[str, Any]
     locations: dict[KeyPath, Location]
-    model: BaseModel
+    model: Any  # the schema's pydantic model of the file
     included: list[Path]
     texts: dict[KeyPath, str] = field(default_factory=dict)
     """Source text of plain YAML scalars that are not strings, by key path."""
@@ -161,8 +159,16 @@ def _data_path(data: Any, loc: tuple[Any, ...], missing: bool = False) -> KeyPat
     return tuple(path)
 
 
+def _schema_version() -> int:
+    from brim_cli.model_files.schema import SCHEMA_VERSION  # pydantic: only when needed
+
+    return SCHEMA_VERSION
+
+
 def _entry_fields(data: Any, path: KeyPath) -> list[str] | None:
     """Allowed keys of the mapping at ``path`` (component entries and the top level)."""
+    from brim_cli.model_files.schema import entry_model, model_file_class
+
     if not path:
         return list(model_file_class().model_fields)
     current = data
@@ -264,7 +270,7 @@ def _plain_message(error: dict[str, Any], data: Any, path: KeyPath) -> str:
         return (f"{error.get('input')!r} is not a valid name: use letters, digits and "
                 "underscores, not starting with a digit or with two underscores")
     if kind == "literal_error" and path == ("schema_version",):
-        return f"schema_version must be {SCHEMA_VERSION}, not {error.get('input')!r}"
+        return f"schema_version must be {_schema_version()}, not {error.get('input')!r}"
     if kind in ("model_type", "dict_type", "model_attributes_type", "list_type",
                 "tuple_type"):
         what = "a mapping (key: value)" if kind != "list_type" and kind != "tuple_type" \
@@ -296,6 +302,17 @@ def load_model_file(path: str | Path) -> LoadedFile:
     OSError
         If the file itself cannot be read.
     """
+    return validate(read_model_file(path))
+
+
+def read_model_file(path: str | Path) -> LoadedFile:
+    """Read a model file and resolve its includes, without the schema (``model`` None).
+
+    What the commands record of a file that went through
+    (`brim_cli.model_files.prepared`) is keyed by this data, so a recorded run
+    needs no schema; everything else `validate`\ s it first. Raises as
+    `load_model_file`.
+    """
     path = Path(path)
     document = read_document(path)
     if not isinstance(document.data, dict):
@@ -306,7 +323,7 @@ def load_model_file(path: str | Path) -> LoadedFile:
     version = document.data.get("schema_version")
     if isinstance(version, bool | float):
         problems.append(document.diagnostic(("schema_version",), (
-            f"schema_version must be {SCHEMA_VERSION}, not "
+            f"schema_version must be {_schema_version()}, not "
             f"{document.texts.get(('schema_version',), repr(version))}")))
     locations = dict(document.locations)
     texts = dict(document.texts)
@@ -315,6 +332,24 @@ def load_model_file(path: str | Path) -> LoadedFile:
                              problems, included, texts)
     if problems:
         raise FileError(problems)
+    return LoadedFile(path, data, locations, None, included, texts)
+
+
+def validate(loaded: LoadedFile) -> LoadedFile:
+    """``loaded`` validated against the schema (its ``model`` set).
+
+    Raises
+    ------
+    FileError
+        With every problem found, located.
+    """
+    from pydantic import ValidationError
+
+    from brim_cli.model_files.schema import model_file_class
+
+    if loaded.model is not None:
+        return loaded
+    path, data, locations, texts = loaded.path, loaded.data, loaded.locations, loaded.texts
     try:
         model = model_file_class().model_validate(data)
     except ValidationError as exc:
@@ -350,4 +385,4 @@ def load_model_file(path: str | Path) -> LoadedFile:
                 f"{len(errors) - len(shown)} more problems not shown (the first "
                 f"{MAX_DIAGNOSTICS} are)")))
         raise FileError(diagnostics) from None
-    return LoadedFile(path, data, locations, model, included, texts)
+    return LoadedFile(path, data, locations, model, loaded.included, texts)

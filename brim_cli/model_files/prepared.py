@@ -30,8 +30,12 @@ can only be the result of the same work:
   and the kind (regular file or not) of every time series file.
 
 Only successes are recorded: a file with any problem takes the whole path
-again and gets every diagnostic, located, as before. The file itself is always
-read and validated against the schema.
+again and gets every diagnostic, located, as before. A file whose record is
+found is not validated against the schema again (`read_prepared` needs only
+`brim_cli.model_files.loader.read_model_file`): the key holds its whole data,
+each value with its type, so only the data of a file that validated finds it,
+and the schema's pydantic classes (half a second of every start-up) are not
+built. Every other path validates first.
 """
 
 from __future__ import annotations
@@ -167,11 +171,13 @@ def record_key(loaded: LoadedFile, derivation_key: str) -> str:
     base = loaded.path.resolve().parent
     data = loaded.data
     digest = hashlib.sha256()
+    # Values JSON has no type for (YAML's dates) keep their type in the key: a record is
+    # only found by data that validates exactly as the recorded file's did.
     digest.update(json.dumps({
         "format": FORMAT, "derivation": derivation_key, "folder": str(base),
         "data": data,
         "limits": [limits.max_output_rows(), limits.max_sweep_points(), limits.max_speeds()],
-    }, sort_keys=True, default=str).encode())
+    }, sort_keys=True, default=lambda value: [type(value).__name__, str(value)]).encode())
     bundled = None
     for entry in data.get("parameters") or []:
         if not isinstance(entry, dict):
