@@ -183,3 +183,31 @@ def test_cvodes_runs_native_code_once_it_is_built(whipple_file_run, monkeypatch,
     # the same arithmetic in C as in CasADi's virtual machine
     assert np.max(np.abs(cached.x - vm.x)) < 1e-12
     assert np.max(np.abs(cached.x - reference.x)) < 1e-5
+
+
+def test_the_background_build_is_the_quick_library_and_the_next_run_uses_it(
+        whipple_file_run, monkeypatch, tmp_path):
+    """A run that does not build native code starts gcc -O0 in the background (five
+    times quicker to compile than -O1 on the bicycle-rider); the next run finds it."""
+    import time
+
+    from brim_cli.dynamics import native
+
+    if native.compiler() is None:
+        pytest.skip("no C compiler on this machine")
+    monkeypatch.setenv("BRIM_CACHE_DIR", str(tmp_path))
+    monkeypatch.setenv("BRIM_NATIVE_BACKGROUND", "1")
+    run, grid, _ = whipple_file_run
+    first = run.simulator.solve(grid[[0, -1]], t_eval=grid, solver="cvodes", rtol=1e-10,
+                                atol=1e-10)
+    assert not first.native
+    for _ in range(600):
+        libraries = list((tmp_path / "native").rglob("*.so"))
+        if libraries:
+            break
+        time.sleep(0.1)
+    assert len(libraries) == 1
+    second = run.simulator.solve(grid[[0, -1]], t_eval=grid, solver="cvodes", rtol=1e-10,
+                                 atol=1e-10)
+    assert second.native
+    assert np.max(np.abs(second.x - first.x)) < 1e-12

@@ -39,7 +39,12 @@ smaller (each call costs 35-57 us of overhead). Hence:
    an optimization or a long batch does.
 5. `build_in_background` starts the compiler in its own session and returns at
    once; the library is in the cache for the next run (the process may exit
-   before the compiler does).
+   before the compiler does). A simulation's ODE is built so with `QUICK_FLAGS`
+   (``-O0``): for the tutorial bicycle-rider gcc then takes 1.2 s of CPU instead
+   of 6.3 s, which the cold run that starts it shares its two cores with, and
+   2.5 s inside CVODES take 0.18 s instead of 0.08 s (0.6 s in the VM; measured
+   in one process). The optimizer's functions, evaluated thousands of times,
+   keep `FLAGS`.
 
 No compiler, a failed compile or one that exceeds ``$BRIM_NATIVE_TIMEOUT``
 seconds (default 300) falls back to the VM with one line on stderr saying why.
@@ -68,11 +73,12 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-__all__ = ["FLAGS", "NativeError", "build_in_background", "compile_function",
+__all__ = ["FLAGS", "QUICK_FLAGS", "NativeError", "build_in_background", "compile_function",
            "compiled_function", "compiler", "enabled", "estimated_compile_seconds",
            "library_path", "native_folder"]
 
 FLAGS = ("-O1",)
+QUICK_FLAGS = ("-O0",)  # background builds of a simulation's ODE (see the rule, 5.)
 SPEEDUP = 10.0  # native against the VM, the work of a call (measured 10-11x batched)
 _CALL_OVERHEAD = 40e-6  # seconds of every call from Python, native or not
 # gcc -O1 on CasADi's generated C: seconds = _COMPILE_BASE + instructions * _COMPILE_RATE

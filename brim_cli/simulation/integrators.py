@@ -220,11 +220,13 @@ class CompiledIntegration:
         notes: list[str] = []
         function = native.compiled_function(ode, evaluations=10 * outputs,
                                             progress=notes.append)
+        if function is ode:  # the quick library an earlier run built in the background
+            function = native.compiled_function(ode, build=False, flags=native.QUICK_FLAGS)
         if function is not ode:
             self.native = True
             return function
         if os.environ.get("BRIM_NATIVE_BACKGROUND", "1").strip() != "0":
-            native.build_in_background(ode)
+            native.build_in_background(ode, flags=native.QUICK_FLAGS)
         return ode
 
     # One integrator per output grid ---------------------------------------------------
