@@ -49,3 +49,17 @@ def test_directional_derivative_equals_sympy_time_derivative():
                 for e in exprs]
     np.testing.assert_allclose(got, expected, rtol=1e-14)
     assert program.expand()[2] == 0
+
+
+def test_the_linear_jacobian_is_sympys_where_linear_and_falls_back_elsewhere():
+    from brim_cli.dynamics.codegen import linear_jacobian
+
+    x, y, a, b = sm.symbols("x y a b")
+    linear = sm.Matrix([a * (x + b * y) + sm.cos(a), sm.sin(a) * y * b, 3 + a,
+                        (a + b) * (2 * x - y / a)])
+    assert linear_jacobian(linear, [x, y]) == linear.jacobian([x, y])
+    # a speed in a power, inside a function or in two factors: sympy's diff
+    other = sm.Matrix([x**2 + y, sm.sin(x) * a, x * y, a * x])
+    result = linear_jacobian(other, [x, y])
+    assert result == other.jacobian([x, y])
+    assert result[2, :] == sm.Matrix([[y, x]])

@@ -41,7 +41,7 @@ from sympy.physics.mechanics import (
 from brim_cli.core.base import inertia_matrix as central_inertia
 from brim_cli.dynamics.runtime import Engine
 from brim_cli.dynamics.codegen import (
-    NumericFunction, Program, count_operations, directional_derivative)
+    NumericFunction, Program, count_operations, directional_derivative, linear_jacobian)
 
 __all__ = ["EquationsOfMotion", "NumericEquationsOfMotion", "form_eoms"]
 
@@ -266,8 +266,8 @@ def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> Equ
         at_masscenter[body.masscenter] = len(bodies)
         if is_rigid:
             of_frame[body.frame] = len(bodies)
-        bodies.append(_BodyTerms(body.name, body.mass, inertia_matrix, v.jacobian(ss),
-                                 w.jacobian(ss)))
+        bodies.append(_BodyTerms(body.name, body.mass, inertia_matrix,
+                                 linear_jacobian(v, ss), linear_jacobian(w, ss)))
         body_frames.append(frame)
         motion += [*msubs(v, aux_zero), *msubs(w, aux_zero)]
     times["bodies"] = time.perf_counter() - start
@@ -301,7 +301,7 @@ def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> Equ
         key = (where, frame)
         if key not in jacobians:
             vel = (velocity(load.point) if kind == "force" else load.frame.ang_vel_in(N))
-            jacobians[key] = to_u(vel.to_matrix(frame)).jacobian(ss)
+            jacobians[key] = linear_jacobian(to_u(vel.to_matrix(frame)), ss)
         jac = jacobians[key]
         terms = _LoadTerms(kind, vector, jacobian=jac)
         moves_with_aux_only = bool(ua) and jac[:, :len(u)] == sm.zeros(3, len(u))
@@ -316,7 +316,7 @@ def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> Equ
     for terms in reaction_loads:
         generalized = terms.jacobian.T * terms.vector
         if reactions:
-            gains += generalized.jacobian(reactions)
+            gains += linear_jacobian(generalized, reactions)
         leftover = msubs(generalized, dict.fromkeys(reactions, 0))
         if leftover != sm.zeros(*leftover.shape):
             loads.append(terms)
@@ -330,7 +330,7 @@ def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> Equ
     hol_jac = holonomic.jacobian(qs) if len(holonomic) else sm.zeros(0, len(q))
     velocity = to_u(sm.Matrix(system.velocity_constraints))
     if len(velocity):
-        vel_jac = velocity.jacobian(ss)
+        vel_jac = linear_jacobian(velocity, ss)
         vel_bias = msubs(velocity, dict.fromkeys(ss, 0))
         motion += list(msubs(velocity, aux_zero))
     else:
