@@ -13,10 +13,16 @@ the integrator instead (path ``"python inputs"``: the same solvers, slower).
     that fails, again with BDF and Newton iterations on the exact Jacobian
     (stiff springs). The constraints drift by the integration error.
 ``idas``
-    The index-1 DAE of the same equations: the independent coordinates and
-    speeds are differential states, the dependent ones algebraic states defined
-    by the holonomic and velocity constraints ``h(q) = 0``, ``A(q) u + b = 0``
-    (nonsingular in the dependent states: that is how they were chosen).
+    The index-1 DAE of the same equations: some coordinates and speeds are
+    algebraic states defined by the holonomic and velocity constraints
+    ``h(q) = 0``, ``A(q) u + b = 0``, the others differential states. The
+    algebraic ones are chosen where the run starts, the best-conditioned
+    columns of the constraint Jacobian (a QR factorization with column
+    pivoting), not the model's declared dependent states: a fixed choice is
+    singular where a closed loop cannot move its end with those coordinates (the
+    tutorial rider's left arm, five times in its 2.5 s, where IDAS stopped).
+    Between blocks of outputs, and where IDAS fails, they are chosen again from
+    the state reached (``CompiledIntegration.splits`` lists the choices).
 
 At the output times IDAS interpolates its steps, which satisfies the
 constraints only to the tolerance; so do the CVODES states. With
@@ -59,6 +65,10 @@ from brim_cli.simulation.controllers import NotSymbolic, StatefulInput, Symbolic
 __all__ = ["COMPILED_SOLVERS", "CompiledIntegration", "IntegrationOutcome"]
 
 _FIRST_BLOCK, _BLOCK = 50, 200  # output times per integrator call
+# IDAS: the algebraic states are chosen again when the current choice is this many
+# times worse conditioned than the best (a factor, so that two choices of about the
+# same condition do not alternate), at most this many times in a run
+_RESPLIT, _MAX_SPLITS = 10.0, 50
 
 COMPILED_SOLVERS = ("cvodes", "idas")
 
@@ -149,42 +159,132 @@ class CompiledIntegration:
         # The stored functions: no graph is built when they are on disk (0.8 s for the
         # tutorial bicycle-rider, see brim_cli.dynamics.function_store)
         xdot = model_function(numeric, "rhs")(t, x, r, p_sym)
-        dependent = _dependent(numeric)
-        self.dependent = dependent
-        self.independent = [i for i in range(n) if i not in dependent]
+        declared = _dependent(numeric)
         self._inputs_of = casadi.Function("inputs", [t, x, z, p_sym], [r])
         self._rhs_of = casadi.Function("xdot", [t, x, z, p_sym], [xdot])
         self.native = False
         self._ode = None
-        if solver == "cvodes" or not dependent:
-            y = casadi.vertcat(x, z)
-            self._dae = {"x": y, "t": t, "p": p_sym, "ode": casadi.vertcat(xdot, z_rate)}
+        self._symbols = (t, x, z, p_sym, xdot, z_rate)
+        self._daes: dict[tuple[int, ...], dict[str, Any]] = {}
+        self.dependent = declared  # the algebraic states of IDAS: see _split
+        self.independent = [i for i in range(n) if i not in declared]
+        self.splits: list[dict[str, Any]] = []
+        if solver == "cvodes" or not declared:
+            self._dae = self._shifted({"x": casadi.vertcat(x, z), "t": t, "p": p_sym,
+                                       "ode": casadi.vertcat(xdot, z_rate)})
         else:
-            ind = self.independent
-            xd = casadi.MX.sym("xd", len(ind))
+            self._use_split(tuple(declared))  # until run() chooses at the start
+        if self.path == "compiled" and "alg" not in self._dae:
+            self._ode = self._native_ode()
+        self._consistent = _ConsistentOutputs(numeric, declared)
+        self._integrators: dict[tuple, Any] = {}
+
+    def _shifted(self, dae: dict[str, Any]) -> dict[str, Any]:
+        """Blocks of output times share integrators: time from the block's start,
+        tau = t - t0, with t0 a parameter after p."""
+        import casadi
+
+        t, p_sym = dae["t"], dae["p"]
+        tau, start = casadi.MX.sym("tau"), casadi.MX.sym("t0")
+        shifted = dict(dae, t=tau, p=casadi.vertcat(p_sym, start))
+        for key in ("ode", "alg"):
+            if key in shifted:
+                shifted[key] = casadi.substitute(shifted[key], t, tau + start)
+        return shifted
+
+    # The split into differential and algebraic states (IDAS) ----------------------------
+    def _use_split(self, dependent: tuple[int, ...]) -> None:
+        """Make ``dependent`` the algebraic states of the DAE (built once per split).
+
+        The differential states are the others: their rates are those of the ODE,
+        and the algebraic ones are defined by all the constraints ``h(q) = 0``,
+        ``A(q) u + b = 0``, an index-1 DAE wherever the constraint Jacobian is
+        nonsingular in them (see `_split`)."""
+        import casadi
+
+        from brim_cli.dynamics.function_store import model_function
+
+        dependent = tuple(sorted(dependent))
+        independent = [i for i in range(self.n) if i not in dependent]
+        dae = self._daes.get(dependent)
+        if dae is None:
+            t, x, z, p_sym, xdot, z_rate = self._symbols
+            xd = casadi.MX.sym("xd", len(independent))
             xa = casadi.MX.sym("xa", len(dependent))
-            parts: list[Any] = [None] * n
-            for k, i in enumerate(ind):
+            parts: list[Any] = [None] * self.n
+            for k, i in enumerate(independent):
                 parts[i] = xd[k]
             for k, i in enumerate(dependent):
                 parts[i] = xa[k]
             full = casadi.vertcat(*parts)
-            residual = model_function(numeric, "constraints")(t, full, p_sym)[0]
-            ode = casadi.substitute(casadi.vertcat(xdot[ind], z_rate), x, full)
-            self._dae = {"x": casadi.vertcat(xd, z), "z": xa, "t": t, "p": p_sym,
-                         "ode": ode, "alg": casadi.substitute(residual, x, full)}
-        # Blocks of output times share integrators: time from the block's start,
-        # tau = t - t0, with t0 a parameter after p.
-        tau, start = casadi.MX.sym("tau"), casadi.MX.sym("t0")
-        shifted = dict(self._dae, t=tau, p=casadi.vertcat(p_sym, start))
-        for key in ("ode", "alg"):
-            if key in shifted:
-                shifted[key] = casadi.substitute(shifted[key], t, tau + start)
-        self._dae = shifted
-        if self.path == "compiled" and "alg" not in self._dae:
-            self._ode = self._native_ode()
-        self._consistent = _ConsistentOutputs(numeric, dependent)
-        self._integrators: dict[tuple, Any] = {}
+            residual = model_function(self.numeric, "constraints")(t, full, p_sym)[0]
+            ode = casadi.substitute(casadi.vertcat(xdot[independent], z_rate), x, full)
+            dae = self._daes[dependent] = self._shifted(
+                {"x": casadi.vertcat(xd, z), "z": xa, "t": t, "p": p_sym, "ode": ode,
+                 "alg": casadi.substitute(residual, x, full)})
+        self._dae = dae
+        self.dependent, self.independent = list(dependent), independent
+
+    def _split(self, jacobian: np.ndarray) -> tuple[int, ...]:
+        """The best-conditioned choice of algebraic states where the constraint
+        Jacobian ``d[h; A u + b]/dx`` is ``jacobian``.
+
+        The holonomic constraints depend on the coordinates only, so the Jacobian
+        of the algebraic equations in the algebraic states is block triangular,
+        ``[dh/dq_d, 0; dv/dq_d, A_d]``: nonsingular when both diagonal blocks are.
+        Each block takes the columns a QR factorization with column pivoting
+        takes first (of ``dh/dq`` as many as the model has dependent coordinates,
+        of ``A`` as many as it has dependent speeds). The model's declared
+        dependent states (those its initial conditions are solved for) are one
+        such choice, but a fixed one becomes singular where a closed loop passes a
+        configuration in which those coordinates cannot move the loop's end: the
+        tutorial rider's left arm, whose shoulder flexion and rotation are
+        dependent, at 0.27, 1.25, 1.72, 2.03 and 2.47 s of its 2.5 s (condition
+        numbers up to 1.3e5 on a 1 ms grid, against 15 at the start; IDAS failed
+        at those times). The pivoted choice (the steer angle instead of the left
+        shoulder's rotation) stays below 60 over the run.
+        """
+        nq, nh = self.numeric.n_q, self.numeric.n_holonomic
+        declared = _dependent(self.numeric)
+        n_coordinates = sum(1 for i in declared if i < nq)
+        coordinates = _pivoted_columns(jacobian[:nh, :nq], n_coordinates)
+        speeds = _pivoted_columns(jacobian[nh:, nq:], len(declared) - n_coordinates)
+        return tuple(coordinates + [nq + i for i in speeds])
+
+    def _constraint_jacobian(self, t: float, x: np.ndarray) -> np.ndarray:
+        return np.asarray(self._consistent.constraints(t, x[:self.n], self.p)[1])
+
+    def _condition(self, jacobian: np.ndarray, split: Sequence[int]) -> float:
+        """Condition number of a split: the larger one of its two diagonal blocks."""
+        nq, nh = self.numeric.n_q, self.numeric.n_holonomic
+        coordinates = [i for i in split if i < nq]
+        speeds = [i - nq for i in split if i >= nq]
+        blocks = [jacobian[:nh, :nq][:, coordinates], jacobian[nh:, nq:][:, speeds]]
+        with np.errstate(all="ignore"):
+            values = [np.linalg.cond(b) for b in blocks if b.size]
+        worst = max(values, default=1.0)
+        return float(worst) if np.isfinite(worst) else np.inf
+
+    def _resplit(self, t: float, x: np.ndarray, failed: bool = False) -> bool:
+        """Choose the algebraic states again at ``(t, x)``: at the start, where the
+        current ones have become `_RESPLIT` times worse conditioned than the best,
+        or where IDAS failed with them (and the best differ); True when they
+        changed."""
+        if "alg" not in self._dae or len(self.splits) > _MAX_SPLITS:
+            return False
+        jacobian = self._constraint_jacobian(t, x)
+        best = self._split(jacobian)
+        condition, current = self._condition(jacobian, best), np.inf
+        if self.splits:
+            if best == tuple(self.dependent):
+                return False
+            current = self._condition(jacobian, self.dependent)
+            if not failed and current < _RESPLIT * condition:
+                return False
+        self._use_split(best)
+        self.splits.append({"t": float(t), "condition": condition,
+                            "dependent": [_name(self.numeric.state[i]) for i in best]})
+        return True
 
     def _native_ode(self, outputs: int = 250) -> Any:
         """The ODE as one function: native (see the module docstring) or expanded SX
@@ -245,7 +345,7 @@ class CompiledIntegration:
 
         plugin = "idas" if "alg" in self._dae else "cvodes"
         relative = np.asarray(times, dtype=float) - float(t0)
-        key = (stiff, tuple(np.round(relative, 12)))
+        key = (tuple(self.dependent), stiff, tuple(np.round(relative, 12)))
         integrator = self._integrators.get(key)
         if integrator is None:
             problem = self._dae if self._ode is None else self._ode
@@ -290,10 +390,14 @@ class CompiledIntegration:
         columns, reached = [y0[:, None]], 0
         fired: list[dict[str, Any]] = []
         size = _FIRST_BLOCK
+        self.splits = []
+        self._resplit(grid[0], y0)  # IDAS: the best-conditioned algebraic states
         while reached < len(grid) - 1 and status == "complete":
             stop = min(reached + size, len(grid) - 1)
             block = grid[reached:stop + 1]
             failure = ""
+            if reached:
+                self._resplit(block[0], columns[-1][:, -1])
             try:
                 with _captured_stderr() as printed:
                     y, stats = self._integrate(block[0], block[1:], columns[-1][:, -1])
@@ -301,8 +405,13 @@ class CompiledIntegration:
                 interrupts.raise_if_pending()  # CasADi may report an interrupt as an error
                 good, y = self._last_good(block, columns[-1][:, -1], _failure_time(printed))
                 stats, stop, block = {}, reached + good, block[:good + 1]
-                failure = (f"the {self.solver} solver failed after t = {grid[stop]:.4f} s: "
-                           f"{_solver_message(exc)}{self._why(grid, stop, y, columns)}")
+                last = y[:, -1] if good else columns[-1][:, -1]
+                # IDAS fails where its algebraic states stop being defined by the
+                # constraints: go on from the last output with better ones
+                if not self._resplit(grid[stop], last, failed=True):
+                    failure = (f"the {self.solver} solver failed after t = "
+                               f"{grid[stop]:.4f} s: {_solver_message(exc)}"
+                               f"{self._why(grid, stop, y, columns)}")
             interrupts.raise_if_pending()
             steps += int(stats.get("nsteps", 0))
             evaluations += int(stats.get("nfevals", stats.get("nres", 0)))
@@ -484,6 +593,30 @@ def _dependent(numeric: Any) -> list[int]:
             *[nq + i for i in spec.get("dependent_speeds", [])]]
 
 
+def _pivoted_columns(matrix: np.ndarray, count: int) -> list[int]:
+    """The ``count`` columns a QR factorization with column pivoting takes first
+    (Businger and Golub: each time the column of largest norm orthogonal to those
+    taken), in increasing order.
+
+    Examples
+    --------
+    >>> _pivoted_columns(np.array([[1.0, 0.0, 2.0], [0.0, 1e-9, 0.0]]), 2)
+    [1, 2]
+    """
+    rest = np.array(matrix, dtype=float)
+    chosen: list[int] = []
+    for _ in range(min(count, rest.shape[1])):
+        norms = np.einsum("ij,ij->j", rest, rest)
+        norms[chosen] = -1.0
+        k = int(np.argmax(norms))
+        chosen.append(k)
+        norm = np.sqrt(norms[k])
+        if norm > 0:
+            direction = rest[:, k] / norm
+            rest -= np.outer(direction, direction @ rest)
+    return sorted(chosen)
+
+
 class _ConsistentOutputs:
     """Constraint residuals of many states at once, and the states moved onto the
     constraints (least-norm Gauss-Newton steps, every output time in one mapped
@@ -494,12 +627,12 @@ class _ConsistentOutputs:
         from brim_cli.dynamics.function_store import model_function
 
         self.n = numeric.n_q + numeric.n_u
-        self._constraints = model_function(numeric, "constraints")
+        self.constraints = model_function(numeric, "constraints")
 
     def residual(self, grid: np.ndarray, x: np.ndarray, p: np.ndarray) -> float:
         if not self.dependent or not len(grid):
             return 0.0
-        mapped = self._constraints.map(len(grid))
+        mapped = self.constraints.map(len(grid))
         values = np.asarray(mapped(grid[None, :], x, p)[0])
         finite = values[np.isfinite(values)]
         return float(np.max(np.abs(finite))) if finite.size else float("nan")
@@ -511,7 +644,7 @@ class _ConsistentOutputs:
         independent, unlike a solve for the dependent states alone, which is
         singular where the split of the dependent states is: the rider's arms)."""
         x = np.array(x, dtype=float)
-        mapped = self._constraints.map(len(grid))
+        mapped = self.constraints.map(len(grid))
         for _ in range(iterations):
             residual, jacobian = (np.asarray(v) for v in mapped(grid[None, :], x, p))
             if not np.all(np.isfinite(residual)) or \
