@@ -49,6 +49,7 @@ from the output before.
 from __future__ import annotations
 
 import contextlib
+import io
 import os
 import re
 import tempfile
@@ -549,23 +550,33 @@ class CompiledIntegration:
 
 @contextlib.contextmanager
 def _captured_stderr() -> Iterator[list[str]]:
-    """SUNDIALS prints its errors to the C stderr; keep them from the terminal and give
-    them to the caller (the lines are in the list after the block)."""
+    """SUNDIALS' errors, kept from the terminal and given to the caller (the lines are
+    in the list after the block).
+
+    CasADi writes them to Python's ``sys.stderr``, which is not file descriptor 2
+    in a notebook or a pytest-xdist worker (there the failure time was lost and
+    `_last_good` bisected, 24 s for one failing attempt on the rider); what C code
+    writes to the descriptor itself is captured as well."""
     lines: list[str] = []
+    text = io.StringIO()
     try:
         saved = os.dup(2)
-    except OSError:  # no file descriptor 2 (an embedded interpreter): nothing to capture
-        yield lines
+    except OSError:  # no file descriptor 2 (an embedded interpreter): Python's stream only
+        with contextlib.redirect_stderr(text):
+            yield lines
+        lines.extend(text.getvalue().splitlines())
         return
     with tempfile.TemporaryFile(mode="w+b") as sink:
         os.dup2(sink.fileno(), 2)
         try:
-            yield lines
+            with contextlib.redirect_stderr(text):
+                yield lines
         finally:
             os.dup2(saved, 2)
             os.close(saved)
             sink.seek(0)
             lines.extend(sink.read(100_000).decode("utf-8", "replace").splitlines())
+            lines.extend(text.getvalue().splitlines())
 
 
 _FAILED_AT = re.compile(r"At t\s*=\s*([-+0-9.eE]+)")
