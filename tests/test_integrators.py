@@ -162,6 +162,84 @@ def test_a_model_file_can_ask_for_idas_and_metadata_says_what_ran(tmp_path, caps
     assert metadata["max_constraint_residual"] < 1e-8
 
 
+@pytest.fixture(scope="module")
+def rider_file_run():
+    """The tutorial bicycle-rider's file (20 s to derive cold, then from the cache)."""
+    run = prepare(derive(build_model(load_model_file(MODELS / "bicycle_rider_tutorial.yaml"))))
+    grid = run.times()
+    reference = run.simulator.solve(grid[[0, -1]], t_eval=grid, solver="cvodes", rtol=1e-10,
+                                    atol=1e-10)
+    assert reference.complete
+    return run, grid, reference
+
+
+def _angles(run, result, reference):
+    """Largest differences in roll and steer angle between two runs."""
+    state = [s.func.__name__ for s in run.simulator.numeric.state]
+    return [float(np.max(np.abs(result.x[state.index(name)] - reference.x[state.index(name)])))
+            for name in ("bicycle_q4", "bicycle_q7")]
+
+
+@pytest.mark.slow
+def test_idas_runs_the_bicycle_rider_like_cvodes(rider_file_run, tmp_path):
+    """The tutorial's exercise (cell 31): the rider's DAE at rtol 1e-3 completes 2.5 s.
+
+    With the model's declared dependent states IDAS stopped at 0.27 s (0.74 s at the
+    tutorial's tolerances): the left arm's block of the constraint Jacobian is singular
+    there. The algebraic states chosen by pivoting are well conditioned throughout."""
+    run, grid, reference = rider_file_run
+    loose = run.simulator.solve(grid[[0, -1]], t_eval=grid, solver="dae", rtol=1e-3,
+                                atol=1e-6)
+    assert loose.complete and loose.solver == "idas" and loose.t[-1] == pytest.approx(2.5)
+    assert loose.max_residual < 1e-8
+    # measured 6.4e-3 and 7.2e-3 rad (CVODES at the same tolerances: 1.6e-2, 2.9e-2)
+    assert max(_angles(run, loose, reference)) < 2e-2
+    tight = run.simulator.solve(grid[[0, -1]], t_eval=grid, solver="idas", rtol=1e-8,
+                                atol=1e-8)
+    assert tight.complete and tight.raw_residual < 1e-7 and tight.max_residual < 1e-8
+    assert max(_angles(run, tight, reference)) < 1e-5  # measured 1.0e-6
+    # the model file's solver setting, at the tutorial's tolerances, through brim simulate
+    text = (MODELS / "bicycle_rider_tutorial.yaml").read_text().replace(
+        "  duration: 2.5\n",
+        "  duration: 2.5\n  solver: {method: idas, rtol: 1.0e-3, atol: 1.0e-6}\n")
+    assert "method: idas" in text
+    (tmp_path / "suspension_bicycle.yaml").write_text(
+        (MODELS / "suspension_bicycle.yaml").read_text())
+    path = tmp_path / "rider_idas.yaml"
+    path.write_text(text)
+    out = tmp_path / "out"
+    assert main(["simulate", str(path), "-o", str(out), "--no-animation", "--no-plots"]) == 0
+    metadata = json.loads((out / "metadata.json").read_text())
+    assert metadata["integration"]["solver"] == "idas"
+    assert metadata["max_constraint_residual"] < 1e-8
+
+
+@pytest.mark.slow
+def test_idas_chooses_new_algebraic_states_where_the_old_ones_fail(rider_file_run,
+                                                                   monkeypatch):
+    """Started on the rider's declared dependent states, IDAS fails at the left arm's
+    singular configuration (0.27 s) and goes on with better ones from the last output."""
+    from brim_cli.simulation.integrators import CompiledIntegration, _dependent
+
+    run, grid, reference = rider_file_run
+    best = CompiledIntegration._split
+    declared = tuple(_dependent(run.simulator.numeric))
+    calls = []
+
+    def declared_first(self, jacobian):
+        calls.append(1)
+        return declared if len(calls) == 1 else best(self, jacobian)
+
+    monkeypatch.setattr(CompiledIntegration, "_split", declared_first)
+    sim = run.simulator
+    integration = CompiledIntegration(sim.numeric, sim._p, sim.inputs, "idas", 1e-10, 1e-10)
+    outcome = integration.run(grid[:51], sim.x0)  # 0.5 s: one block
+    assert outcome.status == "complete" and outcome.t[-1] == pytest.approx(0.5)
+    assert [round(s["t"], 2) for s in integration.splits] == [0.0, 0.26]
+    assert "left_shoulder_q_rotation" not in integration.splits[-1]["dependent"]
+    assert np.max(np.abs(outcome.x - reference.x[:, :51])) < 1e-5
+
+
 def test_cvodes_runs_native_code_once_it_is_built(whipple_file_run, monkeypatch, tmp_path):
     from brim_cli.dynamics import native
 
