@@ -212,6 +212,9 @@ def test_idas_runs_the_bicycle_rider_like_cvodes(rider_file_run, tmp_path):
     metadata = json.loads((out / "metadata.json").read_text())
     assert metadata["integration"]["solver"] == "idas"
     assert metadata["max_constraint_residual"] < 1e-8
+    chosen = metadata["integration"]["algebraic_states"]
+    assert [c["t"] for c in chosen] == [0.0] and chosen[0]["condition"] < 100
+    assert "bicycle_q7" in chosen[0]["dependent"]  # the steer, not the left shoulder
 
 
 @pytest.mark.slow

@@ -93,6 +93,8 @@ class IntegrationOutcome:
     steps: int = 0
     evaluations: int = 0
     events: list[dict[str, Any]] = field(default_factory=list)
+    # IDAS: the algebraic states from each time on ({"t", "condition", "dependent"})
+    algebraic_states: list[dict[str, Any]] = field(default_factory=list)
 
 
 class CompiledIntegration:
@@ -283,7 +285,8 @@ class CompiledIntegration:
             if not failed and current < _RESPLIT * condition:
                 return False
         self._use_split(best)
-        self.splits.append({"t": float(t), "condition": condition,
+        self.splits.append({"t": float(t),
+                            "condition": condition if np.isfinite(condition) else None,
                             "dependent": [_name(self.numeric.state[i]) for i in best]})
         return True
 
@@ -459,7 +462,7 @@ class CompiledIntegration:
             keep = max(int(np.argmin(finite)), 1)
             grid, x, inputs = grid[:keep], x[:, :keep], inputs[:, :keep]
         return IntegrationOutcome(grid, x, inputs, status, message, raw, final, steps,
-                                  evaluations, fired)
+                                  evaluations, fired, list(self.splits))
 
     def _why(self, grid: np.ndarray, stop: int, y: np.ndarray, columns: list) -> str:
         """Why the equations stopped, when it is that they cannot be evaluated beyond

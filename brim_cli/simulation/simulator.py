@@ -67,6 +67,8 @@ class SimulationResult:
     steps: int = 0
     note: str = ""
     native: bool = False  # the integrator evaluated native (C) code
+    # IDAS: which states were algebraic from when (see brim_cli.simulation.integrators)
+    algebraic_states: list[dict[str, Any]] = field(default_factory=list)
 
     @property
     def complete(self) -> bool:
@@ -422,7 +424,8 @@ class Simulator:
             time.perf_counter() - start, outcome.evaluations, outcome.max_residual,
             outcome.events, solver=solver, path=integration.path,
             raw_residual=outcome.raw_residual, inputs=outcome.inputs, steps=outcome.steps,
-            note=integration.note, native=integration.native)
+            note=integration.note, native=integration.native,
+            algebraic_states=outcome.algebraic_states)
         self._result = result
         return result
 
