@@ -149,6 +149,12 @@ def test_cells_27_to_30_bicycle_rider(browser_jason):
     roll = sim_br.x[list(system_br.q).index(bicycle.q[3])]
     assert np.max(np.abs(roll)) < 0.5
     assert result.max_residual < 1e-8
+    # cell 31, the exercise: the DAE at the tutorial's tolerances, the lambdas called back
+    dae = sim_br.solve(np.arange(0, 2.5, 0.01), solver="dae", rtol=1e-3, atol=1e-6)
+    assert dae.complete and dae.path == "python inputs" and dae.t[-1] == pytest.approx(2.49)
+    assert dae.max_residual < 1e-8
+    dae_roll = dae.x[list(system_br.q).index(bicycle.q[3])]
+    assert np.max(np.abs(dae_roll - roll)) < 2e-2  # measured 6.3e-3 against CVODES at 1e-10
 
 
 def _file_run(name):
