@@ -3,12 +3,13 @@
 The machine this tool is made for has two cores, and most of a cold run is one
 of them doing sympy. Independent pieces of a run (the plots beside the
 animation, the exported equations beside the numeric code, loading a measured
-bicycle beside building the model) are given to a forked child: it starts
-with everything the parent has in memory, does its piece and sends the result
-back (pickled) through a pipe. `start` returns None where there is nothing to
-gain or no way to fork (no ``os.fork``, one core, ``BRIM_FORK=0``), and the
-caller then does the piece itself: a forked piece is an optimization, never a
-different result.
+bicycle beside building the model, the bias of the equations beside their
+partial velocities) are given to a forked child: it starts with everything the
+parent has in memory, does its piece and sends the result back (pickled)
+through a pipe. `start` returns None where there is nothing to gain or no safe
+way to fork (no ``os.fork``, one core, other threads running, ``BRIM_FORK=0``),
+and the caller then does the piece itself: a forked piece is an optimization,
+never a different result.
 
 Examples
 --------
@@ -32,7 +33,12 @@ def available() -> bool:
     """Whether pieces of work may go to forked children here."""
     if os.environ.get("BRIM_FORK", "1").strip().lower() in ("0", "off", "false", "no"):
         return False
-    return hasattr(os, "fork") and (os.cpu_count() or 1) >= 2
+    import threading
+
+    # forking a process with other threads (a notebook's kernel) can leave the child
+    # waiting on a lock one of them held
+    return hasattr(os, "fork") and (os.cpu_count() or 1) >= 2 and \
+        threading.active_count() == 1
 
 
 def start(work: Callable[[], Any], *, quiet: bool = False) -> Job | None:

@@ -38,6 +38,7 @@ from sympy.physics.mechanics import (
     Force, RigidBody, System, Torque, Vector, dynamicsymbols,
     find_dynamicsymbols, msubs)
 
+from brim_cli import forked
 from brim_cli.core.base import inertia_matrix as central_inertia
 from brim_cli.dynamics.runtime import Engine
 from brim_cli.dynamics.codegen import (
@@ -248,10 +249,7 @@ def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> Equ
         return chain if exported is v else v
 
     start = time.perf_counter()
-    bodies: list[_BodyTerms] = []
-    body_frames: list[Any] = []
-    at_masscenter: dict[Any, int] = {}
-    of_frame: dict[Any, int] = {}
+    moving: list[tuple[Any, Any, sm.Matrix, Any, sm.Matrix, sm.Matrix]] = []
     motion: list[sm.Expr] = []  # velocities with u_aux = 0, whose rates are the bias
     for body in system.bodies:
         is_rigid = isinstance(body, RigidBody)
@@ -263,84 +261,105 @@ def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> Equ
         w = to_u(body.frame.ang_vel_in(N).to_matrix(frame)) if is_rigid else sm.zeros(3, 1)
         if v == sm.zeros(3, 1) and w == sm.zeros(3, 1):
             continue  # fixed in the inertial frame (e.g. a Newtonian body): no terms
-        at_masscenter[body.masscenter] = len(bodies)
-        if is_rigid:
-            of_frame[body.frame] = len(bodies)
-        bodies.append(_BodyTerms(body.name, body.mass, inertia_matrix,
-                                 linear_jacobian(v, ss), linear_jacobian(w, ss)))
-        body_frames.append(frame)
+        moving.append((body, is_rigid, inertia_matrix, frame, v, w))
         motion += [*msubs(v, aux_zero), *msubs(w, aux_zero)]
+    velocity_constraints = to_u(sm.Matrix(system.velocity_constraints))
+    if len(velocity_constraints):
+        motion += list(msubs(velocity_constraints, aux_zero))
+    # The bias (the rates of the motion along the coordinates) is the one piece that
+    # needs none of the others: a forked copy forms it while this process forms the
+    # partial velocities (brim_cli.forked; in turn where there is no fork).
+    bias_job = forked.start(lambda: directional_derivative(motion, qs, list(qdot)))
     times["bodies"] = time.perf_counter() - start
+    try:
+        start = time.perf_counter()
+        bodies: list[_BodyTerms] = []
+        body_frames: list[Any] = []
+        at_masscenter: dict[Any, int] = {}
+        of_frame: dict[Any, int] = {}
+        for body, is_rigid, inertia_matrix, frame, v, w in moving:
+            at_masscenter[body.masscenter] = len(bodies)
+            if is_rigid:
+                of_frame[body.frame] = len(bodies)
+            bodies.append(_BodyTerms(body.name, body.mass, inertia_matrix,
+                                     linear_jacobian(v, ss), linear_jacobian(w, ss)))
+            body_frames.append(frame)
+        times["bodies"] += time.perf_counter() - start
 
-    start = time.perf_counter()
-    all_loads = [*system.loads, *(ld for act in system.actuators for ld in act.to_loads())]
-    loads: list[_LoadTerms] = []
-    reaction_loads: list[_LoadTerms] = []
-    jacobians: dict[tuple[Any, Any], sm.Matrix] = {}
-    # Springs declare their energy (ModelSystem.spring_energy); gravity's is found here.
-    potential = to_u(sm.sympify(getattr(system, "spring_energy", 0)))
-    for load in all_loads:
-        if isinstance(load, Force):
-            potential += _uniform_field_potential(load, system, to_u, plain)
-            index = at_masscenter.get(load.point)
-            kind, where = "force", load.point
-        elif isinstance(load, Torque):
-            index = of_frame.get(load.frame)
-            kind, where = "torque", load.frame
-        else:  # pragma: no cover - sympy has only these two
-            raise TypeError(f"Unknown load {load!r}.")
-        if index is not None:
-            vector = to_u(load.vector.to_matrix(body_frames[index]))
-            if vector != sm.zeros(3, 1):
-                loads.append(_LoadTerms(kind, vector, body=index))
-            continue
-        frame = _single_frame(load.vector, N)
-        vector = to_u(load.vector.to_matrix(frame))
-        if vector == sm.zeros(3, 1):
-            continue
-        key = (where, frame)
-        if key not in jacobians:
-            vel = (velocity(load.point) if kind == "force" else load.frame.ang_vel_in(N))
-            jacobians[key] = linear_jacobian(to_u(vel.to_matrix(frame)), ss)
-        jac = jacobians[key]
-        terms = _LoadTerms(kind, vector, jacobian=jac)
-        moves_with_aux_only = bool(ua) and jac[:, :len(u)] == sm.zeros(3, len(u))
-        (reaction_loads if moves_with_aux_only else loads).append(terms)
-    if reactions is None:
-        found: set[sm.Basic] = set()
+        start = time.perf_counter()
+        all_loads = [*system.loads, *(ld for act in system.actuators for ld in act.to_loads())]
+        loads: list[_LoadTerms] = []
+        reaction_loads: list[_LoadTerms] = []
+        jacobians: dict[tuple[Any, Any], sm.Matrix] = {}
+        # Springs declare their energy (ModelSystem.spring_energy); gravity's is found here.
+        potential = to_u(sm.sympify(getattr(system, "spring_energy", 0)))
+        for load in all_loads:
+            if isinstance(load, Force):
+                potential += _uniform_field_potential(load, system, to_u, plain)
+                index = at_masscenter.get(load.point)
+                kind, where = "force", load.point
+            elif isinstance(load, Torque):
+                index = of_frame.get(load.frame)
+                kind, where = "torque", load.frame
+            else:  # pragma: no cover - sympy has only these two
+                raise TypeError(f"Unknown load {load!r}.")
+            if index is not None:
+                vector = to_u(load.vector.to_matrix(body_frames[index]))
+                if vector != sm.zeros(3, 1):
+                    loads.append(_LoadTerms(kind, vector, body=index))
+                continue
+            frame = _single_frame(load.vector, N)
+            vector = to_u(load.vector.to_matrix(frame))
+            if vector == sm.zeros(3, 1):
+                continue
+            key = (where, frame)
+            if key not in jacobians:
+                vel = (velocity(load.point) if kind == "force" else load.frame.ang_vel_in(N))
+                jacobians[key] = linear_jacobian(to_u(vel.to_matrix(frame)), ss)
+            jac = jacobians[key]
+            terms = _LoadTerms(kind, vector, jacobian=jac)
+            moves_with_aux_only = bool(ua) and jac[:, :len(u)] == sm.zeros(3, len(u))
+            (reaction_loads if moves_with_aux_only else loads).append(terms)
+        if reactions is None:
+            found: set[sm.Basic] = set()
+            for terms in reaction_loads:
+                found |= _dyn(terms.vector)
+            reactions = sorted(found, key=str)
+        reactions = list(reactions)
+        gains = sm.zeros(len(speeds), len(reactions))
         for terms in reaction_loads:
-            found |= _dyn(terms.vector)
-        reactions = sorted(found, key=str)
-    reactions = list(reactions)
-    gains = sm.zeros(len(speeds), len(reactions))
-    for terms in reaction_loads:
-        generalized = terms.jacobian.T * terms.vector
-        if reactions:
-            gains += linear_jacobian(generalized, reactions)
-        leftover = msubs(generalized, dict.fromkeys(reactions, 0))
-        if leftover != sm.zeros(*leftover.shape):
-            loads.append(terms)
-    if reactions and gains[:len(u), :] != sm.zeros(len(u), len(reactions)):
-        raise ValueError("A noncontributing force does work in the motion: its point "
-                         "moves with the generalized speeds, not only the auxiliary ones.")
-    times["loads"] = time.perf_counter() - start
+            generalized = terms.jacobian.T * terms.vector
+            if reactions:
+                gains += linear_jacobian(generalized, reactions)
+            leftover = msubs(generalized, dict.fromkeys(reactions, 0))
+            if leftover != sm.zeros(*leftover.shape):
+                loads.append(terms)
+        if reactions and gains[:len(u), :] != sm.zeros(len(u), len(reactions)):
+            raise ValueError("A noncontributing force does work in the motion: its point "
+                             "moves with the generalized speeds, not only the auxiliary ones.")
+        times["loads"] = time.perf_counter() - start
 
-    start = time.perf_counter()
-    holonomic = sm.Matrix(system.holonomic_constraints).xreplace(plain)
-    hol_jac = holonomic.jacobian(qs) if len(holonomic) else sm.zeros(0, len(q))
-    velocity = to_u(sm.Matrix(system.velocity_constraints))
-    if len(velocity):
-        vel_jac = linear_jacobian(velocity, ss)
-        vel_bias = msubs(velocity, dict.fromkeys(ss, 0))
-        motion += list(msubs(velocity, aux_zero))
-    else:
-        vel_jac = sm.zeros(0, len(speeds))
-        vel_bias = sm.zeros(0, 1)
-    times["constraints"] = time.perf_counter() - start
+        start = time.perf_counter()
+        holonomic = sm.Matrix(system.holonomic_constraints).xreplace(plain)
+        hol_jac = holonomic.jacobian(qs) if len(holonomic) else sm.zeros(0, len(q))
+        if len(velocity_constraints):
+            vel_jac = linear_jacobian(velocity_constraints, ss)
+            vel_bias = msubs(velocity_constraints, dict.fromkeys(ss, 0))
+        else:
+            vel_jac = sm.zeros(0, len(speeds))
+            vel_bias = sm.zeros(0, 1)
+        times["constraints"] = time.perf_counter() - start
 
-    start = time.perf_counter()
-    bias = directional_derivative(motion, qs, list(qdot))
+
+        start = time.perf_counter()
+        bias = forked.result(bias_job)
+    finally:
+        if bias_job is not None:
+            bias_job.stop()
+    if bias is None:
+        bias = directional_derivative(motion, qs, list(qdot))
     times["bias"] = time.perf_counter() - start
+
 
     pieces = [qdot, sm.Matrix([potential]), *(m for b in bodies for m in (b.inertia, b.jv, b.jw)),
               *(ld.vector for ld in loads), *(ld.jacobian for ld in loads
