@@ -59,6 +59,9 @@ from brim_cli.simulation.controllers import NotSymbolic, StatefulInput, Symbolic
 __all__ = ["COMPILED_SOLVERS", "CompiledIntegration", "IntegrationOutcome"]
 
 _FIRST_BLOCK, _BLOCK = 50, 200  # output times per integrator call
+# What a CompiledIntegration given ``shared`` takes from an earlier one of the same set-up
+_SHARED = ("dependent", "independent", "_inputs_of", "_rhs_of", "native", "_ode", "_dae",
+           "_consistent", "_integrators")
 
 COMPILED_SOLVERS = ("cvodes", "idas")
 
@@ -101,12 +104,20 @@ class CompiledIntegration:
         Tolerances and largest step.
     require_compiled : bool
         Raise `NotSymbolic` instead of taking the ``"python inputs"`` path.
+    shared : dict, optional
+        Set-ups kept for later integrations of the same equations (a sweep's
+        points): one whose inputs are the same expressions, with the same solver
+        and tolerances, is taken from here instead of made again (the ODE function
+        expanded and hashed for its native library, CVODES created for each output
+        grid, the mapped constraints); only ``p`` and the start differ, and they are
+        inputs of those functions. Without it everything is made for this object.
     """
 
     def __init__(self, numeric: Any, p: Sequence[float],
                  inputs: Mapping[sm.Basic, Callable[[float, np.ndarray], float]],
                  solver: str = "cvodes", rtol: float = 1e-8, atol: float = 1e-8,
-                 max_step: float = np.inf, *, require_compiled: bool = False) -> None:
+                 max_step: float = np.inf, *, require_compiled: bool = False,
+                 shared: dict | None = None) -> None:
         import casadi
 
         if solver not in COMPILED_SOLVERS:
@@ -115,8 +126,6 @@ class CompiledIntegration:
         self.numeric, self.solver = numeric, solver
         self.p = np.asarray(p, dtype=float)
         self.rtol, self.atol, self.max_step = float(rtol), float(atol), float(max_step)
-        from brim_cli.dynamics.function_store import model_function
-
         n = numeric.n_q + numeric.n_u
         self.n = n
         t, x = casadi.MX.sym("t"), casadi.MX.sym("x", n)
@@ -146,6 +155,36 @@ class CompiledIntegration:
         self.n_controller_states = len(signals.states)
         z = casadi.vertcat(*signals.states) if signals.states else casadi.MX(0, 1)
         z_rate = casadi.vertcat(*signals.rates) if signals.rates else casadi.MX(0, 1)
+        key = None
+        if shared is not None and self.path == "compiled":
+            # What a set-up is made of: the equations (this object; the entry keeps it,
+            # so its id is not reused), the inputs and the controller states' rates as
+            # expressions (their constants exactly, as serialized), the number of
+            # parameters, the solver and its tolerances. The parameter values and the
+            # start are not in it: they are inputs of its functions.
+            import hashlib
+
+            signal_function = casadi.Function("brim_signals", [t, x, z], [r, z_rate])
+            key = (id(numeric), solver, self.rtol, self.atol, self.max_step, len(self.p),
+                   hashlib.sha256(signal_function.serialize().encode()).hexdigest())
+            made = shared.get(key)
+            if made is not None and made[0] is numeric:
+                self.__dict__.update(made[1])
+                return
+        self._make(numeric, t, x, z, r, z_rate, p_sym)
+        if key is not None:
+            if len(shared) >= 8:  # a sweep of controller settings: keep memory flat
+                shared.pop(next(iter(shared)))
+            shared[key] = (numeric, {name: getattr(self, name) for name in _SHARED})
+
+    def _make(self, numeric: Any, t: Any, x: Any, z: Any, r: Any, z_rate: Any,
+              p_sym: Any) -> None:
+        """The functions and solver set-up of these equations and inputs (`_SHARED`)."""
+        import casadi
+
+        from brim_cli.dynamics.function_store import model_function
+
+        n = self.n
         # The stored functions: no graph is built when they are on disk (0.8 s for the
         # tutorial bicycle-rider, see brim_cli.dynamics.function_store)
         xdot = model_function(numeric, "rhs")(t, x, r, p_sym)
@@ -156,7 +195,7 @@ class CompiledIntegration:
         self._rhs_of = casadi.Function("xdot", [t, x, z, p_sym], [xdot])
         self.native = False
         self._ode = None
-        if solver == "cvodes" or not dependent:
+        if self.solver == "cvodes" or not dependent:
             y = casadi.vertcat(x, z)
             self._dae = {"x": y, "t": t, "p": p_sym, "ode": casadi.vertcat(xdot, z_rate)}
         else:
@@ -495,11 +534,22 @@ class _ConsistentOutputs:
 
         self.n = numeric.n_q + numeric.n_u
         self._constraints = model_function(numeric, "constraints")
+        self._mapped: dict[int, Any] = {}
+
+    def _map(self, count: int) -> Any:
+        """The constraints mapped over ``count`` states (kept: a sweep's points have
+        the same grid, and making a map costs about as much as evaluating it)."""
+        mapped = self._mapped.get(count)
+        if mapped is None:
+            if len(self._mapped) >= 8:
+                self._mapped.clear()
+            mapped = self._mapped[count] = self._constraints.map(count)
+        return mapped
 
     def residual(self, grid: np.ndarray, x: np.ndarray, p: np.ndarray) -> float:
         if not self.dependent or not len(grid):
             return 0.0
-        mapped = self._constraints.map(len(grid))
+        mapped = self._map(len(grid))
         values = np.asarray(mapped(grid[None, :], x, p)[0])
         finite = values[np.isfinite(values)]
         return float(np.max(np.abs(finite))) if finite.size else float("nan")
@@ -511,7 +561,7 @@ class _ConsistentOutputs:
         independent, unlike a solve for the dependent states alone, which is
         singular where the split of the dependent states is: the rider's arms)."""
         x = np.array(x, dtype=float)
-        mapped = self._constraints.map(len(grid))
+        mapped = self._map(len(grid))
         for _ in range(iterations):
             residual, jacobian = (np.asarray(v) for v in mapped(grid[None, :], x, p))
             if not np.all(np.isfinite(residual)) or \

@@ -169,9 +169,11 @@ def starts_fallen(roll: str, value: float, limit: float) -> str | None:
 
 def simulator_for(numeric: Any, motion: Any, values: dict[sm.Basic, float],
                   settings: dict[str, Any], base_dir: Path,
-                  locate: Callable[[tuple, str], Diagnostic]) -> Simulator:
+                  locate: Callable[[tuple, str], Diagnostic],
+                  integrations: dict | None = None) -> Simulator:
     """An initialized Simulator for a simulation section: the model-free part of
-    `prepare`, also used by sweep workers (``motion`` is an `UprightMotion`).
+    `prepare`, also used by sweep workers (``motion`` is an `UprightMotion`;
+    ``integrations`` is `Simulator.integrations`, a worker's set-ups of its points).
 
     Raises
     ------
@@ -194,6 +196,7 @@ def simulator_for(numeric: Any, motion: Any, values: dict[sm.Basic, float],
         guess[states[name]] = float(value)
     simulator = Simulator(numeric)
     simulator.constants = values
+    simulator.integrations = integrations
 
     def steady(speed_: float) -> np.ndarray:
         from brim_cli.dynamics import steady_state

@@ -103,6 +103,9 @@ class Simulator:
         self._p: np.ndarray | None = None
         self._result: SimulationResult | None = None
         self.events: list[tuple[str, Callable[[float, np.ndarray], float]]] = []
+        # "cvodes" and "idas": a dict here keeps their set-ups for other simulators of
+        # the same equations and inputs (a sweep's points; see CompiledIntegration)
+        self.integrations: dict | None = None
 
     # Settings -------------------------------------------------------------------------
     @property
@@ -414,7 +417,8 @@ class Simulator:
 
         start = time.perf_counter()
         integration = CompiledIntegration(self.numeric, self._p, self._inputs, solver, rtol,
-                                          atol, max_step, require_compiled=require_compiled)
+                                          atol, max_step, require_compiled=require_compiled,
+                                          shared=self.integrations)
         outcome = integration.run(grid, self._x0, self.events, progress=progress)
         interrupts.raise_if_pending()
         result = SimulationResult(

@@ -43,9 +43,12 @@ class SweepPayload:
         self.key = hashlib.sha256(json.dumps(numeric_record, sort_keys=True,
                                              default=str).encode()).hexdigest()
         self._numeric: Any = None
+        # the integrator set-ups of this process's points (see CompiledIntegration): a
+        # point that changes only parameter values or the start reuses them
+        self.integrations: dict = {}
 
     def __getstate__(self) -> dict[str, Any]:
-        return {**self.__dict__, "_numeric": None}
+        return {**self.__dict__, "_numeric": None, "integrations": {}}
 
     @property
     def numeric(self) -> Any:
@@ -115,7 +118,7 @@ def _simulation(payload: SweepPayload, point: dict[str, Any]) -> dict[str, Any]:
 
     try:
         simulator = simulator_for(numeric, payload.motion, values, settings,
-                                  Path(payload.base_dir), locate)
+                                  Path(payload.base_dir), locate, payload.integrations)
     except FileError as exc:
         raise ValueError("; ".join(f"{d.key}: {d.message}" for d in exc.diagnostics)) \
             from None
