@@ -374,10 +374,7 @@ class CompiledIntegration:
         y = np.concatenate(columns, axis=1)
         grid = grid[:y.shape[1]]
         x = y[:self.n]
-        raw = self._consistent.residual(grid, x, self.p)
-        if consistent and self.dependent:
-            x = self._consistent.solve(grid, x, self.p)
-        final = self._consistent.residual(grid, x, self.p)
+        x, raw, final = self._consistent.outputs(grid, x, self.p, consistent)
         inputs = self._input_history(grid, x, y[self.n:])
         finite = np.all(np.isfinite(x), axis=0) & np.all(np.isfinite(inputs), axis=0)
         if not np.all(finite):
@@ -550,9 +547,22 @@ class _ConsistentOutputs:
         if not self.dependent or not len(grid):
             return 0.0
         mapped = self._map(len(grid))
-        values = np.asarray(mapped(grid[None, :], x, p)[0])
-        finite = values[np.isfinite(values)]
-        return float(np.max(np.abs(finite))) if finite.size else float("nan")
+        return _largest(np.asarray(mapped(grid[None, :], x, p)[0]))
+
+    def outputs(self, grid: np.ndarray, x: np.ndarray, p: np.ndarray,
+                consistent: bool = True) -> tuple[np.ndarray, float, float]:
+        """The outputs, made consistent with ``consistent``, and the largest residual
+        before and after: the numbers of `residual`, `solve`, `residual`, without
+        evaluating again what the solve evaluated (its first residual is the one
+        before; when it stops on a residual, that is the one after)."""
+        if not self.dependent or not len(grid):
+            return x, 0.0, 0.0
+        if not consistent:
+            raw = self.residual(grid, x, p)
+            return x, raw, raw
+        x, first, last = self._steps(grid, x, p)
+        return x, _largest(first), (_largest(last) if last is not None else
+                                    self.residual(grid, x, p))
 
     def solve(self, grid: np.ndarray, x: np.ndarray, p: np.ndarray,
               tolerance: float = 1e-13, iterations: int = 8) -> np.ndarray:
@@ -560,12 +570,23 @@ class _ConsistentOutputs:
         states, ``dx = -J^+ c`` (well conditioned wherever the constraints are
         independent, unlike a solve for the dependent states alone, which is
         singular where the split of the dependent states is: the rider's arms)."""
+        return self._steps(grid, x, p, tolerance, iterations)[0]
+
+    def _steps(self, grid: np.ndarray, x: np.ndarray, p: np.ndarray,
+               tolerance: float = 1e-13, iterations: int = 8
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        """`solve`, with the residuals of the given states and of the states returned
+        (None when the last step was not evaluated)."""
         x = np.array(x, dtype=float)
         mapped = self._map(len(grid))
+        first = last = None
         for _ in range(iterations):
             residual, jacobian = (np.asarray(v) for v in mapped(grid[None, :], x, p))
+            if first is None:
+                first = residual
             if not np.all(np.isfinite(residual)) or \
                     np.max(np.abs(residual), initial=0.0) < tolerance:
+                last = residual
                 break
             m, count = residual.shape[0], len(grid)
             # every output at once: dx = -J^T (J J^T)^-1 c
@@ -577,7 +598,15 @@ class _ConsistentOutputs:
                 weights = np.stack([np.linalg.lstsq(g, c, rcond=None)[0][:, None]
                                     for g, c in zip(gram, residual.T)])
             x -= (blocks.transpose(0, 2, 1) @ weights)[:, :, 0].T
-        return x
+        if first is None:  # no step asked for
+            first = last = np.asarray(mapped(grid[None, :], x, p)[0])
+        return x, first, last
+
+
+def _largest(values: np.ndarray) -> float:
+    """The largest finite residual (nan when none is finite)."""
+    finite = values[np.isfinite(values)]
+    return float(np.max(np.abs(finite))) if finite.size else float("nan")
 
 
 def _callback_class() -> type:
