@@ -12,8 +12,8 @@ import typer
 
 from brim_cli import limits
 from brim_cli.cli.common import (
-    Findings, UsageError, app, check_input_file, check_output_folder, handle_errors,
-    load_and_build, progress, write_outputs)
+    Findings, UsageError, app, check_input_file, check_output_folder, file_problems,
+    handle_errors, load_file, progress, write_outputs)
 
 __all__ = ["plot_sweep", "sweep"]
 
@@ -62,6 +62,39 @@ def _check_simulation_starts(payload, point, built) -> None:
         pass  # the point fails when it runs, recorded with its error
 
 
+def _derived(file: str) -> tuple:
+    """``(derived, motion, remember)`` of a model file: from its prepared record when
+    the same inputs went through before (no symbolic model is built; ``motion`` is the
+    recorded `UprightMotion`), else built and derived, with ``remember(motion)`` to
+    record the file once its sweep is set up (`brim_cli.model_files.prepared`)."""
+    from brim_cli.model_files.build import build_model
+    from brim_cli.model_files.derive import Derived, derive
+    from brim_cli.model_files.prepared import (
+        RecordedModel, read_prepared, record_key, simulation_part, write_prepared)
+
+    loaded = load_file(file)
+    restore = time.perf_counter()
+    # the values of every symbol by name (the manifest holds them all): a record with a
+    # simulation part, which any brim simulate or brim sweep run of the file writes
+    prepared = read_prepared(loaded, simulation=True)
+    if prepared is not None:
+        progress(f"equations of motion from the cache ({prepared.folder})")
+        derived = Derived(RecordedModel(loaded, prepared), prepared.numeric,  # type: ignore[arg-type]
+                          prepared.folder.name, True,
+                          {"restore": time.perf_counter() - restore})
+        return derived, prepared.motion, None
+    with file_problems(file):
+        built = build_model(loaded)
+    derived = derive(built, progress=progress)
+    key = record_key(loaded, derived.key)
+
+    def remember(motion) -> None:
+        write_prepared(loaded, derived.key, derived.numeric, built.values, motion,
+                       built.root, simulation_part(built, derived.numeric, None), key)
+
+    return derived, None, remember
+
+
 @app.command("sweep")
 @handle_errors
 def sweep(
@@ -95,7 +128,6 @@ def sweep(
     """
     from brim_cli.dynamics.stability import NoForwardSpeedError
     from brim_cli.model_files import FileError
-    from brim_cli.model_files.derive import derive
     from brim_cli.sweeps import (
         SweepError, manifest_for, payload_for, plan_sweep, run_sweep)
 
@@ -122,13 +154,15 @@ def sweep(
     check_input_file(file)
     check_output_folder(output, inputs=(file,))
     start = time.perf_counter()
-    built = load_and_build(file)
-    derived = derive(built, progress=progress)
+    derived, motion, remember = _derived(file)
+    built = derived.built
     try:
         plan = plan_sweep(built, derived.numeric)
-        payload = payload_for(derived, plan)
+        payload = payload_for(derived, plan, motion)
         if plan.compute == "simulation" and plan.points:
             _check_simulation_starts(payload, plan.points[0], built)
+        if remember is not None:
+            remember(payload.motion)  # the file and its model are fine
     except FileError as exc:
         for diagnostic in exc.diagnostics:
             print(diagnostic)

@@ -89,6 +89,10 @@ class RecordedModel:
         self.root = _Root(prepared.model_name)
         self.values = {by_name[name] if name in by_name else sm.Symbol(name): value
                        for name, value in part["values"]}  # as given: 9 stays 9
+        # the symbol build_model gives gravity (a recorded file had no problem with it)
+        entry = loaded.data.get("gravity", {})
+        name = None if entry is None else str((entry or {}).get("symbol", "g"))
+        self.gravity = None if name is None else by_name.get(name, sm.Symbol(name))
         self.vectors: list = []  # drawn by the recorded drawing
         self.drawing: dict | None = part.get("drawing")
         self._descriptions: dict[str, str] = part["descriptions"]

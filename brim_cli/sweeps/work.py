@@ -160,8 +160,10 @@ def run_local_point(point: dict[str, Any]) -> dict[str, Any]:
     return run_point(_LOCAL, point)
 
 
-def payload_for(derived: Any, plan: Any) -> SweepPayload:
-    """The payload of a derived model file's sweep.
+def payload_for(derived: Any, plan: Any, motion: UprightMotion | None = None
+                ) -> SweepPayload:
+    """The payload of a derived model file's sweep (``motion``: its `UprightMotion`,
+    by default that of the built model).
 
     Raises
     ------
@@ -169,7 +171,8 @@ def payload_for(derived: Any, plan: Any) -> SweepPayload:
         For an eigenvalue sweep of a model that does not move forward.
     """
     built = derived.built
-    motion = UprightMotion.of(built.root, derived.numeric)
+    if motion is None:
+        motion = UprightMotion.of(built.root, derived.numeric)
     if plan.compute == "eigenvalues":
         motion.require_forward_speed()
     values = {symbol_name(s): float(v) for s, v in built.values.items()}
