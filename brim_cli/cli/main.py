@@ -21,7 +21,7 @@ from brim_cli.cli.common import (  # noqa: F401  (parse_speeds re-exported)
     check_output_folder, file_problems, finite, handle_errors, load_and_build, load_file,
     parse_speeds, progress, write_outputs)
 
-__all__ = ["app", "main"]
+__all__ = ["app", "main", "run"]
 
 @app.command("validate")
 @handle_errors
@@ -535,5 +535,18 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
+def run() -> int:
+    """`main` for a process that ends when it returns (the ``brim`` script, ``python
+    -m brim_cli``): what the command made is left to the exit, not to the garbage
+    collector, whose passes over sympy's and CasADi's objects while the interpreter
+    shuts down cost 0.2-0.6 s after a sweep or a simulation (objects are still freed
+    and every exit handler runs; only the collector's scan is skipped)."""
+    import gc
+
+    code = main()
+    gc.freeze()
+    return code
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run())
