@@ -120,7 +120,7 @@ def compare_old(old: str, repeat: int) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--old", metavar="REV", help="also run the sweeps on REV")
-    parser.add_argument("--repeat", type=int, default=2, help="timed runs of each (--old)")
+    parser.add_argument("--repeat", type=int, default=2, help="timed runs of each")
     args = parser.parse_args()
     if args.old:
         compare_old(args.old, args.repeat)
@@ -129,10 +129,21 @@ def main() -> None:
         folder = Path(scratch)
         cache = folder / "cache"
         path, one = _sweep_file(folder, POINTS), _sweep_file(folder, 1)
-        _sweep(path, folder / "warm", 0, cache)  # derive once, so both runs use the cache
+        # derive once, so both runs use the cache; each file once, so that both find
+        # their prepared record (brim_cli.model_files.prepared: it is kept per file)
+        _sweep(path, folder / "warm", 0, cache)
+        _sweep(one, folder / "warm-one", 0, cache, 1)
         single = _single_run(path, cache)
-        walls = {n: _sweep(path, folder / f"w{n}", n, cache) for n in (1, 2)}
-        fixed = {n: _sweep(one, folder / f"one{n}", n, cache, 1) for n in (1, 2)}
+        # Best of --repeat, the 16-point and 1-point sweeps alternated: their difference
+        # (15 points, under a second) is smaller than one run's noise on a shared machine.
+        walls: dict[int, float] = {}
+        fixed: dict[int, float] = {}
+        for run in range(args.repeat):
+            for n in (1, 2):
+                walls[n] = min(walls.get(n, float("inf")),
+                               _sweep(path, folder / f"w{n}-{run}", n, cache))
+                fixed[n] = min(fixed.get(n, float("inf")),
+                               _sweep(one, folder / f"one{n}-{run}", n, cache, 1))
     print(f"baseline, one 2 s simulation alone (set-up and solve): {single:.3f} s")
     for n, wall in walls.items():
         marginal = (wall - fixed[n]) / (POINTS - 1)  # cost of one more point
