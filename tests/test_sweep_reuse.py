@@ -104,3 +104,37 @@ def test_a_worker_makes_one_set_up_per_input_expression(tmp_path):
     run = prepare(derived)
     assert run.simulator.integrations is None
     assert run.solve().complete
+
+
+def test_a_second_sweep_of_a_file_builds_no_model_and_resumes_the_first(
+        tmp_path, capsys, monkeypatch):
+    from brim_cli.model_files import build
+
+    trail = (MODELS / "benchmark_trail_sweep.yaml").read_text().replace(
+        "trail: {start: 0.0, stop: 0.16, count: 9}", "trail: [0.06, 0.08]").replace(
+        "speeds: 0:10:0.25", "speeds: 3:7:1")
+    files = {"trail": tmp_path / "trail.yaml", "speed": _sweep_file(tmp_path / "speed")}
+    files["trail"].write_text(trail)
+    first = {}
+    for kind, path in files.items():
+        first[kind] = tmp_path / f"first-{kind}"
+        assert main(["sweep", str(path), "-o", str(first[kind]), "--workers", "0",
+                     "--no-plots"]) == 0
+
+    def no_model(*args, **kwargs):
+        raise AssertionError("the model was built again")
+
+    monkeypatch.setattr(build, "build_model", no_model)
+    for kind, path in files.items():
+        # the same manifest from the record: the first run's folder is this sweep, done
+        assert main(["sweep", str(path), "-o", str(first[kind]), "--workers", "0",
+                     "--no-plots"]) == 0
+        count = len(_points(first[kind]))
+        assert f"{count} point(s): {count} done before, 0 computed now" in \
+            capsys.readouterr().out
+        again = tmp_path / f"again-{kind}"
+        assert main(["sweep", str(path), "-o", str(again), "--workers", "1",
+                     "--no-plots"]) == 0
+        assert _points(again) == _points(first[kind])
+        assert (again / "sweep.json").read_text() == (first[kind] / "sweep.json").read_text()
+    capsys.readouterr()
