@@ -166,7 +166,8 @@ class Simulator:
             self._p = parameter_vector(numeric, self._constants)
         except ValueError as exc:
             raise ValueError(f"{exc} Set Simulator.constants.") from None
-        unknown = [s for s in self._initial_conditions if s not in numeric.state]
+        states = set(numeric.state)  # a list's `in` compares sympy objects one by one
+        unknown = [s for s in self._initial_conditions if s not in states]
         if unknown:
             raise ValueError("Initial conditions for what is not a coordinate or speed: "
                              f"{', '.join(map(str, unknown))}.")
@@ -175,8 +176,9 @@ class Simulator:
         if bad:
             raise InitializationError(f"the initial conditions must be finite numbers: "
                                       f"{', '.join(bad)}.")
+        parameters = set(numeric.parameters)
         bad = [f"{_label(s)} = {v}" for s, v in self._constants.items()
-               if s in set(numeric.parameters) and not np.isfinite(v)]
+               if s in parameters and not np.isfinite(v)]
         if bad:
             raise ValueError(f"The parameters must be finite numbers: {', '.join(bad)}.")
         self.solve_initial_conditions()

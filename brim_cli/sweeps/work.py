@@ -46,9 +46,10 @@ class SweepPayload:
         # the integrator set-ups of this process's points (see CompiledIntegration): a
         # point that changes only parameter values or the start reuses them
         self.integrations: dict = {}
+        self._names: tuple | None = None  # (numeric, [(parameter, its name)])
 
     def __getstate__(self) -> dict[str, Any]:
-        return {**self.__dict__, "_numeric": None, "integrations": {}}
+        return {**self.__dict__, "_numeric": None, "integrations": {}, "_names": None}
 
     @property
     def numeric(self) -> Any:
@@ -68,8 +69,10 @@ class SweepPayload:
     def values_for(self, overrides: dict[str, float]) -> dict[Any, float]:
         """Parameter values by symbol, with a point's overrides."""
         by_name = {**self.values, **overrides}
-        return {s: by_name[symbol_name(s)] for s in self.numeric.parameters
-                if symbol_name(s) in by_name}
+        numeric = self.numeric
+        if self._names is None or self._names[0] is not numeric:  # sympy prints each name
+            self._names = (numeric, [(s, symbol_name(s)) for s in numeric.parameters])
+        return {s: by_name[name] for s, name in self._names[1] if name in by_name}
 
 
 def run_point(payload: SweepPayload, point: dict[str, Any]) -> dict[str, Any]:
