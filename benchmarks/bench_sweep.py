@@ -16,6 +16,7 @@ import argparse
 import json
 import os
 import resource
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -112,6 +113,11 @@ def compare_old(old: str, repeat: int) -> None:
               f"({best['new']:.1f} s): {best['old'] / best['new']:.1f}x; every run (s): old "
               + " ".join(f"{v:.1f}" for v in walls["old", workers]) + ", this "
               + " ".join(f"{v:.1f}" for v in walls["new", workers]))
+        # the best run of each is the least loaded one; under a changing load one lucky
+        # run moves it, the medians less so
+        median = {name: statistics.median(walls[name, workers]) for name in ("old", "new")}
+        print(f"    medians: {old} {median['old']:.1f} s, this {median['new']:.1f} s: "
+              f"{median['old'] / median['new']:.1f}x")
         cpu = {name: min(cpus[name, workers]) for name in ("old", "new")}
         print(f"    CPU time of the command and its workers: {old} {cpu['old']:.1f} s, "
               f"this {cpu['new']:.1f} s: {cpu['old'] / cpu['new']:.1f}x")
