@@ -100,6 +100,15 @@ def test_a_worker_makes_one_set_up_per_input_expression(tmp_path):
     assert all(o["status"] == "done" for o in outcomes)
     # Eight points, two steer torques: two set-ups; speeds and gravity are inputs.
     assert len(payload.integrations) == 2
+    # Another thread (a Dask worker's) has set-ups of its own: an integrator's statistics
+    # are those of its last call, whichever thread made it.
+    import threading
+
+    other: list[dict] = []
+    thread = threading.Thread(target=lambda: other.append(payload.integrations))
+    thread.start()
+    thread.join()
+    assert other == [{}] and other[0] is not payload.integrations
     # brim simulate keeps nothing between runs: a run of its own makes its set-up again.
     run = prepare(derived)
     assert run.simulator.integrations is None

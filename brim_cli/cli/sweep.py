@@ -79,7 +79,8 @@ def _derived(file: str) -> tuple:
     prepared = read_prepared(loaded, simulation=True)
     if prepared is not None:
         progress(f"equations of motion from the cache ({prepared.folder})")
-        derived = Derived(RecordedModel(loaded, prepared), prepared.numeric,  # type: ignore[arg-type]
+        recorded = RecordedModel(loaded, prepared)
+        derived = Derived(recorded, prepared.numeric,  # type: ignore[arg-type]
                           prepared.folder.name, True,
                           {"restore": time.perf_counter() - restore})
         return derived, prepared.motion, None

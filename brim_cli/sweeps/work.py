@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import threading
 import time
 import traceback
 from pathlib import Path
@@ -43,13 +44,20 @@ class SweepPayload:
         self.key = hashlib.sha256(json.dumps(numeric_record, sort_keys=True,
                                              default=str).encode()).hexdigest()
         self._numeric: Any = None
-        # the integrator set-ups of this process's points (see CompiledIntegration): a
-        # point that changes only parameter values or the start reuses them
-        self.integrations: dict = {}
+        # the integrator set-ups of this process's points (see CompiledIntegration), one
+        # dict per thread: a Dask worker runs tasks in threads, and an integrator's
+        # statistics are those of its last call
+        self._integrations: dict[int, dict] = {}
         self._names: tuple | None = None  # (numeric, [(parameter, its name)])
 
     def __getstate__(self) -> dict[str, Any]:
-        return {**self.__dict__, "_numeric": None, "integrations": {}, "_names": None}
+        return {**self.__dict__, "_numeric": None, "_integrations": {}, "_names": None}
+
+    @property
+    def integrations(self) -> dict:
+        """This thread's integrator set-ups: a point that changes only parameter values
+        or the start reuses those of the points before it."""
+        return self._integrations.setdefault(threading.get_ident(), {})
 
     @property
     def numeric(self) -> Any:
