@@ -10,7 +10,14 @@ from brim_cli import forked
 from brim_cli.model_files import load_model_file
 from brim_cli.model_files.build import _prefetch_parameters, build_model
 
-pytestmark = pytest.mark.skipif(not forked.available(), reason="no fork or one core")
+
+
+@pytest.fixture(autouse=True)
+def _can_fork():
+    """Threads left by an earlier test in this worker (dask's) turn forking off, as
+    they should (see forked.available): these tests then have nothing to test."""
+    if not forked.available():
+        pytest.skip("no fork here (one core, no os.fork, or other threads running)")
 
 
 def test_a_job_returns_what_the_child_computed():

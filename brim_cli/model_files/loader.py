@@ -310,8 +310,8 @@ def read_model_file(path: str | Path) -> LoadedFile:
 
     What the commands record of a file that went through
     (`brim_cli.model_files.prepared`) is keyed by this data, so a recorded run
-    needs no schema; everything else `validate`\ s it first. Raises as
-    `load_model_file`.
+    needs no schema; every other use passes it through `validate` first. Raises
+    as `load_model_file`.
     """
     path = Path(path)
     document = read_document(path)

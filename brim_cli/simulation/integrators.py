@@ -88,6 +88,9 @@ def _block_size(outputs: int) -> int:
     """
     return max(1, math.ceil(outputs / math.ceil(max(outputs, 1) / _BLOCK)))
 
+# What a CompiledIntegration given ``shared`` takes from an earlier one of the same set-up
+_SHARED = ("dependent", "independent", "_inputs_of", "_rhs_of", "native", "_ode", "_dae",
+           "_consistent", "_integrators", "_symbols", "_daes")
 
 COMPILED_SOLVERS = ("cvodes", "idas")
 
@@ -132,12 +135,20 @@ class CompiledIntegration:
         Tolerances and largest step.
     require_compiled : bool
         Raise `NotSymbolic` instead of taking the ``"python inputs"`` path.
+    shared : dict, optional
+        Set-ups kept for later integrations of the same equations (a sweep's
+        points): one whose inputs are the same expressions, with the same solver
+        and tolerances, is taken from here instead of made again (the ODE function
+        expanded and hashed for its native library, CVODES created for each output
+        grid, the mapped constraints); only ``p`` and the start differ, and they are
+        inputs of those functions. Without it everything is made for this object.
     """
 
     def __init__(self, numeric: Any, p: Sequence[float],
                  inputs: Mapping[sm.Basic, Callable[[float, np.ndarray], float]],
                  solver: str = "cvodes", rtol: float = 1e-8, atol: float = 1e-8,
-                 max_step: float = np.inf, *, require_compiled: bool = False) -> None:
+                 max_step: float = np.inf, *, require_compiled: bool = False,
+                 shared: dict | None = None) -> None:
         import casadi
 
         if solver not in COMPILED_SOLVERS:
@@ -146,8 +157,7 @@ class CompiledIntegration:
         self.numeric, self.solver = numeric, solver
         self.p = np.asarray(p, dtype=float)
         self.rtol, self.atol, self.max_step = float(rtol), float(atol), float(max_step)
-        from brim_cli.dynamics.function_store import model_function
-
+        self.splits: list[dict[str, Any]] = []  # IDAS: the algebraic states chosen in run()
         n = numeric.n_q + numeric.n_u
         self.n = n
         t, x = casadi.MX.sym("t"), casadi.MX.sym("x", n)
@@ -177,6 +187,36 @@ class CompiledIntegration:
         self.n_controller_states = len(signals.states)
         z = casadi.vertcat(*signals.states) if signals.states else casadi.MX(0, 1)
         z_rate = casadi.vertcat(*signals.rates) if signals.rates else casadi.MX(0, 1)
+        key = None
+        if shared is not None and self.path == "compiled":
+            # What a set-up is made of: the equations (this object; the entry keeps it,
+            # so its id is not reused), the inputs and the controller states' rates as
+            # expressions (their constants exactly, as serialized), the number of
+            # parameters, the solver and its tolerances. The parameter values and the
+            # start are not in it: they are inputs of its functions.
+            import hashlib
+
+            signal_function = casadi.Function("brim_signals", [t, x, z], [r, z_rate])
+            key = (id(numeric), solver, self.rtol, self.atol, self.max_step, len(self.p),
+                   hashlib.sha256(signal_function.serialize().encode()).hexdigest())
+            made = shared.get(key)
+            if made is not None and made[0] is numeric:
+                self.__dict__.update(made[1])
+                return
+        self._make(numeric, t, x, z, r, z_rate, p_sym)
+        if key is not None:
+            if len(shared) >= 8:  # a sweep of controller settings: keep memory flat
+                shared.pop(next(iter(shared)))
+            shared[key] = (numeric, {name: getattr(self, name) for name in _SHARED})
+
+    def _make(self, numeric: Any, t: Any, x: Any, z: Any, r: Any, z_rate: Any,
+              p_sym: Any) -> None:
+        """The functions and solver set-up of these equations and inputs (`_SHARED`)."""
+        import casadi
+
+        from brim_cli.dynamics.function_store import model_function
+
+        n = self.n
         # The stored functions: no graph is built when they are on disk (0.8 s for the
         # tutorial bicycle-rider, see brim_cli.dynamics.function_store)
         xdot = model_function(numeric, "rhs")(t, x, r, p_sym)
@@ -189,8 +229,7 @@ class CompiledIntegration:
         self._daes: dict[tuple[int, ...], dict[str, Any]] = {}
         self.dependent = declared  # the algebraic states of IDAS: see _split
         self.independent = [i for i in range(n) if i not in declared]
-        self.splits: list[dict[str, Any]] = []
-        if solver == "cvodes" or not declared:
+        if self.solver == "cvodes" or not declared:
             self._dae = self._shifted({"x": casadi.vertcat(x, z), "t": t, "p": p_sym,
                                        "ode": casadi.vertcat(xdot, z_rate)})
         else:
@@ -463,10 +502,7 @@ class CompiledIntegration:
         y = np.concatenate(columns, axis=1)
         grid = grid[:y.shape[1]]
         x = y[:self.n]
-        raw = self._consistent.residual(grid, x, self.p)
-        if consistent and self.dependent:
-            x = self._consistent.solve(grid, x, self.p)
-        final = self._consistent.residual(grid, x, self.p)
+        x, raw, final = self._consistent.outputs(grid, x, self.p, consistent)
         inputs = self._input_history(grid, x, y[self.n:])
         finite = np.all(np.isfinite(x), axis=0) & np.all(np.isfinite(inputs), axis=0)
         if not np.all(finite):
@@ -657,14 +693,38 @@ class _ConsistentOutputs:
 
         self.n = numeric.n_q + numeric.n_u
         self.constraints = model_function(numeric, "constraints")
+        self._mapped: dict[int, Any] = {}
+
+    def _map(self, count: int) -> Any:
+        """The constraints mapped over ``count`` states (kept: a sweep's points have
+        the same grid, and making a map costs about as much as evaluating it)."""
+        mapped = self._mapped.get(count)
+        if mapped is None:
+            if len(self._mapped) >= 8:
+                self._mapped.clear()
+            mapped = self._mapped[count] = self.constraints.map(count)
+        return mapped
 
     def residual(self, grid: np.ndarray, x: np.ndarray, p: np.ndarray) -> float:
         if not self.dependent or not len(grid):
             return 0.0
-        mapped = self.constraints.map(len(grid))
-        values = np.asarray(mapped(grid[None, :], x, p)[0])
-        finite = values[np.isfinite(values)]
-        return float(np.max(np.abs(finite))) if finite.size else float("nan")
+        mapped = self._map(len(grid))
+        return _largest(np.asarray(mapped(grid[None, :], x, p)[0]))
+
+    def outputs(self, grid: np.ndarray, x: np.ndarray, p: np.ndarray,
+                consistent: bool = True) -> tuple[np.ndarray, float, float]:
+        """The outputs, made consistent with ``consistent``, and the largest residual
+        before and after: the numbers of `residual`, `solve`, `residual`, without
+        evaluating again what the solve evaluated (its first residual is the one
+        before; when it stops on a residual, that is the one after)."""
+        if not self.dependent or not len(grid):
+            return x, 0.0, 0.0
+        if not consistent:
+            raw = self.residual(grid, x, p)
+            return x, raw, raw
+        x, first, last = self._steps(grid, x, p)
+        return x, _largest(first), (_largest(last) if last is not None else
+                                    self.residual(grid, x, p))
 
     def solve(self, grid: np.ndarray, x: np.ndarray, p: np.ndarray,
               tolerance: float = 1e-13, iterations: int = 8) -> np.ndarray:
@@ -672,12 +732,23 @@ class _ConsistentOutputs:
         states, ``dx = -J^+ c`` (well conditioned wherever the constraints are
         independent, unlike a solve for the dependent states alone, which is
         singular where the split of the dependent states is: the rider's arms)."""
+        return self._steps(grid, x, p, tolerance, iterations)[0]
+
+    def _steps(self, grid: np.ndarray, x: np.ndarray, p: np.ndarray,
+               tolerance: float = 1e-13, iterations: int = 8
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        """`solve`, with the residuals of the given states and of the states returned
+        (None when the last step was not evaluated)."""
         x = np.array(x, dtype=float)
-        mapped = self.constraints.map(len(grid))
+        mapped = self._map(len(grid))
+        first = last = None
         for _ in range(iterations):
             residual, jacobian = (np.asarray(v) for v in mapped(grid[None, :], x, p))
+            if first is None:
+                first = residual
             if not np.all(np.isfinite(residual)) or \
                     np.max(np.abs(residual), initial=0.0) < tolerance:
+                last = residual
                 break
             m, count = residual.shape[0], len(grid)
             # every output at once: dx = -J^T (J J^T)^-1 c
@@ -689,7 +760,15 @@ class _ConsistentOutputs:
                 weights = np.stack([np.linalg.lstsq(g, c, rcond=None)[0][:, None]
                                     for g, c in zip(gram, residual.T)])
             x -= (blocks.transpose(0, 2, 1) @ weights)[:, :, 0].T
-        return x
+        if first is None:  # no step asked for
+            first = last = np.asarray(mapped(grid[None, :], x, p)[0])
+        return x, first, last
+
+
+def _largest(values: np.ndarray) -> float:
+    """The largest finite residual (nan when none is finite)."""
+    finite = values[np.isfinite(values)]
+    return float(np.max(np.abs(finite))) if finite.size else float("nan")
 
 
 def _callback_class() -> type:

@@ -105,6 +105,9 @@ class Simulator:
         self._p: np.ndarray | None = None
         self._result: SimulationResult | None = None
         self.events: list[tuple[str, Callable[[float, np.ndarray], float]]] = []
+        # "cvodes" and "idas": a dict here keeps their set-ups for other simulators of
+        # the same equations and inputs (a sweep's points; see CompiledIntegration)
+        self.integrations: dict | None = None
 
     # Settings -------------------------------------------------------------------------
     @property
@@ -165,7 +168,8 @@ class Simulator:
             self._p = parameter_vector(numeric, self._constants)
         except ValueError as exc:
             raise ValueError(f"{exc} Set Simulator.constants.") from None
-        unknown = [s for s in self._initial_conditions if s not in numeric.state]
+        states = set(numeric.state)  # a list's `in` compares sympy objects one by one
+        unknown = [s for s in self._initial_conditions if s not in states]
         if unknown:
             raise ValueError("Initial conditions for what is not a coordinate or speed: "
                              f"{', '.join(map(str, unknown))}.")
@@ -174,8 +178,9 @@ class Simulator:
         if bad:
             raise InitializationError(f"the initial conditions must be finite numbers: "
                                       f"{', '.join(bad)}.")
+        parameters = set(numeric.parameters)
         bad = [f"{_label(s)} = {v}" for s, v in self._constants.items()
-               if s in set(numeric.parameters) and not np.isfinite(v)]
+               if s in parameters and not np.isfinite(v)]
         if bad:
             raise ValueError(f"The parameters must be finite numbers: {', '.join(bad)}.")
         self.solve_initial_conditions()
@@ -416,7 +421,8 @@ class Simulator:
 
         start = time.perf_counter()
         integration = CompiledIntegration(self.numeric, self._p, self._inputs, solver, rtol,
-                                          atol, max_step, require_compiled=require_compiled)
+                                          atol, max_step, require_compiled=require_compiled,
+                                          shared=self.integrations)
         outcome = integration.run(grid, self._x0, self.events, progress=progress)
         interrupts.raise_if_pending()
         result = SimulationResult(

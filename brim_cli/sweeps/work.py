@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import threading
 import time
 import traceback
 from pathlib import Path
@@ -43,9 +44,20 @@ class SweepPayload:
         self.key = hashlib.sha256(json.dumps(numeric_record, sort_keys=True,
                                              default=str).encode()).hexdigest()
         self._numeric: Any = None
+        # the integrator set-ups of this process's points (see CompiledIntegration), one
+        # dict per thread: a Dask worker runs tasks in threads, and an integrator's
+        # statistics are those of its last call
+        self._integrations: dict[int, dict] = {}
+        self._names: tuple | None = None  # (numeric, [(parameter, its name)])
 
     def __getstate__(self) -> dict[str, Any]:
-        return {**self.__dict__, "_numeric": None}
+        return {**self.__dict__, "_numeric": None, "_integrations": {}, "_names": None}
+
+    @property
+    def integrations(self) -> dict:
+        """This thread's integrator set-ups: a point that changes only parameter values
+        or the start reuses those of the points before it."""
+        return self._integrations.setdefault(threading.get_ident(), {})
 
     @property
     def numeric(self) -> Any:
@@ -65,8 +77,10 @@ class SweepPayload:
     def values_for(self, overrides: dict[str, float]) -> dict[Any, float]:
         """Parameter values by symbol, with a point's overrides."""
         by_name = {**self.values, **overrides}
-        return {s: by_name[symbol_name(s)] for s in self.numeric.parameters
-                if symbol_name(s) in by_name}
+        numeric = self.numeric
+        if self._names is None or self._names[0] is not numeric:  # sympy prints each name
+            self._names = (numeric, [(s, symbol_name(s)) for s in numeric.parameters])
+        return {s: by_name[name] for s, name in self._names[1] if name in by_name}
 
 
 def run_point(payload: SweepPayload, point: dict[str, Any]) -> dict[str, Any]:
@@ -115,7 +129,7 @@ def _simulation(payload: SweepPayload, point: dict[str, Any]) -> dict[str, Any]:
 
     try:
         simulator = simulator_for(numeric, payload.motion, values, settings,
-                                  Path(payload.base_dir), locate)
+                                  Path(payload.base_dir), locate, payload.integrations)
     except FileError as exc:
         raise ValueError("; ".join(f"{d.key}: {d.message}" for d in exc.diagnostics)) \
             from None
@@ -157,8 +171,10 @@ def run_local_point(point: dict[str, Any]) -> dict[str, Any]:
     return run_point(_LOCAL, point)
 
 
-def payload_for(derived: Any, plan: Any) -> SweepPayload:
-    """The payload of a derived model file's sweep.
+def payload_for(derived: Any, plan: Any, motion: UprightMotion | None = None
+                ) -> SweepPayload:
+    """The payload of a derived model file's sweep (``motion``: its `UprightMotion`,
+    by default that of the built model).
 
     Raises
     ------
@@ -166,7 +182,8 @@ def payload_for(derived: Any, plan: Any) -> SweepPayload:
         For an eigenvalue sweep of a model that does not move forward.
     """
     built = derived.built
-    motion = UprightMotion.of(built.root, derived.numeric)
+    if motion is None:
+        motion = UprightMotion.of(built.root, derived.numeric)
     if plan.compute == "eigenvalues":
         motion.require_forward_speed()
     values = {symbol_name(s): float(v) for s, v in built.values.items()}
