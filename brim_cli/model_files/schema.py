@@ -47,7 +47,7 @@ DottedPath = Annotated[str, Field(
 class Strict(BaseModel):
     """Base of all file models: unknown keys are errors."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", defer_build=True)
 
 
 class _DeferredStrict(Strict):
