@@ -92,6 +92,7 @@ def main() -> None:
                 _run(checkout, cache, scratch / f"warm-{name}", extra)
             walls: dict[str, list[float]] = {name: [] for name in ways}
             metadata: dict[str, dict] = {}
+            differences: dict[str, float] = {}
             for k in range(args.repeat):
                 for name, (checkout, cache, extra) in ways.items():
                     wall, meta = _run(checkout, cache, scratch / f"{name}-{k}", extra)
@@ -106,7 +107,12 @@ def main() -> None:
                 assert columns == reference_columns, f"{name}: other columns"
                 worst = max(abs(a - b) for row, other in zip(table, reference)
                             for a, b in zip(row, other))
-                assert len(table) == len(reference) and worst <= 1e-12, (name, worst)
+                differences[name] = worst
+                # the record and the whole path are the same numbers; another commit's
+                # equations may round differently, which the rider's arms amplify
+                # (1e-7 relative in the energies after 2.5 s at rtol 1e-10)
+                allowed = 1e-12 if name in ("record", "whole") else 1e-3
+                assert len(table) == len(reference) and worst <= allowed, (name, worst)
                 assert sorted(metadata[name]) == sorted(metadata["whole"]), name
         finally:
             if args.old:
@@ -114,7 +120,8 @@ def main() -> None:
                                capture_output=True)
     best = {name: min(values) for name, values in walls.items()}
     print(f"brim simulate {FILE} -o DIR (derivation cached; best of {args.repeat}, runs "
-          "alternated; trajectories agree to 1e-12)")
+          "alternated; largest difference from the whole path's trajectory: "
+          + ", ".join(f"{name} {value:.1e}" for name, value in differences.items()) + ")")
     for name, value in best.items():
         checkout, _, extra = ways[name]
         cpu = min(CPU[str(checkout) + str(extra)][1:])  # the warm-up run left out
