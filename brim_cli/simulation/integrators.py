@@ -50,7 +50,6 @@ from __future__ import annotations
 
 import contextlib
 import io
-import math
 import os
 import re
 import tempfile
@@ -70,24 +69,7 @@ __all__ = ["COMPILED_SOLVERS", "CompiledIntegration", "IntegrationOutcome"]
 # times worse conditioned than the best (a factor, so that two choices of about the
 # same condition do not alternate), at most this many times in a run
 _RESPLIT, _MAX_SPLITS = 10.0, 50
-_BLOCK = 200  # output times per integrator call, at most
-
-
-def _block_size(outputs: int) -> int:
-    """Output times per integrator call for a grid of ``outputs`` after the start.
-
-    Equal blocks of at most `_BLOCK`: one integrator serves them all (setting one up
-    costs 0.5-0.8 s for the tutorial bicycle-rider in the VM, as much as integrating
-    its 2.5 s; 200 outputs take 1.5 s in the VM, 0.2 s native), and a grid that does
-    not divide evenly needs a second one only for its last block. The blocks depend
-    on the grid only, never on timings, so that a run gives the same numbers every
-    time (a sweep's points on any worker).
-
-    >>> _block_size(250), _block_size(200), _block_size(800), _block_size(1001)
-    (125, 200, 200, 167)
-    """
-    return max(1, math.ceil(outputs / math.ceil(max(outputs, 1) / _BLOCK)))
-
+_FIRST_BLOCK, _BLOCK = 50, 200  # output times per integrator call
 # What a CompiledIntegration given ``shared`` takes from an earlier one of the same set-up
 _SHARED = ("dependent", "independent", "_inputs_of", "_rhs_of", "native", "_ode", "_dae",
            "_consistent", "_integrators", "_symbols", "_daes")
@@ -452,7 +434,7 @@ class CompiledIntegration:
         status, message, steps, evaluations = "complete", "", 0, 0
         columns, reached = [y0[:, None]], 0
         fired: list[dict[str, Any]] = []
-        size = _block_size(len(grid) - 1)
+        size = _FIRST_BLOCK
         self.splits = []
         self._resplit(grid[0], y0)  # IDAS: the best-conditioned algebraic states
         while reached < len(grid) - 1 and status == "complete":
@@ -499,6 +481,14 @@ class CompiledIntegration:
                 status, message = "failed", failure
             if progress is not None:
                 progress(float(grid[reached]))
+            # The blocks depend on the grid only, never on timings, so that a run
+            # gives the same numbers every time (a sweep's points on any worker):
+            # 50 outputs, then 200 at a time (one integrator set up for each size).
+            # Where they end is where CVODES restarts, which moves the outputs by
+            # the tolerance; an optimization started from a simulated guess can be
+            # that sensitive (equal blocks made docs/optimal_control.md's example
+            # stop converging), so the blocks stay as the tests were made with.
+            size = _BLOCK
         y = np.concatenate(columns, axis=1)
         grid = grid[:y.shape[1]]
         x = y[:self.n]
