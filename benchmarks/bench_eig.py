@@ -39,6 +39,23 @@ def _run(checkout: Path, cache: Path) -> tuple[float, float, str]:
     return wall, float(found.group(1)) if found else float("nan"), done.stdout
 
 
+_NUMBER = re.compile(r"[-+]?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?")
+
+
+def _same_numbers(a: str, b: str, tolerance: float = 1e-8) -> float | None:
+    """The largest relative difference of two outputs' numbers, or None when they
+    differ in anything but the last digits (the text, the count of numbers, or a
+    number by more than ``tolerance`` relative to the largest eigenvalue): another
+    commit's equations may round differently."""
+    if _NUMBER.sub("#", a).split() != _NUMBER.sub("#", b).split():  # -0.0 is wider
+        return None
+    x = [float(v) for v in _NUMBER.findall(a)]
+    y = [float(v) for v in _NUMBER.findall(b)]
+    scale = max([1.0, *map(abs, x)])
+    worst = max([abs(u - v) for u, v in zip(x, y)], default=0.0) / scale
+    return worst if len(x) == len(y) and worst <= tolerance else None
+
+
 def compare(old: str, repeat: int) -> float:
     """Print old against this checkout; returns the ratio of the best wall times."""
     with tempfile.TemporaryDirectory(prefix="brim-bench-eig-") as scratch:
@@ -52,7 +69,8 @@ def compare(old: str, repeat: int) -> float:
             for name, (checkout, cache) in checkouts.items():  # derive, and warm the caches
                 _run(checkout, cache)
                 outputs[name] = _run(checkout, cache)[2]
-            if outputs["old"] != outputs["new"]:
+            agree = _same_numbers(outputs["old"], outputs["new"])
+            if agree is None:
                 raise SystemExit("the outputs of the two checkouts differ")
             walls: dict[str, list[float]] = {"old": [], "new": []}
             sweeps: dict[str, list[float]] = {"old": [], "new": []}
@@ -67,7 +85,8 @@ def compare(old: str, repeat: int) -> float:
     best = {name: min(values) for name, values in walls.items()}
     sweep = {name: min(values) for name, values in sweeps.items()}
     print(f"brim eig models/bicycle_rider_tutorial.yaml --speeds 0:10:0.1 (derivation "
-          f"cached; best of {repeat}, runs alternated; outputs identical)")
+          f"cached; best of {repeat}, runs alternated; outputs the same to {agree:.0e} "
+          "relative)")
     print(f"  {'':18s}{old:>12s}{'this':>12s}{'ratio':>8s}")
     print(f"  {'whole command':18s}{best['old']:11.2f}s{best['new']:11.2f}s"
           f"{best['old'] / best['new']:7.1f}x")
