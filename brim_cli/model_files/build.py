@@ -23,7 +23,7 @@ from sympy.physics.mechanics import Force, System, Torque, TorqueActuator, dynam
 
 from brim_cli.bicycle.grounds import GroundBase
 from brim_cli.core import REGISTRY, BrimBase, ModelBase
-from brim_cli import limits
+from brim_cli import forked, limits
 from brim_cli.model_files.expressions import ExpressionError, evaluate, parse_expression, names_in
 from brim_cli.model_files.loader import LIST_HINT, LoadedFile, suggest
 from brim_cli.model_files.paths import PathError, resolve_path
@@ -497,8 +497,6 @@ def build_model(loaded: LoadedFile, *, with_parameters: bool = True) -> BuiltMod
 def _build_rest(loaded: LoadedFile, root: ModelBase, components: dict, paths: dict,
                 out: _Collector, prefetch: Any, with_parameters: bool) -> BuiltModel:
     """`build_model` from the kinematics on (``prefetch``: `_prefetch_parameters`)."""
-    from brim_cli import forked
-
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
@@ -552,8 +550,6 @@ def _prefetch_parameters(loaded: LoadedFile, root: ModelBase) -> Any:
     failure is not reported here: the entry is then read again in order, and
     its error reported at its key.
     """
-    from brim_cli import forked
-
     if getattr(root, "param_values_use_known", False) or not forked.available():
         return None
     base = loaded.path.parent
