@@ -71,6 +71,11 @@ class PlotComponent:
         """The plot object of ``component`` in this tree, or None."""
         return next((obj for obj in self if obj.sympy_object is component), None)
 
+    def _add_load_groups(self) -> None:
+        """Plot objects of the component's load groups, as its children."""
+        self._children += [PlotLoadGroup(self.inertial_frame, self.zero_point, group)
+                           for group in self.sympy_object.load_groups]
+
     def _of_kind(self, kind: type) -> tuple[Any, ...]:
         return tuple(child for child in self._children if isinstance(child, kind))
 
@@ -107,8 +112,7 @@ class PlotModel(PlotComponent):
             self._children.append(PlotConnection(inertial_frame, zero_point, connection,
                                                  False, plot_load_groups))
         if plot_load_groups:
-            self._children += [PlotLoadGroup(inertial_frame, zero_point, group)
-                               for group in model.load_groups]
+            self._add_load_groups()
 
     @property
     def model(self) -> ModelBase:
@@ -135,8 +139,7 @@ class PlotConnection(PlotComponent):
                                          plot_load_groups)
                                for submodel in connection.submodels]
         if plot_load_groups:
-            self._children += [PlotLoadGroup(inertial_frame, zero_point, group)
-                               for group in connection.load_groups]
+            self._add_load_groups()
 
     @property
     def connection(self) -> ConnectionBase:
