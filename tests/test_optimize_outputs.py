@@ -56,6 +56,7 @@ def _target(q1, cos, clip):
 @dataclasses.dataclass
 class LaneChange:
     built: object
+    model: object  # the ModelArtifact (derive's result)
     numeric: object
     solution: object
     tracking: list
@@ -116,7 +117,7 @@ def lane_change(tmp_path_factory):
     tracking = [{"name": "path", "signal": "bicycle_q2",
                  "target": _target(q1, np.cos, lambda v: np.clip(v, 0, 1)),
                  "against": "bicycle_q1"}]
-    return LaneChange(built, numeric, solution, tracking)
+    return LaneChange(built, derived, numeric, solution, tracking)
 
 
 # Replay -----------------------------------------------------------------------------------
@@ -230,7 +231,7 @@ def test_the_figures_and_the_animation_are_written(lane_change, replayed, tmp_pa
     from brim_cli.optimal_control.outputs import write_figures
 
     before = set(plt.get_fignums())  # other tests of this process may leave theirs open
-    files, notes = write_figures(tmp_path, lane_change.solution, lane_change.built,
+    files, notes = write_figures(tmp_path, lane_change.solution, lane_change.model,
                                  lane_change.numeric, lane_change.tracking, replay=replayed,
                                  fps=10.0)
     assert notes == []
@@ -252,11 +253,11 @@ def test_a_tracking_term_without_against_or_target_draws_what_it_can(lane_change
                  "against": None},
                 {"name": "bad", "signal": "bicycle_q2", "target": np.zeros(3),
                  "against": None}]
-    files, notes = write_figures(tmp_path, solution, lane_change.built, lane_change.numeric,
+    files, notes = write_figures(tmp_path, solution, lane_change.model, lane_change.numeric,
                                  tracking, animation=False)
     assert files == ["states.png", "inputs.png", "path.png"]
     assert len(notes) == 1 and "'bad'" in notes[0] and "not drawn" in notes[0]
-    files, notes = write_figures(tmp_path / "none", solution, lane_change.built,
+    files, notes = write_figures(tmp_path / "none", solution, lane_change.model,
                                  lane_change.numeric, [], animation=False)
     assert files == ["states.png", "inputs.png"] and notes == []
 

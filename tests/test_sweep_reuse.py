@@ -92,7 +92,7 @@ def test_a_worker_makes_one_set_up_per_input_expression(tmp_path):
 
     built = build_model(load_model_file(_sweep_file(tmp_path)))
     derived = derive(built)
-    plan = plan_sweep(built, derived.numeric)
+    plan = plan_sweep(derived)
     payload = payload_for(derived, plan)
     outcomes = [run_point(payload, {"id": p.id, "index": p.index, "variables": p.variables,
                                     "parameters": p.parameters, "simulation": p.simulation})

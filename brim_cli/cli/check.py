@@ -35,10 +35,10 @@ def check(
     are invalid, 2 when no model file is found or a file cannot be read or
     written.
     """
-    from brim_cli.model_files import FileError, build_model, load_model_file
+    from brim_cli.model_files import FileError
     from brim_cli.model_files.check import (
         GoldenFileError, compare, fingerprint, golden_path, model_files, read_golden)
-    from brim_cli.model_files.derive import derive
+    from brim_cli.pipeline import open_model
 
     files = model_files(paths or ["models"])
     if not files:
@@ -51,7 +51,7 @@ def check(
         entry: dict = {"file": str(path), "golden": str(golden)}
         check_input_file(str(path))
         try:
-            derived = derive(build_model(load_model_file(path)))
+            derived = open_model(path)
         except FileError as exc:
             failed += 1
             entry.update(status="invalid", diagnostics=[d.to_json() for d in exc.diagnostics])

@@ -34,8 +34,8 @@ import typer
 
 __all__ = ["Findings", "SimulationStopped", "StagedOutputs", "UsageError", "app",
            "check_input_file", "check_output_folder", "file_problems", "finite",
-           "handle_errors", "load_and_build", "load_file", "parse_speeds", "progress", "read_file",
-           "validate_file", "write_outputs"]
+           "handle_errors", "load_and_build", "open_model", "parse_speeds", "progress",
+           "read_file", "write_outputs"]
 
 app = typer.Typer(
     name="brim", help="Symbolic bicycle-rider models: equations of motion, stability.",
@@ -191,18 +191,24 @@ def check_input_file(path: str, what: str = "model file") -> None:
 
 
 def load_and_build(path: str, with_parameters: bool = True):
-    """Load and build a model file; problems as `UsageError` (unreadable) or `Findings`."""
-    from brim_cli.model_files.build import build_model
+    """Validate a model file and build its model (`brim_cli.pipeline.build`); problems
+    as `UsageError` (unreadable) or `Findings` (every problem of the file printed)."""
+    from brim_cli.pipeline import build
 
-    loaded = load_file(path)
+    check_input_file(path)
     with file_problems(path):
-        return build_model(loaded, with_parameters=with_parameters)
+        return build(path, with_parameters=with_parameters)
 
 
-def load_file(path: str):
-    """Read and validate a model file (the schema, no model built); problems as in
-    `load_and_build`."""
-    return validate_file(read_file(path))
+def open_model(file: Any, need: str = "symbolic", *, use_cache: bool = True):
+    """A model file's `ModelArtifact` (`brim_cli.pipeline.open_model`; ``file`` a path, or
+    a `read_file` result), with progress on stderr; problems as in `load_and_build`."""
+    from brim_cli.pipeline import open_model as open_
+
+    path = file if isinstance(file, str) else str(file.path)
+    check_input_file(path)
+    with file_problems(path):
+        return open_(file, need=need, use_cache=use_cache, progress=progress)
 
 
 def read_file(path: str):
@@ -213,15 +219,6 @@ def read_file(path: str):
     check_input_file(path)
     with file_problems(path):
         return read_model_file(path)
-
-
-def validate_file(loaded: Any):
-    """A `read_file` result validated against the schema; problems as in
-    `load_and_build`."""
-    from brim_cli.model_files.loader import validate
-
-    with file_problems(str(loaded.path)):
-        return validate(loaded)
 
 
 @contextlib.contextmanager

@@ -20,9 +20,8 @@ import typer
 
 from brim_cli import limits
 from brim_cli.cli.common import (
-    Findings, UsageError, app, check_input_file, check_output_folder, file_problems, finite,
-    handle_errors, load_and_build, parse_speeds, progress, read_file, validate_file,
-    write_outputs)
+    Findings, UsageError, app, check_input_file, check_output_folder, finite, handle_errors,
+    open_model, parse_speeds, progress, write_outputs)
 
 __all__ = ["eig", "linearize"]
 
@@ -59,70 +58,44 @@ def _bundled_whipple(bicycle: str, rider: str | None, data: str | None) -> tuple
     return bike, numeric, values, g
 
 
-def _file_model(file: str, motion_only: bool = False) -> tuple:
-    """A model file's model, numeric equations (from the cache when there), values, g,
-    description, and a function that records the file's outcome (or None).
-
-    With ``motion_only`` (``brim eig``) a file whose inputs went through the whole
-    path before without a problem is not built again: its model is then its
-    `UprightMotion` (`brim_cli.model_files.prepared`), and the file, whose data
-    the record's key holds, is not validated again; every other file is validated.
-    """
-    from brim_cli.model_files.build import build_model
-    from brim_cli.model_files.derive import derive
-    from brim_cli.model_files.prepared import read_prepared, write_prepared
-
-    if motion_only:
-        loaded = read_file(file)
-        prepared = read_prepared(loaded)
-        if prepared is not None:
-            progress(f"equations of motion from the cache ({prepared.folder})")
-            where = f"{prepared.model_type} {prepared.model_name!r} from {file}"
-            return prepared.motion, prepared.numeric, prepared.values, None, where, None
-        loaded = validate_file(loaded)
-        with file_problems(file):
-            built = build_model(loaded)
-    else:
-        built = load_and_build(file)
-    derived = derive(built, progress=progress)
-    missing = sorted(str(s) for s in derived.numeric.parameters if s not in built.values)
-    if missing:
-        print(built.file.diagnostic(("parameters",), f"no value for {', '.join(missing)}; "
-                                    "give them in parameters.values"))
-        raise Findings(f"{file}: 1 problem(s)")
-    where = f"{type(built.root).__name__} {built.root.name!r} from {file}"
-
-    def remember(motion: Any) -> None:
-        write_prepared(built.file, derived.key, derived.numeric, built.values, motion,
-                       built.root)
-
-    return (built.root, derived.numeric, built.values, built.gravity, where,
-            remember if motion_only else None)
-
-
 def _linear_model(file: str | None, bicycle: str = "Benchmark", rider: str | None = None,
-                  data: str | None = None, motion_only: bool = False) -> tuple:
-    """``(model, numeric, values, gravity symbol, description, remember)``; the model
-    must move. ``remember`` (or None) records a model file that went through
-    (``motion_only``, see `_file_model`)."""
-    from brim_cli.dynamics.stability import (
-        NoForwardSpeedError, UprightMotion, forward_speed_symbol)
+                  data: str | None = None, need: str = "symbolic") -> tuple:
+    """``(model, numeric, values, gravity symbol, description, artifact)``; the model
+    must move.
 
-    remember = None
+    A model file's model comes from `brim_cli.pipeline.open_model` with ``need``
+    (``brim eig`` asks for ``"motion"``: a file that went through before is read from
+    its prepared record), and ``artifact`` is that `ModelArtifact`, to be recorded
+    once the command has gone through; ``model`` is then the model's root when it was
+    built, else its `UprightMotion`. Without a file: the bundled Whipple bicycle, and
+    ``artifact`` is None.
+    """
+    from brim_cli.dynamics.stability import NoForwardSpeedError, forward_speed_symbol
+
+    artifact = None
     if file is not None:
-        model, numeric, values, gravity, where, remember = _file_model(file, motion_only)
+        artifact = open_model(file, need)
+        numeric, values, gravity = artifact.numeric, artifact.values, artifact.gravity
+        missing = sorted(str(s) for s in numeric.parameters if s not in values)
+        if missing:
+            print(artifact.file.diagnostic(("parameters",), f"no value for "
+                                           f"{', '.join(missing)}; give them in "
+                                           "parameters.values"))
+            raise Findings(f"{file}: 1 problem(s)")
+        where = f"{artifact.model_type} {artifact.model_name!r} from {file}"
+        if artifact.built is None:  # read from its record, which has a forward speed
+            return artifact.motion, numeric, values, gravity, where, artifact
+        model = artifact.built.root
     else:
         model, numeric, values, gravity = _bundled_whipple(bicycle, rider, data)
         where = "Whipple bicycle (Moore), parameters: " + bicycle + (
             f" with rider {rider} (lumped into the rear frame)" if rider else "")
-    if isinstance(model, UprightMotion):
-        return model, numeric, values, gravity, where, None  # recorded with a forward speed
     try:
         forward_speed_symbol(model)
     except NoForwardSpeedError as exc:
         raise UsageError(f"{exc}; 'brim eig' and 'brim linearize' vary the forward "
                          "speed") from None
-    return model, numeric, values, gravity, where, remember
+    return model, numeric, values, gravity, where, artifact
 
 
 def _inputs(numeric: Any, given: list[str] | None) -> dict:
@@ -215,7 +188,8 @@ def eig(
     """
     import numpy as np
 
-    from brim_cli.dynamics.stability import UprightMotion, eigenvalue_sweep, symbol_name
+    from brim_cli.dynamics.stability import eigenvalue_sweep, symbol_name
+    from brim_cli.pipeline import remember
 
     if as_json and as_csv:
         raise UsageError("choose one of --json and --csv")
@@ -230,19 +204,19 @@ def eig(
         check_input_file(file)
     if output is not None:
         check_output_folder(output, inputs=tuple(p for p in (file, data) if p))
-    model, numeric, values, _, where, remember = _linear_model(file, bicycle, rider, data,
-                                                               motion_only=True)
+    model, numeric, values, _, where, artifact = _linear_model(file, bicycle, rider, data,
+                                                               need="motion")
     inputs = _inputs(numeric, given_inputs)
     start = time.perf_counter()
     try:
         with np.errstate(all="ignore"):
-            if remember is not None:
-                model = UprightMotion.of(model, numeric)  # what eigenvalue_sweep makes
+            if artifact is not None:
+                model = artifact.motion  # what eigenvalue_sweep makes of the model
             sweep = eigenvalue_sweep(numeric, model, values, speed_list, inputs=inputs)
     except (ValueError, RuntimeError, ArithmeticError) as exc:
         raise UsageError(f"cannot linearize {where}: {exc}") from None
-    if remember is not None:
-        remember(model)
+    if artifact is not None:
+        remember(artifact)  # the file and its model are fine: the next run needs no model
     progress(f"linearized at {len(speed_list)} speed(s) "
               f"({time.perf_counter() - start:.1f} s)")
     if output is not None:

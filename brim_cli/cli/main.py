@@ -18,8 +18,8 @@ import typer
 from brim_cli import limits
 from brim_cli.cli.common import (  # noqa: F401  (parse_speeds re-exported)
     Findings, SimulationStopped, StagedOutputs, UsageError, app, check_input_file,
-    check_output_folder, file_problems, finite, handle_errors, load_and_build,
-    parse_speeds, progress, read_file, validate_file, write_outputs)
+    check_output_folder, finite, handle_errors, load_and_build, open_model, parse_speeds,
+    progress, read_file, write_outputs)
 
 __all__ = ["app", "main", "run"]
 
@@ -34,7 +34,8 @@ def validate(
     Prints every problem as file:line:column: error: key: message. Exit code 0
     when all files are valid, 1 when some are not, 2 for unreadable files.
     """
-    from brim_cli.model_files import FileError, build_model, load_model_file
+    from brim_cli.model_files import FileError
+    from brim_cli.pipeline import build
 
     report, invalid, unreadable = [], 0, 0
     for path in files:
@@ -47,7 +48,7 @@ def validate(
                 print(f"brim validate: error: {exc}", file=sys.stderr)
             continue
         try:
-            build_model(load_model_file(path))
+            build(path)
             report.append({"file": path, "valid": True, "diagnostics": []})
         except OSError as exc:
             unreadable += 1
@@ -74,7 +75,7 @@ def validate(
 
 
 def _summary(derived) -> dict[str, Any]:
-    built, numeric = derived.built, derived.numeric
+    built, numeric = derived.require_built(), derived.numeric
     system = built.system
     names = lambda items: [str(s) for s in items]  # noqa: E731
     missing, used = built.missing_values(), set(numeric.parameters)
@@ -117,8 +118,8 @@ def derive(
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
 ) -> None:
     """Form the equations of motion of a model file and summarize them."""
-    from brim_cli.model_files.derive import derive as derive_model
     from brim_cli.model_files.export import python_module
+    from brim_cli.pipeline import derive as derive_model
 
     from pathlib import Path
 
@@ -215,12 +216,9 @@ def simulate(
     (the rest is written); 130 interrupted (nothing is written).
     """
     from brim_cli.model_files import FileError
-    from brim_cli.model_files.build import build_model
-    from brim_cli.model_files.derive import derive as derive_model
-    from brim_cli.model_files.prepared import (
-        read_prepared, record_key, simulation_part, write_prepared)
+    from brim_cli.pipeline import remember
     from brim_cli.simulation import InitializationError
-    from brim_cli.simulation.run import OutputError, prepare, prepare_recorded, write_results
+    from brim_cli.simulation.run import OutputError, prepare, write_results
 
     finite(duration, "--duration", positive=True, unit="seconds")
     if max_rows is not None and max_rows < 1:
@@ -230,30 +228,12 @@ def simulate(
     check_output_folder(output, inputs=(file,))
     start = time.perf_counter()
     unchanged = f"nothing was written to {output}"
+    # a file that went through before: no symbolic model (see brim_cli.pipeline)
     loaded = read_file(file)
-    prepared, remember = None, None
-    if not no_cache:  # a file that went through before: no symbolic model (see prepared.py)
-        restore = time.perf_counter()
-        prepared = read_prepared(loaded, simulation=True, drawing=not no_animation
-                                 and _animation_enabled(loaded.data))
-        restore = time.perf_counter() - restore
-    if prepared is not None:
-        progress(f"equations of motion from the cache ({prepared.folder})")
-    else:
-        loaded = validate_file(loaded)
-        with file_problems(file):
-            built = build_model(loaded)
-        derived = derive_model(built, use_cache=not no_cache, progress=progress)
+    drawing = not no_animation and _animation_enabled(loaded.data)
+    model = open_model(loaded, "drawing" if drawing else "simulation", use_cache=not no_cache)
     try:
-        if prepared is not None:
-            run = prepare_recorded(loaded, prepared, restore)
-        else:
-            run = prepare(derived)
-            if not no_cache:
-                key = record_key(loaded, derived.key)  # before --duration changes the data
-                remember = lambda: write_prepared(  # noqa: E731
-                    loaded, derived.key, derived.numeric, built.values, run.motion, built.root,
-                    simulation_part(built, derived.numeric, run.drawing), key)
+        run = prepare(model)
         times = run.times(duration)
     except FileError as exc:
         for diagnostic in exc.diagnostics:
@@ -297,8 +277,7 @@ def simulate(
         written = outputs.commit(made)
     for path in written:
         progress(f"wrote {path}")
-    if remember is not None:
-        remember()  # the file and its model are fine: the next run needs no model
+    remember(model)  # the file and its model are fine: the next run needs no model
     if as_json:
         print(metadata, end="")
     if result.status == "failed":

@@ -12,7 +12,7 @@ import typer
 
 from brim_cli.cli.common import (
     Findings, SimulationStopped, StagedOutputs, app, check_input_file,
-    check_output_folder, handle_errors, load_and_build, progress)
+    check_output_folder, handle_errors, open_model, progress)
 
 __all__ = ["optimize"]
 
@@ -104,7 +104,6 @@ def optimize(
     2 the problem cannot start (nothing is written); 130 interrupted.
     """
     from brim_cli.model_files import FileError
-    from brim_cli.model_files.derive import derive as derive_model
     from brim_cli.optimal_control.model_file import problem_from_file
     from brim_cli.optimal_control.problem import ProblemError
 
@@ -112,8 +111,8 @@ def optimize(
     check_output_folder(output, inputs=(file,))
     timings: dict[str, float] = {}
     start = time.perf_counter()
-    built = load_and_build(file)
-    derived = derive_model(built, use_cache=not no_cache, progress=progress)
+    # the symbolic model: the animation draws its component tree
+    derived = open_model(file, use_cache=not no_cache)
     timings["model"] = time.perf_counter() - start
     unchanged = f"nothing was written to {output}"
     try:
@@ -136,7 +135,7 @@ def optimize(
     try:
         solution = problem.solve(guess, progress=report)
     except ProblemError as exc:
-        print(derived.built.file.diagnostic(("optimization", *exc.key), str(exc)))
+        print(derived.file.diagnostic(("optimization", *exc.key), str(exc)))
         raise SimulationStopped(f"{file}: the problem cannot start; {unchanged}", 2) from None
     for key in ("compile", "transcription", "nlp_setup", "ipopt", "results"):
         if key in problem.timings:
@@ -149,7 +148,7 @@ def optimize(
         from brim_cli.optimal_control.replay import replay as run_replay
 
         start = time.perf_counter()
-        replay_result = run_replay(derived.numeric, derived.built.values, solution)
+        replay_result = run_replay(derived.numeric, derived.values, solution)
         timings["replay"] = time.perf_counter() - start
         replayed = replay_result.summary()
         progress(f"replay from node {replay_result.start_node}: {replay_result.status}; "
@@ -168,7 +167,7 @@ def optimize(
                          "against": e["against"]} for e in fp.tracking]
             start = time.perf_counter()
             try:
-                made, notes = write_figures(outputs.scratch, solution, derived.built,
+                made, notes = write_figures(outputs.scratch, solution, derived,
                                             derived.numeric, tracking, replay=replay_result,
                                             plots=not no_plots, animation=not no_animation)
                 for name in made:

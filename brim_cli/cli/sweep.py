@@ -12,8 +12,8 @@ import typer
 
 from brim_cli import limits
 from brim_cli.cli.common import (
-    Findings, UsageError, app, check_input_file, check_output_folder, file_problems,
-    handle_errors, progress, read_file, validate_file, write_outputs)
+    Findings, UsageError, app, check_input_file, check_output_folder, handle_errors,
+    open_model, progress, write_outputs)
 
 __all__ = ["plot_sweep", "sweep"]
 
@@ -49,7 +49,7 @@ def _check_scheduler_address(address: str) -> None:
                          "tcp://10.0.0.5:8786 (a protocol, a host and a port)")
 
 
-def _check_simulation_starts(payload, point, built) -> None:
+def _check_simulation_starts(payload, point, model) -> None:
     """Set up the first point's simulation: a problem of the file (a controller that
     cannot be bound, a bad time series) is refused before any point runs or is written.
     A point whose initial conditions cannot be met is a result (a failed point)."""
@@ -57,44 +57,9 @@ def _check_simulation_starts(payload, point, built) -> None:
 
     try:
         simulator_for(payload.numeric, payload.motion, payload.values_for(point.parameters),
-                      point.simulation, Path(payload.base_dir), built.file.diagnostic)
+                      point.simulation, Path(payload.base_dir), model.file.diagnostic)
     except (ValueError, ArithmeticError):
         pass  # the point fails when it runs, recorded with its error
-
-
-def _derived(file: str) -> tuple:
-    """``(derived, motion, remember)`` of a model file: from its prepared record when
-    the same inputs went through before (no symbolic model is built; ``motion`` is the
-    recorded `UprightMotion`), else built and derived, with ``remember(motion)`` to
-    record the file once its sweep is set up (`brim_cli.model_files.prepared`)."""
-    from brim_cli.model_files.build import build_model
-    from brim_cli.model_files.derive import Derived, derive
-    from brim_cli.model_files.prepared import (
-        RecordedModel, read_prepared, record_key, simulation_part, write_prepared)
-
-    loaded = read_file(file)
-    restore = time.perf_counter()
-    # the values of every symbol by name (the manifest holds them all): a record with a
-    # simulation part, which any brim simulate or brim sweep run of the file writes
-    prepared = read_prepared(loaded, simulation=True)
-    if prepared is not None:
-        progress(f"equations of motion from the cache ({prepared.folder})")
-        recorded = RecordedModel(loaded, prepared)
-        derived = Derived(recorded, prepared.numeric,  # type: ignore[arg-type]
-                          prepared.folder.name, True,
-                          {"restore": time.perf_counter() - restore})
-        return derived, prepared.motion, None
-    loaded = validate_file(loaded)
-    with file_problems(file):
-        built = build_model(loaded)
-    derived = derive(built, progress=progress)
-    key = record_key(loaded, derived.key)
-
-    def remember(motion) -> None:
-        write_prepared(loaded, derived.key, derived.numeric, built.values, motion,
-                       built.root, simulation_part(built, derived.numeric, None), key)
-
-    return derived, None, remember
 
 
 @app.command("sweep")
@@ -130,6 +95,7 @@ def sweep(
     """
     from brim_cli.dynamics.stability import NoForwardSpeedError
     from brim_cli.model_files import FileError
+    from brim_cli.pipeline import remember
     from brim_cli.sweeps import (
         SweepError, manifest_for, payload_for, plan_sweep, run_sweep)
 
@@ -156,15 +122,15 @@ def sweep(
     check_input_file(file)
     check_output_folder(output, inputs=(file,))
     start = time.perf_counter()
-    derived, motion, remember = _derived(file)
-    built = derived.built
+    # the values of every symbol by name: a record with a simulation part, which any
+    # brim simulate or brim sweep run of the file writes (see brim_cli.pipeline)
+    model = open_model(file, "simulation")
     try:
-        plan = plan_sweep(built, derived.numeric)
-        payload = payload_for(derived, plan, motion)
+        plan = plan_sweep(model)
+        payload = payload_for(model, plan)
         if plan.compute == "simulation" and plan.points:
-            _check_simulation_starts(payload, plan.points[0], built)
-        if remember is not None:
-            remember(payload.motion)  # the file and its model are fine
+            _check_simulation_starts(payload, plan.points[0], model)
+        remember(model)  # the file and its model are fine: the next run needs no model
     except FileError as exc:
         for diagnostic in exc.diagnostics:
             print(diagnostic)
@@ -191,7 +157,7 @@ def sweep(
                                   f"{record.get('error', '')}")
 
         try:
-            outcome = run_sweep(plan, payload, output, manifest_for(derived, plan),
+            outcome = run_sweep(plan, payload, output, manifest_for(model, plan),
                                 workers=workers, scheduler=scheduler,
                                 retry_failed=retry_failed, on_point=advance,
                                 scheduler_timeout=scheduler_timeout)

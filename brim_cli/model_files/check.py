@@ -38,7 +38,7 @@ import brim_cli
 from brim_cli.dynamics import SteadyStateError, steady_state
 from brim_cli.dynamics.stability import (
     NoForwardSpeedError, eigenvalue_sweep, forward_speed_symbol, symbol_name)
-from brim_cli.model_files.derive import Derived
+from brim_cli.model_files.artifact import ModelArtifact
 
 __all__ = ["CHECK_FORMAT", "Difference", "GoldenFileError", "compare", "fingerprint",
            "golden_path", "model_files", "read_golden"]
@@ -66,8 +66,8 @@ def _uniform(*key: Any) -> float:
     return float(np.random.default_rng(seed).uniform(-1.0, 1.0))
 
 
-def _structure(derived: Derived) -> dict[str, Any]:
-    built, numeric = derived.built, derived.numeric
+def _structure(derived: ModelArtifact) -> dict[str, Any]:
+    built, numeric = derived.require_built(), derived.numeric
     system = built.system
     names = lambda items: sorted(symbol_name(s) for s in items)  # noqa: E731
     return {
@@ -84,9 +84,9 @@ def _structure(derived: Derived) -> dict[str, Any]:
     }
 
 
-def _nominal_parameters(derived: Derived) -> dict[sm.Basic, float]:
+def _nominal_parameters(derived: ModelArtifact) -> dict[sm.Basic, float]:
     """The file's values; seeded ones (0.5 to 1.5) for parameters without a value."""
-    values = derived.built.values
+    values = derived.values
     return {s: float(values[s]) if s in values else 1.0 + 0.5 * _uniform("value", s)
             for s in derived.numeric.parameters}
 
@@ -95,8 +95,8 @@ def _state_names(numeric: Any) -> list[str]:
     return [symbol_name(s) for s in numeric.state]
 
 
-def _samples(derived: Derived) -> list[dict[str, Any]]:
-    numeric, root = derived.numeric, derived.built.root
+def _samples(derived: ModelArtifact) -> list[dict[str, Any]]:
+    numeric, root = derived.numeric, derived.require_built().root
     nominal = _nominal_parameters(derived)
     try:
         forward_speed_symbol(root)
@@ -134,7 +134,7 @@ def _samples(derived: Derived) -> list[dict[str, Any]]:
     return samples
 
 
-def _evaluate(derived: Derived, sample: dict[str, Any]) -> dict[str, Any]:
+def _evaluate(derived: ModelArtifact, sample: dict[str, Any]) -> dict[str, Any]:
     """State derivatives and constraint residuals of the current model at a sample."""
     numeric = derived.numeric
     names = _state_names(numeric)
@@ -159,14 +159,14 @@ def _evaluate(derived: Derived, sample: dict[str, Any]) -> dict[str, Any]:
     return {"xdot": dict(zip(names, xdot.tolist())), "residual": residual}
 
 
-def _eigenvalues(derived: Derived) -> dict[str, Any] | None:
+def _eigenvalues(derived: ModelArtifact) -> dict[str, Any] | None:
     try:
-        forward_speed_symbol(derived.built.root)
+        forward_speed_symbol(derived.require_built().root)
     except NoForwardSpeedError:
         return None
-    values = {**derived.built.values, **_nominal_parameters(derived)}
+    values = {**derived.values, **_nominal_parameters(derived)}
     try:
-        sweep = eigenvalue_sweep(derived.numeric, derived.built.root, values, SPEEDS,
+        sweep = eigenvalue_sweep(derived.numeric, derived.require_built().root, values, SPEEDS,
                                  critical=False)
     except (ValueError, RuntimeError) as exc:
         return {"error": f"cannot linearize: {exc}"}
@@ -175,20 +175,20 @@ def _eigenvalues(derived: Derived) -> dict[str, Any] | None:
                        for row in sweep.eigenvalues]}
 
 
-def fingerprint(derived: Derived) -> dict[str, Any]:
+def fingerprint(derived: ModelArtifact) -> dict[str, Any]:
     """The fingerprint of a derived model file (see the module docstring)."""
     samples = _samples(derived)
     for sample in samples:
         if "error" not in sample:
             sample.update(_evaluate(derived, sample))
-    simulation = derived.built.file.data.get("simulation")
+    simulation = derived.file.data.get("simulation")
     return {
         "format": CHECK_FORMAT,
         "made_by": {"brim_cli": brim_cli.__version__, "sympy": sm.__version__,
                     "numpy": np.__version__, "python": platform.python_version()},
         "structure": _structure(derived),
         "parameter_values": {symbol_name(s): float(v) for s, v in sorted(
-            derived.built.values.items(), key=lambda item: str(item[0]))},
+            derived.values.items(), key=lambda item: str(item[0]))},
         "samples": samples,
         "eigenvalues": _eigenvalues(derived),
         "simulation": json.loads(json.dumps(simulation, default=str)) if simulation else None,
@@ -196,8 +196,8 @@ def fingerprint(derived: Derived) -> dict[str, Any]:
     }
 
 
-def _section(derived: Derived, name: str) -> Any:
-    data = derived.built.file.data.get(name)
+def _section(derived: ModelArtifact, name: str) -> Any:
+    data = derived.file.data.get(name)
     return json.loads(json.dumps(data, default=str)) if data else None
 
 
@@ -397,14 +397,14 @@ def read_golden(path: str | Path) -> dict[str, Any]:
     return data
 
 
-def compare(golden: dict[str, Any], derived: Derived) -> list[Difference]:
+def compare(golden: dict[str, Any], derived: ModelArtifact) -> list[Difference]:
     """Differences between a golden fingerprint and the model file as it is now."""
     out: list[Difference] = []
     if golden.get("format") != CHECK_FORMAT:
         return [Difference("format", golden.get("format"), CHECK_FORMAT,
                            "refresh the golden file with brim check --update")]
     _compare_data(golden["structure"], _structure(derived), "structure", out)
-    values = {symbol_name(s): float(v) for s, v in derived.built.values.items()}
+    values = {symbol_name(s): float(v) for s, v in derived.values.items()}
     _compare_data(golden["parameter_values"], values, "parameter_values", out)
     for k, sample in enumerate(golden["samples"]):
         if "error" in sample:
@@ -425,7 +425,7 @@ def compare(golden: dict[str, Any], derived: Derived) -> list[Difference]:
                 out.append(Difference(f"samples[{k}].xdot.{name}", expected, got,
                                       f"{RTOL_NUMBERS:g} of {scale:.3g}"))
     _compare_eigenvalues(golden.get("eigenvalues"), _eigenvalues(derived), out)
-    simulation = derived.built.file.data.get("simulation")
+    simulation = derived.file.data.get("simulation")
     _compare_data(golden.get("simulation"),
                   json.loads(json.dumps(simulation, default=str)) if simulation else None,
                   "simulation", out)

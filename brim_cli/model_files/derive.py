@@ -22,7 +22,6 @@ import platform
 import shutil
 import tempfile
 import time
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -31,9 +30,10 @@ import sympy as sm
 import brim_cli
 from brim_cli import forked
 from brim_cli.dynamics import NumericEquationsOfMotion, form_eoms
+from brim_cli.model_files.artifact import ModelArtifact
 from brim_cli.model_files.build import BuiltModel
 
-__all__ = ["CACHE_FORMAT", "Derived", "cache_dir", "cache_key", "clear_cache", "derive"]
+__all__ = ["CACHE_FORMAT", "cache_dir", "cache_key", "clear_cache", "derive"]
 
 CACHE_FORMAT = 2
 
@@ -84,24 +84,6 @@ def derivation_key(data: dict[str, Any]) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:32]
 
 
-@dataclass
-class Derived:
-    """Numeric equations of a model file, and what the derivation produced."""
-
-    built: BuiltModel
-    numeric: NumericEquationsOfMotion
-    key: str
-    from_cache: bool
-    timings: dict[str, float] = field(default_factory=dict)
-    exports: dict[str, str] = field(default_factory=dict)  # file name -> text
-
-    def parameter_vector(self) -> list[float]:
-        """Parameter values in the numeric order (missing ones raise)."""
-        from brim_cli.dynamics import parameter_vector
-
-        return list(parameter_vector(self.numeric, self.built.values))
-
-
 def _write_atomically(folder: Path, files: dict[str, str]) -> None:
     folder.parent.mkdir(parents=True, exist_ok=True)
     scratch = Path(tempfile.mkdtemp(dir=folder.parent, prefix=".tmp-"))
@@ -134,7 +116,8 @@ def read_numeric(folder: Path) -> dict | None:
         return None
 
 
-def derive(built: BuiltModel, *, use_cache: bool = True, progress: Any = None) -> Derived:
+def derive(built: BuiltModel, *, use_cache: bool = True, progress: Any = None
+           ) -> ModelArtifact:
     """The numeric equations of a built model, from the cache when possible.
 
     ``progress`` is called with short messages about the phases.
@@ -151,8 +134,8 @@ def derive(built: BuiltModel, *, use_cache: bool = True, progress: Any = None) -
             start = time.perf_counter()
             numeric = NumericEquationsOfMotion.from_dict(record)
             say(f"equations of motion from the cache ({folder})")
-            return Derived(built, numeric, key, True, {"restore": time.perf_counter() - start},
-                           exports)
+            return ModelArtifact.of_built(built, numeric, key, True,
+                                          {"restore": time.perf_counter() - start}, exports)
     timings: dict[str, float] = {}
     start = time.perf_counter()
     say("forming the equations of motion")
@@ -179,7 +162,7 @@ def derive(built: BuiltModel, *, use_cache: bool = True, progress: Any = None) -
                                        **exports})
         except OSError as exc:  # a read-only cache is not fatal
             say(f"could not write the cache ({exc})")
-    return Derived(built, numeric, key, False, timings, exports)
+    return ModelArtifact.of_built(built, numeric, key, False, timings, exports)
 
 
 def clear_cache() -> int:

@@ -4,11 +4,12 @@ With the equations of motion cached, the slowest part of ``brim eig`` was
 `build_model`: the symbolic model tree, rebuilt on every run only to check the
 file's names against it, to read the parameter values (bicycleparameters and
 yeadon) and to describe the upright motion. Once a file has gone through the
-whole path without a problem, a `PreparedModel` records the outcome: the
-parameter values in the order of the numeric equations, the `UprightMotion`,
-and the model's type and name. A later run of the same inputs reads it instead.
+whole path without a problem, a record keeps the outcome: the parameter values
+in the order of the numeric equations, the `UprightMotion`, and the model's type
+and name. A later run of the same inputs reads it instead, as a
+`brim_cli.model_files.artifact.ModelArtifact` without a symbolic model.
 
-``brim simulate`` adds what its outputs need of the model (`simulation_part`):
+``brim simulate`` adds what its outputs need of the model (`_simulation_part`):
 every parameter value by name (metadata.json, expression controllers, the
 drawing), the description of every state, input and reaction (the columns of
 metadata.json), and the drawing of the animation as generated numeric code of
@@ -49,68 +50,12 @@ from pathlib import Path
 from typing import Any
 
 from brim_cli import limits
+from brim_cli.model_files.artifact import ModelArtifact
 from brim_cli.model_files.loader import LoadedFile
 
-__all__ = ["PreparedModel", "RecordedModel", "read_prepared", "simulation_part",
-           "write_prepared"]
+__all__ = ["read_prepared", "record_key", "write_prepared"]
 
 FORMAT = 2
-
-
-@dataclass
-class PreparedModel:
-    """Numeric equations, parameter values and upright motion of a model file."""
-
-    numeric: Any  # NumericEquationsOfMotion
-    values: dict  # symbol of numeric.parameters -> float
-    motion: Any  # UprightMotion
-    model_type: str
-    model_name: str
-    folder: Path  # the derivation's cache entry
-    simulation: dict | None = None  # `simulation_part`, when a simulate run recorded it
-
-
-class _Root:
-    """The name of the model, which is all the outputs read of its root."""
-
-    def __init__(self, name: str) -> None:
-        self.name = name
-
-
-class RecordedModel:
-    """What ``brim simulate`` reads of a `BuiltModel`, from a prepared record.
-
-    ``values`` holds every parameter value: the symbols of the numeric equations
-    and, for the other values (read only by name), plain symbols of the same name.
-    """
-
-    def __init__(self, loaded: LoadedFile, prepared: PreparedModel) -> None:
-        import sympy as sm
-
-        part = prepared.simulation or {}
-        by_name = {str(s): s for s in prepared.numeric.parameters}
-        self.file = loaded
-        self.root = _Root(prepared.model_name)
-        self.values = {by_name[name] if name in by_name else sm.Symbol(name): value
-                       for name, value in part["values"]}  # as given: 9 stays 9
-        # the symbol build_model gives gravity (a recorded file had no problem with it)
-        entry = loaded.data.get("gravity", {})
-        name = None if entry is None else str((entry or {}).get("symbol", "g"))
-        self.gravity = None if name is None else by_name.get(name, sm.Symbol(name))
-        self.vectors: list = []  # drawn by the recorded drawing
-        self.drawing: dict | None = part.get("drawing")
-        self._descriptions: dict[str, str] = part["descriptions"]
-
-    def describe(self, symbol: Any) -> str:
-        """Description of a state, input or reaction, as the built model gave it."""
-        return self._descriptions.get(_name(symbol), "")
-
-
-def _name(symbol: Any) -> str:
-    import sympy as sm
-
-    return symbol.func.__name__ if isinstance(symbol, sm.core.function.AppliedUndef) \
-        else str(symbol)
 
 
 def _number(value: Any) -> int | float:
@@ -118,11 +63,14 @@ def _number(value: Any) -> int | float:
     return value if type(value) is int else float(value)
 
 
-def simulation_part(built: Any, numeric: Any, drawing: dict | None) -> dict | None:
-    """What a simulate run with the record needs of ``built`` (None when its values
-    cannot be identified by name)."""
+def _simulation_part(model: ModelArtifact) -> dict | None:
+    """What a simulate run with the record needs of a built ``model`` (None when its
+    values cannot be identified by name)."""
     import sympy as sm
 
+    from brim_cli.dynamics.stability import symbol_name
+
+    built, numeric = model.require_built(), model.numeric
     keys = sorted(built.values, key=str)
     names = [str(s) for s in keys]
     if len(set(names)) != len(names) or any(type(s) is not sm.Symbol for s in keys
@@ -130,8 +78,8 @@ def simulation_part(built: Any, numeric: Any, drawing: dict | None) -> dict | No
         return None
     signals = [*numeric.state, *numeric.inputs, *numeric.reactions]
     return {"values": [[str(s), _number(built.values[s])] for s in keys],
-            "descriptions": {_name(s): built.describe(s) for s in signals},
-            "drawing": drawing}
+            "descriptions": {symbol_name(s): built.describe(s) for s in signals},
+            "drawing": model.drawing}
 
 
 def _fingerprint_tree(root: Path, digest: Any) -> None:
@@ -211,10 +159,11 @@ def _disabled() -> bool:
 
 
 def read_prepared(loaded: LoadedFile, *, simulation: bool = False,
-                  drawing: bool = False) -> PreparedModel | None:
-    """The recorded outcome for this file's inputs, or None (never an error).
+                  drawing: bool = False) -> ModelArtifact | None:
+    """The recorded outcome for this file's inputs as a model without a symbolic
+    model, or None (never an error).
 
-    ``simulation`` asks for a record that a simulate run completed (`simulation_part`),
+    ``simulation`` asks for a record that a simulate run completed (`_simulation_part`),
     ``drawing`` for one with the animation's drawing too; without ``simulation`` the
     model must have a forward speed (``brim eig``).
     """
@@ -237,13 +186,16 @@ def read_prepared(loaded: LoadedFile, *, simulation: bool = False,
         numeric_record = read_numeric(folder)
         if numeric_record is None:
             return None
-        return _restore(record, numeric_record, folder)
+        return _restore(loaded, key, record, numeric_record, simulation)
     except (OSError, ValueError, KeyError, TypeError, AttributeError, IndexError,
             SyntaxError):
         return None  # an unreadable, corrupt or foreign record: the whole path
 
 
-def _restore(record: dict, numeric_record: dict, folder: Path) -> PreparedModel | None:
+def _restore(loaded: LoadedFile, key: str, record: dict, numeric_record: dict,
+             simulation: bool) -> ModelArtifact | None:
+    import sympy as sm
+
     from brim_cli.dynamics import NumericEquationsOfMotion
     from brim_cli.dynamics.stability import UprightMotion
 
@@ -273,42 +225,52 @@ def _restore(record: dict, numeric_record: dict, folder: Path) -> PreparedModel 
                      drawing["items"]] + [6 for _ in drawing["arrows"]]
             if sum(sizes) != int(drawing["n_outputs"]):
                 return None
-    return PreparedModel(numeric, values, motion, str(record["model_type"]),
-                         str(record["model_name"]), folder, part)
+    if simulation:  # every value by name, as given (9 stays 9)
+        values = {by_name[name] if name in by_name else sm.Symbol(name): value
+                  for name, value in part["values"]}
+    # the symbol build_model gives gravity (a recorded file had no problem with it)
+    entry = loaded.data.get("gravity", {})
+    name = None if entry is None else str((entry or {}).get("symbol", "g"))
+    gravity = None if name is None else by_name.get(name, sm.Symbol(name))
+    return ModelArtifact(
+        loaded, numeric, values, key, True, str(record["model_type"]),
+        str(record["model_name"]), gravity,
+        descriptions=dict(part["descriptions"]) if part is not None else {},
+        drawing=part.get("drawing") if part is not None else None, _motion=motion)
 
 
-def write_prepared(loaded: LoadedFile, derivation_key: str, numeric: Any,
-                   values: Any, motion: Any, model: Any, simulation: dict | None = None,
-                   key: str | None = None) -> None:
-    """Record a file that went through the whole path without a problem (best effort).
+def write_prepared(model: ModelArtifact) -> None:
+    """Record a built model whose file went through a command without a problem
+    (best effort), under the ``record_key`` it was opened with.
 
-    ``simulation`` is the `simulation_part` of a simulate run; a record that has one
-    keeps it when a later run (``brim eig``) writes without one. ``key`` is the
-    `record_key` of ``loaded`` taken before the run (which may change its data, e.g.
-    ``--duration``); by default it is taken now.
+    With ``model.record_simulation`` the record holds what a simulate run needs
+    (`_simulation_part`); a record that has that part keeps it when a later run
+    (``brim eig``) writes without one.
     """
+    if _disabled() or model.built is None or model.record_key is None:
+        return
     from brim_cli.model_files.derive import cache_dir
 
-    if _disabled():
-        return
+    numeric, motion = model.numeric, model.motion
     names = [str(s) for s in numeric.parameters]
-    if len(set(names)) != len(names) or (motion.forward is None and simulation is None):
+    part = _simulation_part(model) if model.record_simulation else None
+    if len(set(names)) != len(names) or (motion.forward is None and part is None):
         return  # names that do not identify a symbol, or nothing to sweep: no record
-    folder = cache_dir() / derivation_key / "prepared"
-    target = _path(folder, key or record_key(loaded, derivation_key))
-    if simulation is None:
+    folder = cache_dir() / model.key / "prepared"
+    target = _path(folder, model.record_key)
+    if part is None:
         try:
-            simulation = json.loads(target.read_text(encoding="utf-8")).get("simulation")
+            part = json.loads(target.read_text(encoding="utf-8")).get("simulation")
         except (OSError, ValueError, AttributeError):
-            simulation = None
+            part = None
     record = {
-        "format": FORMAT, "model_type": type(model).__name__, "model_name": model.name,
-        "values": {str(s): float(values[s]) for s in numeric.parameters},
+        "format": FORMAT, "model_type": model.model_type, "model_name": model.model_name,
+        "values": {str(s): float(model.values[s]) for s in numeric.parameters},
         "motion": {"source": motion.source, "n_states": motion.n_states,
                    "description": motion.description, "forward": motion.forward,
                    "roll": motion.roll,
                    "velocity": list(motion.velocity) if motion.velocity else None},
-        "simulation": simulation,
+        "simulation": part,
     }
     try:
         folder.mkdir(parents=True, exist_ok=True)

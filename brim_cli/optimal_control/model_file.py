@@ -78,7 +78,7 @@ class _Expressions:
 
 
 def problem_from_file(derived: Any) -> FileProblem:
-    """The optimization of a derived model file.
+    """The optimization of a model file's model (a `ModelArtifact`).
 
     Raises
     ------
@@ -88,8 +88,7 @@ def problem_from_file(derived: Any) -> FileProblem:
     from brim_cli.model_files.expressions import ExpressionError
     from brim_cli.model_files.schema import optimization_class
 
-    built = derived.built
-    loaded = built.file
+    loaded = derived.file
     raw = loaded.data.get(SECTION)
     if not raw:
         raise FileError([loaded.diagnostic((), "the model file has no 'optimization' section "
@@ -98,7 +97,7 @@ def problem_from_file(derived: Any) -> FileProblem:
     numeric = derived.numeric
     state_names = [symbol_name(s) for s in numeric.state]
     input_names = [symbol_name(r) for r in numeric.inputs]
-    values = built.values
+    values = derived.values
     constants = {symbol_name(k): float(v) for k, v in values.items()}
     expressions = _Expressions(state_names, input_names, constants)
     problems: list[Any] = []
@@ -252,7 +251,7 @@ def _fixed_inputs(numeric: Any, values: Any, entries: dict[str, Any], base: Path
 def _guess(derived: Any, problem: OptimalControlProblem, entry: dict[str, Any],
            duration: float, locate: Callable[[tuple, str], FileError]) -> Guess:
     kind = entry["type"]
-    base = derived.built.file.path.parent
+    base = derived.file.path.parent
     times = np.linspace(0.0, duration, problem.nodes)
     if kind == "simulation":
         return _simulation_guess(derived, problem, entry, times, locate)
@@ -279,12 +278,11 @@ def _guess(derived: Any, problem: OptimalControlProblem, entry: dict[str, Any],
 def _simulation_guess(derived: Any, problem: OptimalControlProblem, entry: dict[str, Any],
                       times: np.ndarray, locate: Callable[[tuple, str], FileError]) -> Guess:
     """The file's simulation section over the node times, with the overrides."""
-    from brim_cli.dynamics.stability import UprightMotion
     from brim_cli.simulation.run import simulator_for
     from brim_cli.simulation.simulator import InitializationError
 
-    built, numeric = derived.built, derived.numeric
-    loaded = built.file
+    numeric = derived.numeric
+    loaded = derived.file
     section = dict(loaded.data.get("simulation") or {})
     inputs = {name: {"type": "constant", "value": 0.0} for name in problem.input_names}
     inputs.update(section.get("inputs") or {})
@@ -308,10 +306,9 @@ def _simulation_guess(derived: Any, problem: OptimalControlProblem, entry: dict[
         if name != "forward_speed" and name not in problem.state_names:
             raise locate(("initial_conditions", name), f"{name!r} is not a state"
                          f"{suggest(name, problem.state_names)}")
-    motion = UprightMotion.of(built.root, numeric)
     try:
-        simulator = simulator_for(numeric, motion, built.values, settings, loaded.path.parent,
-                                  where)
+        simulator = simulator_for(numeric, derived.motion, derived.values, settings,
+                                  loaded.path.parent, where)
     except InitializationError as exc:
         raise locate(("initial_conditions",), f"the guess's initial conditions cannot satisfy "
                                               f"the constraints: {exc}") from None

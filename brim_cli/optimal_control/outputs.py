@@ -214,7 +214,7 @@ def _path(path: Path, solution: Any, tracking: Sequence[dict[str, Any]],
     return True
 
 
-def write_figures(folder: str | Path, solution: Any, built: Any, numeric: Any,
+def write_figures(folder: str | Path, solution: Any, model: Any, numeric: Any,
                   tracking: Sequence[dict[str, Any]], *, replay: Any = None,
                   plots: bool = True, animation: bool = True, fps: float = 25.0
                   ) -> tuple[list[str], list[str]]:
@@ -225,8 +225,8 @@ def write_figures(folder: str | Path, solution: Any, built: Any, numeric: Any,
     folder : path
         Made if missing.
     solution : OptimalControlSolution
-    built : BuiltModel
-        The model built from its file (the animation draws it).
+    model : ModelArtifact
+        The model file's model (`brim_cli.model_files.artifact`; the animation draws it).
     numeric : NumericEquationsOfMotion
     tracking : list of dict
         One per tracking term: ``name``, ``signal`` (a state or input name),
@@ -259,8 +259,8 @@ def write_figures(folder: str | Path, solution: Any, built: Any, numeric: Any,
     folder.mkdir(parents=True, exist_ok=True)
     notes: list[str] = []
     written: list[str] = []
-    units = signal_units(numeric, parameter_vector(numeric, built.values))
-    title = getattr(built.root, "name", "the model")
+    units = signal_units(numeric, parameter_vector(numeric, model.values))
+    title = model.model_name
 
     def make(filename: str, draw: Callable[[], bool | None]) -> None:
         # a figure is worth less than the solution: a failure to draw keeps the others
@@ -281,7 +281,7 @@ def write_figures(folder: str | Path, solution: Any, built: Any, numeric: Any,
             from brim_cli.simulation.run import write_animation
 
             t, r, _ = _held(solution)
-            written.extend(write_animation(folder, built, numeric, t, solution.x, r, fps,
+            written.extend(write_animation(folder, model, numeric, t, solution.x, r, fps,
                                            notes))
             return False  # write_animation names its files
 

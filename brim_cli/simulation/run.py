@@ -1,8 +1,8 @@
 """Running the ``simulation:`` section of a model file and writing its results.
 
-`prepare` sets up a `Simulator` from a derived model file (initial conditions
-by name, controllers, the fall event), `prepare_recorded` the same from a
-prepared record (`brim_cli.model_files.prepared`) without a symbolic model;
+`prepare` sets up a `Simulator` from a model file's model (a
+`brim_cli.model_files.artifact.ModelArtifact`, built or read from its prepared
+record: initial conditions by name, controllers, the fall event);
 `write_results` makes
 ``trajectory.csv``, ``metadata.json``, PNG plots and the animation in a scratch
 folder, which ``brim simulate`` moves into place only when all are made.
@@ -26,14 +26,14 @@ import numpy as np
 import sympy as sm
 
 from brim_cli import forked
-from brim_cli.model_files.derive import Derived
+from brim_cli.model_files.artifact import ModelArtifact
 from brim_cli.model_files.loader import suggest
 from brim_cli.model_files.sources import Diagnostic, FileError
 from brim_cli.simulation.controllers import (
     ControllerError, SignalContext, bind_inputs, controller_from_dict)
 from brim_cli.simulation.simulator import InitializationError, SimulationResult, Simulator
 
-__all__ = ["PreparedRun", "prepare", "prepare_recorded", "write_animation", "write_results"]
+__all__ = ["PreparedRun", "prepare", "write_animation", "write_results"]
 
 
 
@@ -41,13 +41,11 @@ __all__ = ["PreparedRun", "prepare", "prepare_recorded", "write_animation", "wri
 class PreparedRun:
     """A simulator ready to run a model file's simulation section."""
 
-    derived: Derived
+    model: ModelArtifact
     settings: dict[str, Any]
     simulator: Simulator
     guess: dict[sm.Basic, float]
     roll: sm.Basic | None
-    motion: Any = None  # the UprightMotion the simulator was set up with
-    drawing: dict | None = None  # the animation's drawing, once made (see Plotter.drawing_record)
 
     @property
     def solver(self) -> dict[str, Any]:
@@ -115,8 +113,8 @@ def _name(symbol: sm.Basic) -> str:
         else str(symbol)
 
 
-def prepare(derived: Derived) -> PreparedRun:
-    """Set up the simulation of a derived model file.
+def prepare(model: ModelArtifact) -> PreparedRun:
+    """Set up the simulation of a model file's model.
 
     Raises
     ------
@@ -126,37 +124,16 @@ def prepare(derived: Derived) -> PreparedRun:
     InitializationError
         When the initial conditions cannot satisfy the constraints.
     """
-    from brim_cli.dynamics.stability import UprightMotion
-
-    return _prepared_run(derived, UprightMotion.of(derived.built.root, derived.numeric))
-
-
-def _prepared_run(derived: Derived, motion: Any) -> PreparedRun:
-    built = derived.built
-    loaded = built.file
+    loaded = model.file
     settings = loaded.data.get("simulation")
     if not settings:
         raise FileError([loaded.diagnostic((), "the model file has no 'simulation' section "
                                                "(see docs/model_files.md)")])
-    simulator = simulator_for(derived.numeric, motion, built.values, settings,
+    motion = model.motion
+    simulator = simulator_for(model.numeric, motion, model.values, settings,
                               loaded.path.parent, loaded.diagnostic)
-    return PreparedRun(derived, settings, simulator, dict(simulator.initial_conditions),
-                       None if motion.roll is None else derived.numeric.state[motion.roll],
-                       motion, getattr(built, "drawing", None))
-
-
-def prepare_recorded(loaded: Any, prepared: Any, restore: float = 0.0) -> PreparedRun:
-    """`prepare` from a prepared record (`brim_cli.model_files.prepared.read_prepared`
-    with ``simulation=True``) of ``loaded``: no model is built; ``restore`` is the time
-    the record took to read, reported as the derivation's (as a cached `derive` does).
-
-    Raises as `prepare` does.
-    """
-    from brim_cli.model_files.prepared import RecordedModel
-
-    derived = Derived(RecordedModel(loaded, prepared), prepared.numeric,  # type: ignore[arg-type]
-                      prepared.folder.name, True, {"restore": restore})
-    return _prepared_run(derived, prepared.motion)
+    return PreparedRun(model, settings, simulator, dict(simulator.initial_conditions),
+                       None if motion.roll is None else model.numeric.state[motion.roll])
 
 
 def starts_fallen(roll: str, value: float, limit: float) -> str | None:
@@ -291,7 +268,7 @@ def column_descriptions(run: PreparedRun, columns: list[str]) -> list[dict[str, 
     """What each column of trajectory.csv holds: name, unit and description."""
     from brim_cli.simulation.units import signal_units
 
-    numeric, built = run.simulator.numeric, run.derived.built
+    numeric = run.simulator.numeric
     units = signal_units(numeric, run.simulator._p)
     by_name = {_name(s): s for s in [*numeric.state, *numeric.inputs, *numeric.reactions]}
     out = []
@@ -303,7 +280,8 @@ def column_descriptions(run: PreparedRun, columns: list[str]) -> list[dict[str, 
         else:
             symbol = by_name.get(name)
             out.append({"name": name, "unit": units.get(name),
-                        "description": built.describe(symbol) if symbol is not None else ""})
+                        "description": run.model.describe(symbol) if symbol is not None
+                        else ""})
     return out
 
 
@@ -362,7 +340,7 @@ def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun
             ax.set_axis_off()
         for ax in axes[-1]:
             ax.set_xlabel("time [s]", fontsize=8)
-        figure.suptitle(f"{filename[:-4].capitalize()} of {run.derived.built.root.name}",
+        figure.suptitle(f"{filename[:-4].capitalize()} of {run.model.model_name}",
                         fontsize=10)
         # Margins in inches instead of tight_layout, which measures every tick label
         # (half the plotting time) to arrive at nearly the same margins every time.
@@ -377,25 +355,23 @@ def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun
 def _animation(folder: Path, run: PreparedRun, result: SimulationResult,
                fps: float, notes: list[str]) -> list[str]:
     history = run.simulator.input_history(result.t, result.x)
-    kept: dict[str, Any] = {}
-    written = write_animation(folder, run.derived.built, run.simulator.numeric, result.t,
-                              result.x, history, fps, notes, keep=kept)
-    run.drawing = kept.get("drawing", run.drawing)
-    return written
+    return write_animation(folder, run.model, run.simulator.numeric, result.t, result.x,
+                           history, fps, notes, keep_drawing=True)
 
 
-def write_animation(folder: Path, built: Any, numeric: Any, t: np.ndarray, x: np.ndarray,
-                    inputs: np.ndarray, fps: float, notes: list[str],
-                    keep: dict[str, Any] | None = None) -> list[str]:
+def write_animation(folder: Path, model: ModelArtifact, numeric: Any, t: np.ndarray,
+                    x: np.ndarray, inputs: np.ndarray, fps: float, notes: list[str],
+                    keep_drawing: bool = False) -> list[str]:
     """The 3D animation of a trajectory: ``animation.gif`` (and ``animation.mp4``
     with ffmpeg) in ``folder``; returns the file names.
 
-    ``built`` is the `BuiltModel` (drawing and parameter values), ``t`` the
-    times (n_t,), ``x`` the states (n_states, n_t) and ``inputs`` the inputs
-    (n_inputs, n_t), both interpolated linearly between the times. Notes on
-    what could not be drawn are appended to ``notes``. A ``built`` with a ``drawing``
-    (`brim_cli.model_files.prepared.RecordedModel`) is drawn from it; otherwise
-    ``keep["drawing"]`` receives the drawing made (`Plotter.drawing_record`).
+    ``model`` gives the drawing and the parameter values, ``t`` the times (n_t,),
+    ``x`` the states (n_states, n_t) and ``inputs`` the inputs (n_inputs, n_t), both
+    interpolated linearly between the times. Notes on what could not be drawn are
+    appended to ``notes``. A model with a ``drawing`` (read from its prepared record,
+    or made by an earlier run) is drawn from it; otherwise from its component tree,
+    and with ``keep_drawing`` the drawing made is kept as ``model.drawing``
+    (`Plotter.drawing_record`) for the model's record.
     """
     import matplotlib
 
@@ -404,15 +380,15 @@ def write_animation(folder: Path, built: Any, numeric: Any, t: np.ndarray, x: np
 
     from brim_cli.simulation.plotter import Plotter, write_gif
 
-    values = built.values
+    values = model.values
     parameters = sorted(values, key=str)
     p = [values[s] for s in parameters]
     figure, ax = plt.subplots(subplot_kw={"projection": "3d"}, figsize=(7, 6))
-    if getattr(built, "drawing", None) is not None:
-        plotter = Plotter.from_record(built.drawing, ax)
+    if model.drawing is not None:
+        plotter = Plotter.from_record(model.drawing, ax)
     else:
-        plotter = Plotter(built.root, ax)
-        for vector in built.vectors:  # resolved and checked by build_model
+        plotter = Plotter(model.require_built().root, ax)
+        for vector in model.vectors:  # resolved and checked by build_model
             plotter.add_vector(vector["vector"], vector["point"], vector["name"],
                                vector["color"], vector["scale"])
         # Geometry the equations do not need may lack values (the Benchmark bicycle has
@@ -420,8 +396,8 @@ def write_animation(folder: Path, built: Any, numeric: Any, t: np.ndarray, x: np
         # out.
         plotter.lambdify_system((numeric.state, numeric.inputs, parameters),
                                 skip_unknown=True)
-        if keep is not None:
-            keep["drawing"] = plotter.drawing_record()
+        if keep_drawing:
+            model.drawing = plotter.drawing_record()
     if plotter.skipped:
         notes.append("animation: parts that need values for "
                      f"{', '.join(plotter.skipped)} are not drawn")
@@ -562,10 +538,10 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
         if background is not None:
             background.stop()
     notes += failures
-    built = run.derived.built
+    model = run.model
     metadata = {
-        "model_file": str(built.file.path), "model": built.root.name,
-        "model_hash": run.derived.key,
+        "model_file": str(model.file.path), "model": model.model_name,
+        "model_hash": model.key,
         "versions": {"brim_cli": brim_cli.__version__, "sympy": sm.__version__,
                      "numpy": np.__version__, "python": platform.python_version()},
         "status": result.status, "complete": result.complete, "message": result.message,
@@ -576,7 +552,7 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
         "output_step": float(settings.get("output_step", 0.01)),
         "initial_state": {_name(s): v for s, v in
                           zip(run.simulator.numeric.state, run.simulator.x0.tolist())},
-        "parameters": {str(k): v for k, v in sorted(built.values.items(), key=str)},
+        "parameters": {str(k): v for k, v in sorted(model.values.items(), key=str)},
         "inputs": settings.get("inputs", {}),
         "integration": {"solver": result.solver, "path": result.path,
                         "steps": result.steps, "note": result.note, "native": result.native,
@@ -585,8 +561,8 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
         "rhs_evaluations": result.evaluations, "max_constraint_residual": result.max_residual,
         "wall_time_s": {"simulation": round(result.wall_time, 3),
                         "outputs": round(time.perf_counter() - start, 3),
-                        **{k: round(v, 3) for k, v in run.derived.timings.items()}},
-        "derived_from_cache": run.derived.from_cache,
+                        **{k: round(v, 3) for k, v in model.timings.items()}},
+        "derived_from_cache": model.from_cache,
         "files": [*made, "metadata.json"],
         "notes": notes,
         "columns": column_descriptions(run, columns),

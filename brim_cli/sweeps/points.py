@@ -26,7 +26,7 @@ import numpy as np
 import sympy as sm
 
 from brim_cli.dynamics.stability import parse_speeds, symbol_name
-from brim_cli.model_files.build import BuiltModel
+from brim_cli.model_files.artifact import ModelArtifact
 from brim_cli.model_files.expressions import ExpressionError, parse_expression
 from brim_cli.model_files.loader import suggest
 from brim_cli.model_files.sources import Diagnostic, FileError
@@ -95,8 +95,8 @@ def _speeds(text: Any) -> list[float]:
     return parse_speeds(str(text))
 
 
-def plan_sweep(built: BuiltModel, numeric: Any, max_points: int | None = None) -> SweepPlan:
-    """The points of a model file's ``sweep:`` section (at most ``max_points``, default
+def plan_sweep(model: ModelArtifact, max_points: int | None = None) -> SweepPlan:
+    """The points of the ``sweep:`` section of a model file's ``model`` (at most ``max_points``, default
     `brim_cli.limits.max_sweep_points`; validation refuses more already).
 
     Every value of a point is checked to be finite before any point is made,
@@ -112,7 +112,7 @@ def plan_sweep(built: BuiltModel, numeric: Any, max_points: int | None = None) -
 
     if max_points is None:
         max_points = limits.max_sweep_points()
-    loaded = built.file
+    loaded, numeric = model.file, model.numeric
     sweep = loaded.data.get("sweep")
     if not sweep:
         raise FileError([loaded.diagnostic((), "the model file has no 'sweep' section "
@@ -137,8 +137,8 @@ def plan_sweep(built: BuiltModel, numeric: Any, max_points: int | None = None) -
         problem(("compute",), "a simulation sweep needs the file's 'simulation' section")
 
     parameters = {symbol_name(s): s for s in numeric.parameters}
-    if built.gravity is not None:
-        parameters[symbol_name(built.gravity)] = built.gravity
+    if model.gravity is not None:
+        parameters[symbol_name(model.gravity)] = model.gravity
     set_entries = dict(sweep.get("set") or {})
     random = sweep.get("random")
     total = 1
@@ -172,7 +172,7 @@ def plan_sweep(built: BuiltModel, numeric: Any, max_points: int | None = None) -
     if problems:
         raise FileError(problems)
 
-    base = {symbol_name(s): float(v) for s, v in built.values.items()}
+    base = {symbol_name(s): float(v) for s, v in model.values.items()}
     grid = [dict(zip(axes, combination)) for combination in itertools.product(*axes.values())]
     if random:
         rng = np.random.default_rng(random["seed"])

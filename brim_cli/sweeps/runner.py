@@ -39,12 +39,12 @@ METRICS = {
 
 def manifest_for(derived: Any, plan: SweepPlan) -> dict[str, Any]:
     """What identifies a sweep's results: a folder holds the results of one manifest."""
-    data = derived.built.file.data
-    return {"format": 1, "model_file": derived.built.file.path.name,
+    data = derived.file.data
+    return {"format": 1, "model_file": derived.file.path.name,
             "units": _units(derived, plan.variables),
             "model_hash": derived.key,
             "parameter_values": {str(k): float(v) for k, v in sorted(
-                derived.built.values.items(), key=lambda item: str(item[0]))},
+                derived.values.items(), key=lambda item: str(item[0]))},
             "sweep": data.get("sweep"), "simulation": data.get("simulation"),
             "compute": plan.compute, "speeds": plan.speeds, "variables": plan.variables,
             "points": len(plan.points)}
@@ -58,7 +58,7 @@ def _units(derived: Any, names: list[str]) -> dict[str, str | None]:
         from brim_cli.simulation.units import signal_units
 
         numeric = derived.numeric
-        values = {s: derived.built.values.get(s, 0.1) for s in numeric.parameters}
+        values = {s: derived.values.get(s, 0.1) for s in numeric.parameters}
         known = signal_units(numeric, parameter_vector(numeric, values))
     except Exception:  # noqa: BLE001 - labels only
         known = {}

@@ -171,22 +171,19 @@ def run_local_point(point: dict[str, Any]) -> dict[str, Any]:
     return run_point(_LOCAL, point)
 
 
-def payload_for(derived: Any, plan: Any, motion: UprightMotion | None = None
-                ) -> SweepPayload:
-    """The payload of a derived model file's sweep (``motion``: its `UprightMotion`,
-    by default that of the built model).
+def payload_for(derived: Any, plan: Any) -> SweepPayload:
+    """The payload of the sweep of a model file's model (a `ModelArtifact`).
 
     Raises
     ------
     NoForwardSpeedError
         For an eigenvalue sweep of a model that does not move forward.
     """
-    built = derived.built
-    if motion is None:
-        motion = UprightMotion.of(built.root, derived.numeric)
+    motion = derived.motion
     if plan.compute == "eigenvalues":
         motion.require_forward_speed()
-    values = {symbol_name(s): float(v) for s, v in built.values.items()}
+    values = {symbol_name(s): float(v) for s, v in derived.values.items()}
+    loaded = derived.file
     return SweepPayload(derived.numeric.to_dict(), motion, values, plan.compute, plan.speeds,
-                        built.file.data.get("simulation"), str(built.file.path.parent),
-                        str(built.file.path), plan.save_trajectories)
+                        loaded.data.get("simulation"), str(loaded.path.parent),
+                        str(loaded.path), plan.save_trajectories)
