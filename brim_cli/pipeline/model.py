@@ -24,11 +24,13 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Literal
 
+# modules, not their functions: what a test patches in a module is what runs here
+from brim_cli.model_files import build as building
 from brim_cli.model_files import derive as derivation
-from brim_cli.model_files import prepared
+from brim_cli.model_files import loader, prepared
 from brim_cli.model_files.artifact import ModelArtifact
-from brim_cli.model_files.build import BuiltModel, build_model
-from brim_cli.model_files.loader import LoadedFile, read_model_file, validate
+from brim_cli.model_files.build import BuiltModel
+from brim_cli.model_files.loader import LoadedFile
 
 __all__ = ["Need", "build", "derive", "open_model", "remember"]
 
@@ -51,8 +53,8 @@ def build(file: str | Path | LoadedFile, *, with_parameters: bool = True) -> Bui
     OSError
         When the file (or one it includes) cannot be read.
     """
-    loaded = read_model_file(file) if not isinstance(file, LoadedFile) else file
-    return build_model(validate(loaded), with_parameters=with_parameters)
+    loaded = loader.read_model_file(file) if not isinstance(file, LoadedFile) else file
+    return building.build_model(loader.validate(loaded), with_parameters=with_parameters)
 
 
 def derive(built: BuiltModel, *, use_cache: bool = True,
@@ -70,7 +72,7 @@ def open_model(file: str | Path | LoadedFile, *, need: Need = "symbolic",
     Parameters
     ----------
     file : path or LoadedFile
-        The model file, or the file as read (`read_model_file`), not yet validated.
+        The model file, or the file as read (`loader.read_model_file`), not yet validated.
     need : {"symbolic", "motion", "simulation", "drawing"}
         What the command reads of the model (see the module's docstring).
     use_cache : bool
@@ -86,7 +88,7 @@ def open_model(file: str | Path | LoadedFile, *, need: Need = "symbolic",
         When the file cannot be read.
     """
     say = progress or (lambda message: None)
-    loaded = read_model_file(file) if not isinstance(file, LoadedFile) else file
+    loaded = loader.read_model_file(file) if not isinstance(file, LoadedFile) else file
     recordable = use_cache and need in _RECORDED
     if recordable:
         start = time.perf_counter()
