@@ -6,13 +6,12 @@ the tutorial bicycle-rider, before any function is made from it. A function
 made once is stored serialized (``Function.serialize``) and read back by later
 runs (the linearization function of the rider: 0.06 s).
 
-Entries live in ``<derivation cache>/casadi/<key>/<name>.casadi``, beside the
-derivations (`brim_cli.model_files.derive.cache_dir`, so ``$BRIM_CACHE_DIR``
-is honoured). The key hashes the engine spec, the parameter count, CasADi's
-version and the source of the modules that build the graph, so a changed
-translation never reads an old entry. Files are written atomically (a
-temporary file in the same folder, then a rename); an unwritable cache only
-costs the rebuild.
+Entries are the `brim_cli.store.CASADI` store:
+``<cache>/casadi/<key>/<name>.casadi`` in the cache folder (so
+``$BRIM_CACHE_DIR`` is honoured). The key hashes the engine spec, the
+parameter count, CasADi's version and the source of the modules that build the
+graph, so a changed translation never reads an old entry. Files are written atomically
+(`brim_cli.store.write_with`); an unwritable cache only costs the rebuild.
 
 Examples
 --------
@@ -25,25 +24,17 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
-import tempfile
 import weakref
 from pathlib import Path
-from collections.abc import Callable
 from typing import Any
 
-__all__ = ["memo", "model_function", "spec_key", "store_folder", "write_atomically"]
+from brim_cli.store import CASADI, write_with
+
+__all__ = ["memo", "model_function", "spec_key"]
 
 FORMAT = 1
 _MEMO: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _LOADED: dict[str, Any] = {}
-
-
-def store_folder() -> Path:
-    """``<derivation cache>/casadi``."""
-    from brim_cli.model_files.derive import cache_dir
-
-    return cache_dir() / "casadi"
 
 
 def _translation_source() -> bytes:
@@ -64,19 +55,6 @@ def spec_key(spec: dict[str, Any], n_parameters: int) -> str:
     return digest.hexdigest()[:32]
 
 
-def write_atomically(path: Path, write: Callable[[str], Any]) -> None:
-    """``write(name)`` into a temporary file beside ``path``, then rename it to ``path``."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, scratch = tempfile.mkstemp(dir=path.parent, prefix=".tmp-")
-    os.close(handle)
-    try:
-        write(scratch)
-        os.replace(scratch, path)
-    finally:
-        if os.path.exists(scratch):
-            os.unlink(scratch)
-
-
 def memo(numeric: Any) -> dict[str, Any]:
     """Things made from ``numeric`` in this process (not an attribute, so ``numeric``
     pickles as before and its sweep workers load from the store themselves)."""
@@ -94,7 +72,7 @@ def model_function(numeric: Any, name: str) -> Any:
     functions = memo(numeric)
     if name in functions:
         return functions[name]
-    path = store_folder() / spec_key(numeric.spec, len(numeric.parameters)) / f"{name}.casadi"
+    path = CASADI.path(key=spec_key(numeric.spec, len(numeric.parameters)), name=name)
     function = _LOADED.get(str(path))  # another copy of the same equations (a sweep point)
     if function is None and getattr(numeric, "_compiled", None) is None and path.is_file():
         try:
@@ -104,7 +82,7 @@ def model_function(numeric: Any, name: str) -> Any:
     if function is None:
         function = numeric.compiled.function(name)
         try:
-            write_atomically(path, function.save)
+            write_with(path, function.save)
         except (OSError, RuntimeError):  # an unwritable cache costs the rebuild only
             pass
     functions[name] = _LOADED[str(path)] = function

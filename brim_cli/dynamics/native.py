@@ -9,11 +9,12 @@ How a library is made: the C code (``casadi.CodeGenerator``) is written into a
 temporary folder inside the cache, compiled with the system compiler
 (``$CC``, else ``cc``, ``gcc`` or ``clang`` on the ``PATH``) as
 ``-shared -fPIC`` with `FLAGS`, and the library is renamed into
-``<derivation cache>/native/<key>/<name>.so`` (atomically; concurrent builders
-do not see half a file). Nothing is ever written into the current folder
-(CasADi's own ``jit`` option would). The key hashes the function's serialized
-form, CasADi's version, the compiler's identity and the flags, so a changed
-model or tool never loads an old library. Loading uses ``casadi.external``.
+``<cache>/native/<key>/<name>.so``, the `brim_cli.store.NATIVE` store
+(atomically; concurrent builders do not see half a file). Nothing is ever
+written into the current folder (CasADi's own ``jit`` option would). The key
+hashes the function's serialized form, CasADi's version, the compiler's
+identity and the flags, so a changed model or tool never loads an old library.
+Loading uses ``casadi.external``.
 
 When a library is built (the rule)
 -----------------------------------
@@ -73,6 +74,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from brim_cli.store import NATIVE, scratch_folder
+
 __all__ = ["FLAGS", "QUICK_FLAGS", "NativeError", "build_in_background", "compile_function",
            "compiled_function", "compiler", "enabled", "estimated_compile_seconds",
            "library_path", "native_folder"]
@@ -87,6 +90,7 @@ _COMPILE_BASE, _COMPILE_RATE = 0.5, 2.7e-4
 _FALSE = ("0", "off", "false", "no")
 _TRUE = ("1", "on", "true", "yes", "always")
 _NOTED: set[str] = set()
+_SCRATCH = ".build-"  # the prefix of a compiler's scratch folder (see _build_under_way)
 _KEYS: dict[int, tuple[Any, str]] = {}
 
 
@@ -132,10 +136,8 @@ def _compiler_identity(command: list[str]) -> str:
 
 
 def native_folder() -> Path:
-    """``<derivation cache>/native``."""
-    from brim_cli.model_files.derive import cache_dir
-
-    return cache_dir() / "native"
+    """``<cache>/native``: the folder of the `brim_cli.store.NATIVE` store."""
+    return NATIVE.folder()
 
 
 def _key(function: Any, command: list[str], flags: tuple[str, ...]) -> str:
@@ -157,7 +159,7 @@ def library_path(function: Any, flags: tuple[str, ...] = FLAGS) -> Path | None:
     command = compiler()
     if command is None:
         return None
-    return native_folder() / _key(function, command, flags) / f"{function.name()}.so"
+    return NATIVE.path(key=_key(function, command, flags), name=function.name())
 
 
 def estimated_compile_seconds(function: Any) -> float:
@@ -225,9 +227,7 @@ def compile_function(function: Any, *, flags: tuple[str, ...] = FLAGS,
         return _load(function, path)
     if timeout is None:
         timeout = float(os.environ.get("BRIM_NATIVE_TIMEOUT", "300"))
-    path.parent.mkdir(parents=True, exist_ok=True)
-    scratch = Path(tempfile.mkdtemp(dir=path.parent, prefix=".build-"))
-    try:
+    with scratch_folder(path.parent, _SCRATCH) as scratch:
         source = _generate(function, scratch)
         partial = scratch / path.name
         try:
@@ -242,8 +242,6 @@ def compile_function(function: Any, *, flags: tuple[str, ...] = FLAGS,
             last = (done.stderr.strip().splitlines() or ["no message"])[-1]
             raise NativeError(f"the C compiler failed ({last})")
         os.replace(partial, path)
-    finally:
-        shutil.rmtree(scratch, ignore_errors=True)
     try:
         return _load(function, path)
     except RuntimeError as exc:
@@ -263,7 +261,7 @@ def build_in_background(function: Any, *, flags: tuple[str, ...] = FLAGS) -> boo
     if path.is_file() or _build_under_way(path.parent):
         return False
     path.parent.mkdir(parents=True, exist_ok=True)
-    scratch = Path(tempfile.mkdtemp(dir=path.parent, prefix=".build-"))
+    scratch = Path(tempfile.mkdtemp(dir=path.parent, prefix=_SCRATCH))
     source = _generate(function, scratch)
     partial = scratch / path.name
     script = (f"{shlex.join(_command(command, flags, source, partial))} "
@@ -282,7 +280,7 @@ def _build_under_way(folder: Path) -> bool:
     limit = float(os.environ.get("BRIM_NATIVE_TIMEOUT", "300"))
     try:
         return any(time.time() - entry.stat().st_mtime < limit
-                   for entry in folder.glob(".build-*"))
+                   for entry in folder.glob(_SCRATCH + "*"))
     except OSError:
         return False
 
