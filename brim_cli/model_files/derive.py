@@ -9,63 +9,26 @@ entry holds the numeric equations (generated code and sizes, see
 `brim_cli.dynamics.runtime`) and the exported symbolic forms, so a second run
 does no symbolic work. Entries are written atomically.
 
-The cache folder is ``$BRIM_CACHE_DIR``, else ``$XDG_CACHE_HOME/brim_cli``, else
-``~/.cache/brim_cli``.
+Entries are the `brim_cli.store.DERIVATIONS` store: ``<cache>/<key>/`` in the
+cache folder (`brim_cli.store.cache_root`: ``$BRIM_CACHE_DIR``, else
+``$XDG_CACHE_HOME/brim_cli``, else ``~/.cache/brim_cli``).
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
-import os
-import platform
-import shutil
-import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import sympy as sm
-
-import brim_cli
 from brim_cli import forked
 from brim_cli.dynamics import NumericEquationsOfMotion, form_eoms
 from brim_cli.model_files.build import BuiltModel
+from brim_cli.store import CACHE_FORMAT, DERIVATIONS, versions, write_folder
 
-__all__ = ["CACHE_FORMAT", "Derived", "cache_dir", "cache_key", "clear_cache", "derive"]
-
-CACHE_FORMAT = 2
-
-
-def cache_dir() -> Path:
-    """The folder of the derived-model cache."""
-    if os.environ.get("BRIM_CACHE_DIR"):
-        return Path(os.environ["BRIM_CACHE_DIR"])
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base) / "brim_cli"
-
-
-_SOURCE_HASH: str | None = None
-
-
-def _source_hash() -> str:
-    """Hash of brim_cli's Python source: the code that derives the equations."""
-    global _SOURCE_HASH
-    if _SOURCE_HASH is None:
-        root = Path(brim_cli.__file__).resolve().parent
-        digest = hashlib.sha256()
-        for path in sorted(root.rglob("*.py")):
-            digest.update(path.relative_to(root).as_posix().encode())
-            digest.update(path.read_bytes())
-        _SOURCE_HASH = digest.hexdigest()[:16]
-    return _SOURCE_HASH
-
-
-def _versions() -> dict[str, str]:
-    return {"brim_cli": brim_cli.__version__, "source": _source_hash(),
-            "sympy": sm.__version__, "python": platform.python_version(),
-            "cache_format": str(CACHE_FORMAT)}
+__all__ = ["CACHE_FORMAT", "Derived", "cache_key", "derive"]
 
 
 def cache_key(built: BuiltModel) -> str:
@@ -79,7 +42,7 @@ def derivation_key(data: dict[str, Any]) -> str:
             if k not in ("parameters", "description", "simulation", "sweep")}
     if isinstance(data.get("gravity"), dict):
         data["gravity"] = {k: v for k, v in data["gravity"].items() if k != "value"}
-    text = json.dumps({"model": data, "versions": _versions()}, sort_keys=True,
+    text = json.dumps({"model": data, "versions": versions()}, sort_keys=True,
                       default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:32]
 
@@ -100,20 +63,6 @@ class Derived:
         from brim_cli.dynamics import parameter_vector
 
         return list(parameter_vector(self.numeric, self.built.values))
-
-
-def _write_atomically(folder: Path, files: dict[str, str]) -> None:
-    folder.parent.mkdir(parents=True, exist_ok=True)
-    scratch = Path(tempfile.mkdtemp(dir=folder.parent, prefix=".tmp-"))
-    try:
-        for name, text in files.items():
-            (scratch / name).write_text(text, encoding="utf-8")
-        if folder.exists():
-            shutil.rmtree(folder, ignore_errors=True)
-        os.replace(scratch, folder)
-    finally:
-        if scratch.exists():
-            shutil.rmtree(scratch, ignore_errors=True)
 
 
 def _read_cache(folder: Path) -> tuple[dict, dict[str, str]] | None:
@@ -143,7 +92,7 @@ def derive(built: BuiltModel, *, use_cache: bool = True, progress: Any = None) -
 
     say = progress or (lambda message: None)
     key = cache_key(built)
-    folder = cache_dir() / key
+    folder = DERIVATIONS.path(key=key)
     if use_cache:
         cached = _read_cache(folder)
         if cached is not None:
@@ -175,21 +124,7 @@ def derive(built: BuiltModel, *, use_cache: bool = True, progress: Any = None) -
         exports = symbolic_exports(eoms, components=components)
     if use_cache:
         try:
-            _write_atomically(folder, {"numeric.json": json.dumps(numeric.to_dict()),
-                                       **exports})
+            write_folder(folder, {"numeric.json": json.dumps(numeric.to_dict()), **exports})
         except OSError as exc:  # a read-only cache is not fatal
             say(f"could not write the cache ({exc})")
     return Derived(built, numeric, key, False, timings, exports)
-
-
-def clear_cache() -> int:
-    """Remove every cached derivation; returns how many were removed."""
-    folder = cache_dir()
-    if not folder.is_dir():
-        return 0
-    count = 0
-    for entry in folder.iterdir():
-        if entry.is_dir():
-            shutil.rmtree(entry, ignore_errors=True)
-            count += 1
-    return count
