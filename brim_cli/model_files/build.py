@@ -29,7 +29,9 @@ from brim_cli.model_files.loader import LIST_HINT, LoadedFile, suggest
 from brim_cli.model_files.paths import PathError, resolve_path
 from brim_cli.model_files.sources import Diagnostic, FileError, KeyPath, read_document
 from brim_cli.parameters import BicycleParameterError, load_bicycle
+from brim_cli.parameters.stored import StoredValues
 from brim_cli.parameters.values import ParameterValues, gravity_given
+from brim_cli.store import PARAMETERS, versions
 
 __all__ = ["BuiltModel", "build_model"]
 
@@ -318,58 +320,13 @@ def _read_parameter_entries(built: BuiltModel, out: _Collector, *,
                         "must be above zero")
 
 
-class _StoredValues:
-    """The values a bicycleparameters entry gave, kept in the derivation cache.
-
-    Loading a data set imports bicycleparameters (with matplotlib and SciPy's
-    optimizers: seconds, most of a cached ``brim sweep``'s or ``brim simulate``'s
-    start-up) and, with a rider, runs yeadon. The values depend only on the data
-    files, the model section, the values known before and the code, which the key
-    covers; a data set that fails is never stored.
-    """
-
-    def __init__(self, path: Path) -> None:
-        self.path = path
-
-    def read(self, known: dict[str, sm.Basic]) -> tuple[ParameterValues, Any] | None:
-        import json
-
-        try:
-            data = json.loads(self.path.read_text(encoding="utf-8"))
-            values = ParameterValues({known[name]: float(v)
-                                      for name, v in data["values"].items()})
-            values.unavailable = {known[name]: str(reason)
-                                  for name, reason in data["unavailable"].items()}
-            g = data["g"]
-        except (OSError, ValueError, KeyError, TypeError):
-            return None
-        return values, (None if g is None else _ParameterSet("stored", {"g": float(g)}))
-
-    def write(self, values: ParameterValues, g: float | None) -> None:
-        import json
-        import tempfile
-
-        try:
-            data = {"values": {_name(s): float(v) for s, v in values.items()},
-                    "unavailable": {_name(s): str(r) for s, r in values.unavailable.items()},
-                    "g": g}
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            handle, scratch = tempfile.mkstemp(dir=self.path.parent, prefix=".tmp-")
-            with os.fdopen(handle, "w", encoding="utf-8") as stream:
-                json.dump(data, stream)
-            os.replace(scratch, self.path)
-        except (OSError, TypeError, ValueError):
-            pass  # a cache only
-
-
 def _stored_values(loaded: LoadedFile, entry: dict, base: Path,
-                   known_values: dict | None) -> _StoredValues | None:
+                   known_values: dict | None) -> StoredValues | None:
     """Where the values of a ``bicycle:`` entry are kept (None: not kept)."""
     import hashlib
     import json
     from importlib import metadata
 
-    from brim_cli.model_files.derive import _versions, cache_dir
     from brim_cli.parameters import data_path
 
     try:
@@ -394,11 +351,11 @@ def _stored_values(loaded: LoadedFile, entry: dict, base: Path,
             "data": digest.hexdigest(), "model": loaded.data.get("model"),
             "known": None if known_values is None else sorted(
                 (_name(s), float(v)) for s, v in known_values.items()),
-            "versions": _versions(), "packages": packages}, sort_keys=True, default=str)
+            "versions": versions(), "packages": packages}, sort_keys=True, default=str)
     except (OSError, TypeError, ValueError):
         return None
-    return _StoredValues(cache_dir() / "parameters" /
-                         f"{hashlib.sha256(key.encode()).hexdigest()[:32]}.json")
+    return StoredValues(PARAMETERS.path(key=hashlib.sha256(key.encode()).hexdigest()[:32]),
+                        name=_name)
 
 
 def _read_parameter_set(base: Path, name: str, path: KeyPath, out: _Collector
@@ -544,7 +501,7 @@ def _prefetch_parameters(loaded: LoadedFile, root: ModelBase) -> Any:
     to two seconds, about as long as defining the model's kinematics and
     constraints, which its values do not depend on. A forked copy of the process
     therefore loads each such bicycle and writes the values the root gives for
-    it into the parameter cache (`_StoredValues`), where `_parameter_values`
+    it into the parameter cache (`StoredValues`), where `_parameter_values`
     finds them. Returns the `brim_cli.forked.Job`, or None (nothing to load, no
     fork, or a model whose values depend on other values: read in order). A
     failure is not reported here: the entry is then read again in order, and
