@@ -1,4 +1,7 @@
-"""What ``brim eig`` needs of a model file, kept beside its cached derivation.
+"""What ``brim eig`` needs of a model file, kept under its cached derivation's key.
+
+Records are the `brim_cli.store.PREPARED` store:
+``<cache>/prepared/<derivation key>/prepared-<key>.json``.
 
 With the equations of motion cached, the slowest part of ``brim eig`` was
 `build_model`: the symbolic model tree, rebuilt on every run only to check the
@@ -50,6 +53,7 @@ from typing import Any
 
 from brim_cli import limits
 from brim_cli.model_files.loader import LoadedFile
+from brim_cli.store import DERIVATIONS, PREPARED, default_file_mode, installed, write_text
 
 __all__ = ["PreparedModel", "RecordedModel", "read_prepared", "simulation_part",
            "write_prepared"]
@@ -157,19 +161,6 @@ def _file_kind(path: Path) -> str:
         return f"error {exc.errno}"
 
 
-def _installed(package: str) -> str:
-    """Where a package is installed and when, without importing it (importlib.metadata
-    costs 30 ms, importing bicycleparameters 1 s): a new version changes its files."""
-    from importlib.util import find_spec
-
-    try:
-        spec = find_spec(package)
-        info = os.stat(spec.origin)
-        return f"{package} {spec.origin} {info.st_size} {info.st_mtime_ns}\0"
-    except (ImportError, AttributeError, TypeError, ValueError, OSError):
-        return f"{package} none\0"
-
-
 def record_key(loaded: LoadedFile, derivation_key: str) -> str:
     """Hash of everything that building and checking ``loaded`` reads."""
     base = loaded.path.resolve().parent
@@ -192,7 +183,7 @@ def record_key(loaded: LoadedFile, derivation_key: str) -> str:
 
                 bundled = data_path()
                 for package in ("bicycleparameters", "yeadon", "dtk"):
-                    digest.update(_installed(package).encode())
+                    digest.update(installed(package).encode())
             _fingerprint_tree(base / entry["data"] if entry.get("data") else bundled, digest)
         elif "parameter_set" in entry:
             _fingerprint_file(base / str(entry["parameter_set"]), digest)
@@ -200,10 +191,6 @@ def record_key(loaded: LoadedFile, derivation_key: str) -> str:
         if isinstance(entry, dict) and isinstance(entry.get("file"), str):
             digest.update(f"{entry['file']}\0{_file_kind(base / entry['file'])}\0".encode())
     return digest.hexdigest()[:32]
-
-
-def _path(folder: Path, key: str) -> Path:
-    return folder / f"prepared-{key}.json"
 
 
 def _disabled() -> bool:
@@ -220,13 +207,13 @@ def read_prepared(loaded: LoadedFile, *, simulation: bool = False,
     """
     if _disabled():
         return None
-    from brim_cli.model_files.derive import cache_dir, derivation_key, read_numeric
+    from brim_cli.model_files.derive import derivation_key, read_numeric
 
     key = derivation_key(loaded.data)
-    folder = cache_dir() / key
+    folder = DERIVATIONS.path(key=key)
     try:
-        record = json.loads(_path(folder / "prepared", record_key(loaded, key)).read_text(
-            encoding="utf-8"))
+        record = json.loads(PREPARED.path(derivation=key, key=record_key(loaded, key)
+                                          ).read_text(encoding="utf-8"))
         if not isinstance(record, dict) or record.get("format") != FORMAT:
             return None
         part = record.get("simulation")
@@ -287,15 +274,13 @@ def write_prepared(loaded: LoadedFile, derivation_key: str, numeric: Any,
     `record_key` of ``loaded`` taken before the run (which may change its data, e.g.
     ``--duration``); by default it is taken now.
     """
-    from brim_cli.model_files.derive import cache_dir
-
     if _disabled():
         return
     names = [str(s) for s in numeric.parameters]
     if len(set(names)) != len(names) or (motion.forward is None and simulation is None):
         return  # names that do not identify a symbol, or nothing to sweep: no record
-    folder = cache_dir() / derivation_key / "prepared"
-    target = _path(folder, key or record_key(loaded, derivation_key))
+    target = PREPARED.path(derivation=derivation_key,
+                           key=key or record_key(loaded, derivation_key))
     if simulation is None:
         try:
             simulation = json.loads(target.read_text(encoding="utf-8")).get("simulation")
@@ -311,9 +296,6 @@ def write_prepared(loaded: LoadedFile, derivation_key: str, numeric: Any,
         "simulation": simulation,
     }
     try:
-        folder.mkdir(parents=True, exist_ok=True)
-        scratch = target.with_name(f".{target.name}.{os.getpid()}")
-        scratch.write_text(json.dumps(record), encoding="utf-8")
-        os.replace(scratch, target)
+        write_text(target, json.dumps(record), mode=default_file_mode())
     except OSError:
         pass
