@@ -32,6 +32,8 @@ from typing import Annotated, Any
 
 import typer
 
+from brim_cli.store import default_file_mode, write_with
+
 __all__ = ["Findings", "SimulationStopped", "StagedOutputs", "UsageError", "app",
            "check_input_file", "check_output_folder", "file_problems", "finite",
            "handle_errors", "load_and_build", "load_file", "parse_speeds", "progress", "read_file",
@@ -293,12 +295,6 @@ def check_output_folder(folder: str, *, option: str = "--output",
                          f"{exc.strerror or exc}); choose another ({option})") from None
 
 
-def _file_mode() -> int:
-    umask = os.umask(0)
-    os.umask(umask)
-    return 0o666 & ~umask
-
-
 class StagedOutputs:
     """The outputs of one run: made in a scratch folder, moved into place at `commit`.
 
@@ -380,7 +376,7 @@ class StagedOutputs:
         except OSError as exc:
             raise UsageError(f"cannot create the output folder {self.target}: "
                              f"{exc.strerror or exc} ({self.option})") from None
-        mode = _file_mode()
+        mode = default_file_mode()
         names = [n for n in (self._names if names is None else names)
                  if (self.scratch / n).exists()]
         for name in names:  # all checked before any is moved: all are replaced, or none
@@ -403,15 +399,8 @@ class StagedOutputs:
                 except OSError as exc:
                     if exc.errno != errno.EXDEV:
                         raise
-                    handle, temporary = tempfile.mkstemp(dir=self.target, prefix=f".{name}.")
-                    os.close(handle)
-                    try:
-                        shutil.copyfile(source, temporary)
-                        os.chmod(temporary, mode)
-                        os.replace(temporary, destination)
-                    finally:
-                        if os.path.exists(temporary):
-                            os.unlink(temporary)
+                    write_with(destination, functools.partial(shutil.copyfile, source),
+                               mode=mode, parents=False)
             except OSError as exc:
                 raise UsageError(f"cannot write {destination}: {exc.strerror or exc}"
                                  + (f" (written before it: {', '.join(written)})"

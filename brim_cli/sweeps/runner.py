@@ -18,12 +18,12 @@ import csv
 import io
 import json
 import os
-import tempfile
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from brim_cli.store import default_file_mode, write_text
 from brim_cli.sweeps.points import SweepPlan
 from brim_cli.sweeps.work import SweepPayload, init_local_worker, run_local_point, run_point
 
@@ -95,37 +95,15 @@ class SweepOutcome:
     interrupted: bool = False
 
 
-def _file_mode() -> int:
-    umask = os.umask(0)
-    os.umask(umask)
-    return 0o666 & ~umask
-
-
-_FILE_MODE = _file_mode()  # as open() would create them (mkstemp makes 0600)
+_FILE_MODE = default_file_mode()  # as open() would create them (mkstemp makes 0600)
 
 
 def _write_json(path: Path, data: Any) -> None:
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8") as stream:
-            json.dump(data, stream, indent=1, default=str)
-        os.chmod(temporary, _FILE_MODE)
-        os.replace(temporary, path)
-    finally:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
+    write_text(path, json.dumps(data, indent=1, default=str), mode=_FILE_MODE, parents=False)
 
 
 def _write_text(path: Path, text: str) -> None:
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8") as stream:
-            stream.write(text)
-        os.chmod(temporary, _FILE_MODE)
-        os.replace(temporary, path)
-    finally:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
+    write_text(path, text, mode=_FILE_MODE, parents=False)
 
 
 def _check_folder(folder: Path, manifest: dict[str, Any]) -> bool:
