@@ -157,10 +157,10 @@ def store(name: str) -> Store:
     --------
     >>> store("native").subfolder
     'native'
-    >>> store("nope")
+    >>> store("nope")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    brim_cli.store.stores.UnknownStore: unknown store 'nope' (the stores: derivations, prepared, parameters, casadi, native)
+    brim_cli.store.stores.UnknownStore: unknown store 'nope' (the stores: derivations, ...)
     """
     try:
         return STORES[name]
