@@ -432,31 +432,63 @@ def schema(
     sys.stdout.write(text)
 
 
-cache_app = typer.Typer(help="The cache of derived equations of motion.", no_args_is_help=True)
+cache_app = typer.Typer(help="The caches: derivations, prepared records, parameter values, "
+                        "CasADi functions, native code.", no_args_is_help=True)
 app.add_typer(cache_app, name="cache")
+
+
+def _count(entries: int) -> str:
+    return f"{entries} {'entry' if entries == 1 else 'entries'}"
+
+
+def _size(size: int) -> str:
+    for unit, scale in (("GB", 1e9), ("MB", 1e6), ("kB", 1e3)):
+        if size >= scale:
+            return f"{size / scale:.1f} {unit}"
+    return f"{size} B"
 
 
 @cache_app.command("clear")
 @handle_errors
-def cache_clear() -> None:
-    """Remove every cached derivation."""
-    from brim_cli.model_files.derive import cache_dir, clear_cache
+def cache_clear(
+    name: Annotated[str | None, typer.Option(
+        "--store", help="Clear only this store: derivations, prepared, parameters, casadi "
+        "or native.")] = None,
+) -> None:
+    """Remove every cached entry, or those of one store (--store)."""
+    from brim_cli.store import STORES, UnknownStore, store
 
-    count = clear_cache()
-    print(f"removed {count} cached derivation(s) from {cache_dir()}")
+    try:
+        chosen = list(STORES.values()) if name is None else [store(name)]
+    except UnknownStore as exc:
+        raise UsageError(f"--store: {exc}") from None
+    for one in chosen:
+        print(f"removed {_count(one.clear())} of {one.name} from {one.folder()}")
 
 
 @cache_app.command("info")
 @handle_errors
-def cache_info() -> None:
-    """Where the cache is and how much it holds."""
-    from brim_cli.model_files.derive import cache_dir
+def cache_info(
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
+) -> None:
+    """Where the cache is and what each store holds (entries, size of its whole tree)."""
+    from brim_cli.store import STORES, cache_root
 
-    folder = cache_dir()
-    entries = [p for p in folder.iterdir() if p.is_dir() and not p.name.startswith(".")] \
-        if folder.is_dir() else []
-    size = sum(f.stat().st_size for e in entries for f in e.iterdir())
-    print(f"{folder}: {len(entries)} derivation(s), {size / 1e6:.1f} MB")
+    stores = [{"name": s.name, "folder": str(s.folder()), "entries": len(s.entries()),
+               "bytes": s.size(), "description": s.description} for s in STORES.values()]
+    total = {"entries": sum(s["entries"] for s in stores),
+             "bytes": sum(s["bytes"] for s in stores)}
+    if as_json:
+        print(json.dumps({"folder": str(cache_root()), "stores": stores, "total": total},
+                         indent=2))
+        return
+    print(f"cache folder {cache_root()}")
+    rows = [("store", "entries", "size", "folder"),
+            *((s["name"], str(s["entries"]), _size(s["bytes"]), s["folder"]) for s in stores),
+            ("total", str(total["entries"]), _size(total["bytes"]), "")]
+    width = max(len(row[0]) for row in rows)
+    for name, entries, size, folder in rows:
+        print(f"  {name:<{width}}  {entries:>7}  {size:>9}  {folder}".rstrip())
 
 
 @app.command("list-components")
