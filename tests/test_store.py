@@ -217,3 +217,29 @@ def test_the_parameter_store_round_trips_its_record(tmp_path, monkeypatch):
     assert gravity_given(data_set) == 9.8
     assert len(store.PARAMETERS.entries()) == 1
     assert os.listdir(tmp_path / "parameters") == [f"{KEY}.json"]
+
+
+def test_staged_outputs_across_file_systems_copy_in_atomically(tmp_path, monkeypatch):
+    """StagedOutputs' fallback when its scratch folder is on another file system
+    (``os.replace`` fails with EXDEV): a copy beside the target, renamed into place."""
+    import errno
+
+    from brim_cli.cli.common import write_outputs
+
+    real, refused = os.replace, []
+
+    def across(source, target):
+        if ".partial-" in str(source):  # out of StagedOutputs' scratch folder
+            refused.append(target)
+            raise OSError(errno.EXDEV, "Invalid cross-device link")
+        return real(source, target)
+
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "a.txt").write_text("old")
+    monkeypatch.setattr(os, "replace", across)
+    written = write_outputs(str(out), {"a.txt": "new", "b.txt": b"bytes"})
+    assert sorted(written) == [str(out / "a.txt"), str(out / "b.txt")] and len(refused) == 2
+    assert (out / "a.txt").read_text() == "new" and (out / "b.txt").read_bytes() == b"bytes"
+    assert sorted(p.name for p in out.iterdir()) == ["a.txt", "b.txt"]
+    assert (out / "b.txt").stat().st_mode & 0o777 == store.default_file_mode()
