@@ -4,8 +4,8 @@ The foundation under every package that caches (the derivations of
 `brim_cli.model_files.derive`, the prepared records, the parameter values of
 measured data sets, the CasADi functions and native libraries of
 `brim_cli.dynamics`): none of them computes a cache path or writes a cache
-file by hand. It imports only the standard library (`versions` reads the
-version numbers of sympy and of brim_cli itself).
+file by hand. It imports only the standard library (and `versions` reads
+sympy's version number).
 
 * `cache_root`: ``$BRIM_CACHE_DIR``, else ``$XDG_CACHE_HOME/brim_cli``, else
   ``~/.cache/brim_cli``;

@@ -9,7 +9,7 @@ imports only when it must (bicycleparameters, yeadon).
 Examples
 --------
 >>> sorted(versions())
-['brim_cli', 'cache_format', 'python', 'source', 'sympy']
+['cache_format', 'python', 'source', 'sympy']
 >>> len(source_hash())
 16
 >>> installed("no_such_package_here")
@@ -54,21 +54,22 @@ def source_hash() -> str:
 
 
 def versions() -> dict[str, str]:
-    """The versions a derived entry depends on: brim_cli's (and its source), sympy's,
-    Python's and `CACHE_FORMAT`.
+    """The versions a derived entry depends on: brim_cli's source, sympy's, Python's and
+    `CACHE_FORMAT`.
+
+    brim_cli's own version number is in its source (``brim_cli/__init__.py``), so
+    `source_hash` covers it; reading it from the package would import the whole
+    package from this foundation module.
 
     Returns
     -------
     dict
-        ``{"brim_cli", "source", "sympy", "python", "cache_format"}``, all strings.
+        ``{"source", "sympy", "python", "cache_format"}``, all strings.
     """
     import sympy  # the engine of every derivation (loaded already by whoever asks)
 
-    from brim_cli import __version__
-
-    return {"brim_cli": __version__, "source": source_hash(),
-            "sympy": sympy.__version__, "python": platform.python_version(),
-            "cache_format": str(CACHE_FORMAT)}
+    return {"source": source_hash(), "sympy": sympy.__version__,
+            "python": platform.python_version(), "cache_format": str(CACHE_FORMAT)}
 
 
 def installed(package: str) -> str:
