@@ -1,4 +1,7 @@
-"""What ``brim eig`` needs of a model file, kept beside its cached derivation.
+"""What ``brim eig`` needs of a model file, kept under its cached derivation's key.
+
+Records are the `brim_cli.store.PREPARED` store:
+``<cache>/prepared/<derivation key>/prepared-<key>.json``.
 
 With the equations of motion cached, the slowest part of ``brim eig`` was
 `build_model`: the symbolic model tree, rebuilt on every run only to check the
@@ -52,6 +55,7 @@ from typing import Any
 from brim_cli import limits
 from brim_cli.model_files.artifact import ModelArtifact
 from brim_cli.model_files.loader import LoadedFile
+from brim_cli.store import DERIVATIONS, PREPARED, default_file_mode, installed, write_text
 
 __all__ = ["read_prepared", "record_key", "write_prepared"]
 
@@ -105,19 +109,6 @@ def _file_kind(path: Path) -> str:
         return f"error {exc.errno}"
 
 
-def _installed(package: str) -> str:
-    """Where a package is installed and when, without importing it (importlib.metadata
-    costs 30 ms, importing bicycleparameters 1 s): a new version changes its files."""
-    from importlib.util import find_spec
-
-    try:
-        spec = find_spec(package)
-        info = os.stat(spec.origin)
-        return f"{package} {spec.origin} {info.st_size} {info.st_mtime_ns}\0"
-    except (ImportError, AttributeError, TypeError, ValueError, OSError):
-        return f"{package} none\0"
-
-
 def record_key(loaded: LoadedFile, derivation_key: str) -> str:
     """Hash of everything that building and checking ``loaded`` reads."""
     base = loaded.path.resolve().parent
@@ -140,7 +131,7 @@ def record_key(loaded: LoadedFile, derivation_key: str) -> str:
 
                 bundled = data_path()
                 for package in ("bicycleparameters", "yeadon", "dtk"):
-                    digest.update(_installed(package).encode())
+                    digest.update(installed(package).encode())
             _fingerprint_tree(base / entry["data"] if entry.get("data") else bundled, digest)
         elif "parameter_set" in entry:
             _fingerprint_file(base / str(entry["parameter_set"]), digest)
@@ -148,10 +139,6 @@ def record_key(loaded: LoadedFile, derivation_key: str) -> str:
         if isinstance(entry, dict) and isinstance(entry.get("file"), str):
             digest.update(f"{entry['file']}\0{_file_kind(base / entry['file'])}\0".encode())
     return digest.hexdigest()[:32]
-
-
-def _path(folder: Path, key: str) -> Path:
-    return folder / f"prepared-{key}.json"
 
 
 def _disabled() -> bool:
@@ -169,13 +156,13 @@ def read_prepared(loaded: LoadedFile, *, simulation: bool = False,
     """
     if _disabled():
         return None
-    from brim_cli.model_files.derive import cache_dir, derivation_key, read_numeric
+    from brim_cli.model_files.derive import derivation_key, read_numeric
 
     key = derivation_key(loaded.data)
-    folder = cache_dir() / key
+    folder = DERIVATIONS.path(key=key)
     try:
-        record = json.loads(_path(folder / "prepared", record_key(loaded, key)).read_text(
-            encoding="utf-8"))
+        record = json.loads(PREPARED.path(derivation=key, key=record_key(loaded, key)
+                                          ).read_text(encoding="utf-8"))
         if not isinstance(record, dict) or record.get("format") != FORMAT:
             return None
         part = record.get("simulation")
@@ -249,15 +236,12 @@ def write_prepared(model: ModelArtifact) -> None:
     """
     if _disabled() or model.built is None or model.record_key is None:
         return
-    from brim_cli.model_files.derive import cache_dir
-
     numeric, motion = model.numeric, model.motion
     names = [str(s) for s in numeric.parameters]
     part = _simulation_part(model) if model.record_simulation else None
     if len(set(names)) != len(names) or (motion.forward is None and part is None):
         return  # names that do not identify a symbol, or nothing to sweep: no record
-    folder = cache_dir() / model.key / "prepared"
-    target = _path(folder, model.record_key)
+    target = PREPARED.path(derivation=model.key, key=model.record_key)
     if part is None:
         try:
             part = json.loads(target.read_text(encoding="utf-8")).get("simulation")
@@ -273,9 +257,6 @@ def write_prepared(model: ModelArtifact) -> None:
         "simulation": part,
     }
     try:
-        folder.mkdir(parents=True, exist_ok=True)
-        scratch = target.with_name(f".{target.name}.{os.getpid()}")
-        scratch.write_text(json.dumps(record), encoding="utf-8")
-        os.replace(scratch, target)
+        write_text(target, json.dumps(record), mode=default_file_mode())
     except OSError:
         pass

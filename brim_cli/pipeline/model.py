@@ -31,6 +31,7 @@ from brim_cli.model_files import loader, prepared
 from brim_cli.model_files.artifact import ModelArtifact
 from brim_cli.model_files.build import BuiltModel
 from brim_cli.model_files.loader import LoadedFile
+from brim_cli.store import DERIVATIONS
 
 __all__ = ["Need", "build", "derive", "open_model", "remember"]
 
@@ -96,7 +97,7 @@ def open_model(file: str | Path | LoadedFile, *, need: Need = "symbolic",
                                        drawing=need == "drawing")
         if model is not None:
             model.timings["restore"] = time.perf_counter() - start
-            say(f"equations of motion from the cache ({derivation.cache_dir() / model.key})")
+            say(f"equations of motion from the cache ({DERIVATIONS.path(key=model.key)})")
             return model
     model = derive(build(loaded), use_cache=use_cache, progress=progress)
     if recordable:
