@@ -288,3 +288,39 @@ def test_exported_velocities_are_the_chain_velocities_in_fewer_frames():
     point = system.bodies[0].masscenter
     point.set_vel(N, chains[point][1] * 1)
     assert form_eoms(system).bodies
+
+
+def test_components_draw_with_the_framework_primitives_without_the_plotter():
+    """The drawing hooks use `brim_cli.core.drawing`, which the plotter re-exports: drawing
+    a component needs nothing from the floors above the components."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "import brim_cli as bc\n"
+        "from brim_cli.core.drawing import Circle, Line\n"
+        "bike = bc.WhippleBicycle('bike')\n"
+        "bike.ground = bc.FlatGround('ground')\n"
+        "bike.rear_frame = bc.RigidRearFrameMoore('rear_frame')\n"
+        "bike.front_frame = bc.RigidFrontFrameMoore('front_frame')\n"
+        "bike.rear_wheel = bc.KnifeEdgeWheel('rear_wheel')\n"
+        "bike.front_wheel = bc.ToroidalWheel('front_wheel')\n"
+        "bike.rear_tire = bc.NonHolonomicTire('rear_tire')\n"
+        "bike.front_tire = bc.NonHolonomicTire('front_tire')\n"
+        "bike.cranks = bc.MasslessCranks('cranks')\n"
+        "bike.define_objects()\n"
+        "items = [item for comp in bike._walk() for item in getattr(\n"
+        "    comp, '_plot_items', list)()]\n"
+        "print(sorted({type(item).__name__ for item in items}), len(items))\n"
+        "assert all(type(item) in (Circle, Line) for item in items)\n"
+        "assert not [m for m in sys.modules if m.startswith('brim_cli.simulation')]\n")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            timeout=300)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.split("]")[0] == "['Circle', 'Line'"
+
+    from brim_cli.core import drawing
+    from brim_cli.simulation import plotter
+
+    assert plotter.Line is drawing.Line and plotter.Circle is drawing.Circle

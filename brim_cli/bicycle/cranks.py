@@ -7,6 +7,7 @@ from abc import abstractmethod
 from sympy.physics.mechanics import Point, ReferenceFrame, System, Vector
 
 from brim_cli.core import ModelBase
+from brim_cli.core.drawing import Line
 
 __all__ = ["CranksBase", "MasslessCranks"]
 
@@ -48,8 +49,6 @@ class CranksBase(ModelBase, abstract=True):
         """Axis the cranks turn about."""
 
     def _plot_items(self) -> list:
-        from brim_cli.simulation.plotter import Line
-
         return [Line([self.left_pedal_point, self.center_point, self.right_pedal_point],
                      color="0.4")]
 

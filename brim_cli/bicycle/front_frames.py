@@ -9,6 +9,7 @@ from sympy.physics.mechanics import Force, Point, RigidBody, System, dynamicsymb
 
 from brim_cli.core import Attachment, Hub, ModelBase, set_default_convention
 from brim_cli.core.base import inertia_matrix
+from brim_cli.core.drawing import Line
 from brim_cli.parameters.values import ParameterValues, hand_grip_offsets, moore_parameters
 
 __all__ = ["FrontFrameBase", "RigidFrontFrame", "RigidFrontFrameMoore",
@@ -43,8 +44,6 @@ class FrontFrameBase(ModelBase, abstract=True):
         return self._right_hand_grip
 
     def _plot_items(self) -> list:
-        from brim_cli.simulation.plotter import Line
-
         return [Line([self.wheel_hub.point, self.steer_hub.point, self.left_hand_grip.point]),
                 Line([self.steer_hub.point, self.right_hand_grip.point])]
 

@@ -9,6 +9,7 @@ from sympy.physics.mechanics import Point, RigidBody, System, inertia
 
 from brim_cli.core import Attachment, Hub, ModelBase, set_default_convention
 from brim_cli.core.base import inertia_matrix
+from brim_cli.core.drawing import Line
 from brim_cli.parameters.values import (
     ParameterValues, bottom_bracket_offsets, moore_parameters, saddle_offsets)
 
@@ -44,8 +45,6 @@ class RearFrameBase(ModelBase, abstract=True):
         return self._bottom_bracket
 
     def _plot_items(self) -> list:
-        from brim_cli.simulation.plotter import Line
-
         return [Line([self.bottom_bracket, self.saddle.point, self.wheel_hub.point,
                       self.steer_hub.point, self.bottom_bracket])]
 

@@ -9,6 +9,7 @@ from sympy.physics.mechanics import Point, Vector, inertia
 
 from brim_cli.core import ModelBase, NewtonianBodyMixin
 from brim_cli.core.base import inertia_entries
+from brim_cli.core.drawing import Circle
 from brim_cli.parameters.values import ParameterValues, benchmark_parameters, plain
 
 __all__ = ["KnifeEdgeWheel", "ToroidalWheel", "WheelBase"]
@@ -74,8 +75,6 @@ class KnifeEdgeWheel(WheelBase):
         return self.symbols["r"]
 
     def _plot_items(self) -> list:
-        from brim_cli.simulation.plotter import Circle
-
         return [Circle(self.center, self.rotation_axis, self.radius)]
 
     def get_param_values(self, bicycle_parameters: Any, **options: Any) -> dict:
@@ -113,7 +112,5 @@ class ToroidalWheel(WheelBase):
         return self.symbols["tr"]
 
     def _plot_items(self) -> list:
-        from brim_cli.simulation.plotter import Circle
-
         return [Circle(self.center, self.rotation_axis, self.radius + self.transverse_radius)]
 

@@ -9,6 +9,7 @@ from sympy.physics.mechanics import PinJoint, SphericalJoint, System, Vector, We
 
 from brim_cli.core import Attachment, ConnectionBase, ModelSlot
 from brim_cli.core.checks import require_expressible
+from brim_cli.core.drawing import Line
 from brim_cli.parameters.rider_values import combined, distance, human_of
 from brim_cli.rider.segments import (
     LeftArmBase, LeftLegBase, PelvisBase, RightArmBase, RightLegBase, TorsoBase)
@@ -71,8 +72,6 @@ class FixedSacrum(SacrumBase):
         self.system.add_joints(joint)
 
     def _plot_items(self) -> list:
-        from brim_cli.simulation.plotter import Line
-
         return [Line([self.pelvis.segment_mass_center, self.torso.body.masscenter],
                      color="tab:blue")]
 

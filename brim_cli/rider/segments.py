@@ -14,6 +14,7 @@ from sympy.physics.mechanics import PinJoint, Point, ReferenceFrame, RigidBody, 
 
 from brim_cli.core import ModelBase, NewtonianBodyMixin
 from brim_cli.core.base import inertia_entries
+from brim_cli.core.drawing import Line
 from brim_cli.parameters.rider_values import (
     combined, distance, human_of, inertia_values, segment_inertia)
 from brim_cli.parameters.values import ParameterValues
@@ -113,8 +114,6 @@ class PelvisBase(NewtonianBodyMixin, ModelBase, abstract=True):
         return self._right_hip_point
 
     def _plot_items(self) -> list:
-        from brim_cli.simulation.plotter import Line
-
         center = self.segment_mass_center
         return [Line([self.left_hip_point, center, self.right_hip_point, self.left_hip_point],
                      color="tab:blue")]
@@ -203,8 +202,6 @@ class TorsoBase(NewtonianBodyMixin, ModelBase, abstract=True):
         return self.frame
 
     def _plot_items(self) -> list:
-        from brim_cli.simulation.plotter import Line
-
         com = self.body.masscenter
         return [Line([self.left_shoulder_point, com, self.right_shoulder_point,
                       self.left_shoulder_point], color="tab:blue")]
@@ -348,8 +345,6 @@ class _PinElbowStickArm:
         self._elbow = elbow
 
     def _plot_items(self) -> list:
-        from brim_cli.simulation.plotter import Line
-
         return [Line([self.shoulder_interpoint, self._elbow.parent_point, self.hand_interpoint],
                      color="tab:blue")]
 
@@ -495,8 +490,6 @@ class _TwoPinStickLeg:
         self._joints_for_plot = (knee, ankle)
 
     def _plot_items(self) -> list:
-        from brim_cli.simulation.plotter import Line
-
         knee, ankle = self._joints_for_plot
         return [Line([self.hip_interpoint, knee.parent_point, ankle.parent_point,
                       self.foot_interpoint], color="tab:blue")]

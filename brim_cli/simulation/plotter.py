@@ -1,8 +1,8 @@
 """A 3D plotter of models (tutorial cells 26 and 31), on matplotlib only.
 
 Each component says what to draw through one hook, ``_plot_items()``: lines
-through points (frames as sticks, rider segments) and circles (wheels). The
-plotter gathers them from the whole model, turns every position into generated
+through points (frames as sticks, rider segments) and circles (wheels), the
+primitives of `brim_cli.core.drawing`. The plotter gathers them from the whole model, turns every position into generated
 numeric code of the coordinates, inputs and parameters, and draws them in a
 matplotlib 3D axes; `animate` returns a ``FuncAnimation``.
 
@@ -22,8 +22,11 @@ import numpy as np
 import sympy as sm
 from sympy.physics.mechanics import Point, ReferenceFrame, Vector
 
+from brim_cli.core.drawing import Circle, Line
 from brim_cli.dynamics.codegen import NumericFunction
 
+# Line and Circle are the components' drawing primitives (brim_cli.core.drawing); they are
+# importable from here too, where the plotter that draws them is.
 __all__ = ["Circle", "Line", "Plotter", "write_gif"]
 
 # The generated code's functions on whole arrays: one call evaluates all frames.
@@ -32,26 +35,6 @@ _ARRAY_NAMESPACE: dict[str, Any] = {
                                          "log", "sqrt")}
 _ARRAY_NAMESPACE.update(asin=np.arcsin, acos=np.arccos, atan=np.arctan, atan2=np.arctan2,
                         sign=np.sign, pi=np.pi, E=np.e)
-
-
-@dataclass
-class Line:
-    """A polyline through points."""
-
-    points: list[Point]
-    color: str = "k"
-    width: float = 2.0
-
-
-@dataclass
-class Circle:
-    """A circle: centre, normal axis (a Vector) and radius (an expression)."""
-
-    center: Point
-    axis: Vector
-    radius: Any
-    color: str = "k"
-    width: float = 1.5
 
 
 @dataclass
