@@ -36,6 +36,8 @@ from sympy.physics.mechanics import (
 from brim_cli.core.auxiliary import AuxiliaryDataHandler
 from brim_cli.core.registry import REGISTRY
 from brim_cli.core.slots import ConnectionSlot, ModelSlot, Slot
+# inertia_matrix is importable from here as it always was (components, tests).
+from brim_cli.inertia import inertia_entries, inertia_matrix  # noqa: F401
 
 __all__ = ["BrimBase", "ConnectionBase", "LoadGroupBase", "ModelBase", "ModelSystem", "PHASES",
            "SymbolInfo", "DefinitionError"]
@@ -434,33 +436,6 @@ class BrimBase:
     def define_constraints(self) -> None:
         """Add the holonomic and nonholonomic constraints."""
         self._run_phase("define_constraints")
-
-
-def inertia_entries(body: RigidBody) -> dict[tuple[int, int], sm.Expr]:
-    """Upper-triangle entries ``(i, j) -> value`` of a body's central inertia matrix.
-
-    Read from the dyadic's terms when they are in the body frame (cheap),
-    otherwise from ``to_matrix``.
-    """
-    frame = body.frame
-    basis = {frame.x: 0, frame.y: 1, frame.z: 2}
-    full: dict[tuple[int, int], sm.Expr] = {}
-    for coefficient, first, second in body.central_inertia.args:
-        if first not in basis or second not in basis:
-            matrix = body.central_inertia.to_matrix(frame)
-            return {(i, j): matrix[i, j] for i in range(3) for j in range(i, 3)
-                    if matrix[i, j] != 0}
-        key = (basis[first], basis[second])
-        full[key] = full.get(key, 0) + coefficient
-    return {(i, j): value for (i, j), value in full.items() if i <= j and value != 0}
-
-
-def inertia_matrix(body: RigidBody) -> sm.Matrix:
-    """The central inertia matrix of ``body`` in its frame (symmetric)."""
-    matrix = sm.zeros(3, 3)
-    for (i, j), value in inertia_entries(body).items():
-        matrix[i, j] = matrix[j, i] = value
-    return matrix
 
 
 def _body_descriptions(body: RigidBody | Particle, label: str) -> dict[sm.Basic, str]:

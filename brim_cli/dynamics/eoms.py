@@ -39,10 +39,10 @@ from sympy.physics.mechanics import (
     find_dynamicsymbols, msubs)
 
 from brim_cli import forked
-from brim_cli.core.base import inertia_matrix as central_inertia
-from brim_cli.dynamics.runtime import Engine
 from brim_cli.dynamics.codegen import (
     NumericFunction, Program, count_operations, directional_derivative, linear_jacobian)
+from brim_cli.dynamics.runtime import Engine
+from brim_cli.inertia import inertia_matrix as central_inertia
 
 __all__ = ["EquationsOfMotion", "NumericEquationsOfMotion", "form_eoms"]
 
