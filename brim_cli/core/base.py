@@ -24,42 +24,30 @@ may run the phases one by one and change ``symbols`` in between (tutorial cell
 
 from __future__ import annotations
 
-import random
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import sympy as sm
-from sympy.physics.mechanics import (
-    Particle, RigidBody, System, dynamicsymbols, find_dynamicsymbols, msubs)
+from sympy.physics.mechanics import Particle, RigidBody, System, dynamicsymbols
 
 from brim_cli.core.auxiliary import AuxiliaryDataHandler
+from brim_cli.core.dependents import apply_dependent_split, choose_dependent, kinematic_map
+from brim_cli.core.errors import DefinitionError
 from brim_cli.core.registry import REGISTRY
 from brim_cli.core.slots import ConnectionSlot, ModelSlot, Slot
-# inertia_matrix is importable from here as it always was (components, tests).
+from brim_cli.core.symbols import is_named, symbols_of
 from brim_cli.inertia import inertia_entries, inertia_matrix  # noqa: F401
+
+# Importable from here as they always were: the components read a body's inertia, and
+# tests check the choice of dependent speeds and the kinematic map, through this module.
+_choose, _kinematic_map = choose_dependent, kinematic_map
 
 __all__ = ["BrimBase", "ConnectionBase", "LoadGroupBase", "ModelBase", "ModelSystem", "PHASES",
            "SymbolInfo", "DefinitionError"]
 
 PHASES = ("define_connections", "define_objects", "define_kinematics",
           "define_loads", "define_constraints")
-
-_t = dynamicsymbols._t
-
-
-class DefinitionError(ValueError):
-    """A model cannot be defined as configured; the message lists every problem.
-
-    ``component`` and ``option``, when given, say where the problem is (a model
-    file reports it at that component's option).
-    """
-
-    def __init__(self, message: str, *, component: BrimBase | None = None,
-                 option: str | None = None) -> None:
-        super().__init__(message)
-        self.component = component
-        self.option = option
 
 
 @dataclass(frozen=True)
@@ -75,19 +63,6 @@ class SymbolInfo:
     description: str
     kind: str = "parameter"
     positive: bool = False
-
-
-def _symbols_of(expr: Any) -> set[sm.Basic]:
-    """Free symbols and dynamic symbols of an expression, without time."""
-    expr = sm.sympify(expr)
-    found = set(find_dynamicsymbols(expr)) if expr.has(_t) else set()
-    found |= {s for s in expr.free_symbols if s != _t}
-    return found
-
-
-def _is_named(value: Any) -> bool:
-    return isinstance(value, sm.Symbol) or (
-        isinstance(value, sm.core.function.AppliedUndef) and value.args == (_t,))
 
 
 class BrimBase:
@@ -232,7 +207,7 @@ class BrimBase:
     def symbol_info(self) -> dict[sm.Basic, SymbolInfo]:
         """Own named symbols with their description and kind."""
         return {self.symbols[key]: info for key, info in self._symbol_info.items()
-                if _is_named(self.symbols.get(key))}
+                if is_named(self.symbols.get(key))}
 
     @property
     def descriptions(self) -> dict[sm.Basic, str]:
@@ -282,12 +257,12 @@ class BrimBase:
             info = self._symbol_info.get(key)
             if info is not None and info.kind == "reaction":
                 continue
-            found |= _symbols_of(value)
+            found |= symbols_of(value)
         for body, _ in self._bodies:
-            found |= _symbols_of(body.mass)
+            found |= symbols_of(body.mass)
             if isinstance(body, RigidBody):
                 for value in inertia_entries(body).values():
-                    found |= _symbols_of(value)
+                    found |= symbols_of(value)
         return found
 
     def _states(self) -> set[sm.Basic]:
@@ -301,7 +276,7 @@ class BrimBase:
             values = [body.mass]
             if isinstance(body, RigidBody):
                 values += list(inertia_entries(body).values())
-            found |= {atom for value in values for atom in _symbols_of(value)
+            found |= {atom for value in values for atom in symbols_of(value)
                       if str(atom).startswith(prefix)}
         return found
 
@@ -734,7 +709,8 @@ class ModelBase(BrimBase, abstract=True):
 
         Coordinates and speeds are split into independent and dependent ones by
         the preferences the components declare (a Whipple bicycle: pitch and
-        five speeds dependent), checked for a nonsingular constraint Jacobian.
+        five speeds dependent), checked for a nonsingular constraint Jacobian
+        (`brim_cli.core.dependents`).
         The split can be changed on the returned System as usual.
         """
         missing = [p for p in PHASES if p not in self._phases_done]
@@ -751,7 +727,7 @@ class ModelBase(BrimBase, abstract=True):
         merged.velocity_constraints = velocity_constraints
         merged.spring_energy = sm.Add(*(e for comp in self._walk()
                                         for e in comp._spring_energies))
-        _apply_dependent_split(merged, self)
+        apply_dependent_split(merged, *self._dependent_preferences())
         handler = self._auxiliary_handler
         if handler is not None and handler.applied:
             merged.chain_velocities = handler.export_velocities()
@@ -826,106 +802,6 @@ def _merge_into(merged: System, system: System) -> None:
         *_unique_add(merged.holonomic_constraints, system.holonomic_constraints))
     merged.add_nonholonomic_constraints(
         *_unique_add(merged.nonholonomic_constraints, system.nonholonomic_constraints))
-
-
-def _random_values(exprs: Iterable[sm.Basic], seed: int = 1) -> dict[sm.Basic, float]:
-    rng = random.Random(seed)
-    symbols: set[sm.Basic] = set()
-    for expr in exprs:
-        symbols |= _symbols_of(expr)
-    return {s: rng.uniform(0.2, 0.8) for s in sorted(symbols, key=str)}
-
-
-def _numeric_jacobian(exprs: sm.Matrix, variables: list[sm.Basic],
-                      values: dict[sm.Basic, float], linear: bool) -> Any:
-    """Jacobian at ``values``: from unit vectors for expressions linear in the
-    variables, else by complex steps; through generated code (fast even for
-    the long expressions of a rider's hand-grip constraints)."""
-    import numpy as np
-
-    from brim_cli.dynamics.codegen import NumericFunction
-
-    others = sorted(set(values) - set(variables), key=str)
-    function = NumericFunction("constraints", [("x", variables), ("p", others)], list(exprs))
-    p = [values[s] for s in others]
-    point = np.array([values.get(v, 0.0) for v in variables])
-    columns = []
-    if linear:
-        zero = function(np.zeros(len(variables)), p)
-        for j in range(len(variables)):
-            columns.append(function(np.eye(len(variables))[j], p) - zero)
-    else:
-        step = 1e-30
-        for j in range(len(variables)):
-            perturbed = point.astype(complex)
-            perturbed[j] += 1j * step
-            columns.append(function(perturbed, p, complex_step=True).imag / step)
-    return np.array(columns).T.reshape(len(exprs), len(variables))
-
-
-def _choose(numeric: Any, candidates: list[sm.Basic], columns: list[sm.Basic],
-            count: int) -> list[sm.Basic] | None:
-    """Greedily choose ``count`` candidates whose Jacobian columns are independent."""
-    import numpy as np
-
-    if count == 0:
-        return []
-    if np.linalg.matrix_rank(numeric, tol=1e-9) < count:
-        raise DefinitionError(
-            f"The {count} constraints are not independent (the Jacobian has rank "
-            f"{np.linalg.matrix_rank(numeric, tol=1e-9)}): some constraint repeats what "
-            "others or the joints already impose; remove it or give the joints more freedom.")
-    chosen: list[int] = []
-    for var in candidates:
-        j = columns.index(var)
-        trial = [*chosen, j]
-        if np.linalg.matrix_rank(numeric[:, trial], tol=1e-9) == len(trial):
-            chosen = trial
-        if len(chosen) == count:
-            return [columns[j] for j in chosen]
-    return None
-
-
-def _apply_dependent_split(system: System, root: ModelBase) -> None:
-    """Make dependent the preferred coordinates and speeds, as many as constraints.
-
-    The choice is checked numerically at a random configuration: the
-    Jacobian columns of the dependent ones must be independent.
-    """
-    n_hol = len(system.holonomic_constraints)
-    n_vel = len(system.velocity_constraints)
-    if n_hol == 0 and n_vel == 0:
-        return
-    q_pref, u_pref = root._dependent_preferences()
-    q_all, u_all = list(system.q), list(system.u)
-    q_order = [q for q in q_pref if q in q_all] + [q for q in reversed(q_all) if q not in q_pref]
-    u_order = [u for u in u_pref if u in u_all] + [u for u in reversed(u_all) if u not in u_pref]
-    qdot_map = {q.diff(_t): u for q, u in _kinematic_map(system).items()}
-    vel = msubs(system.velocity_constraints, qdot_map, {u: 0 for u in system.u_aux})
-    hol = sm.Matrix(system.holonomic_constraints)
-    values = _random_values([*hol, *vel, *q_all, *u_all, *system.u_aux])
-    q_dep = _choose(_numeric_jacobian(hol, q_all, values, linear=False), q_order, q_all,
-                    n_hol) if n_hol else []
-    u_dep = _choose(_numeric_jacobian(vel, u_all, values, linear=True), u_order, u_all,
-                    n_vel) if n_vel else []
-    if q_dep is None or u_dep is None:  # pragma: no cover - full rank always has a choice
-        raise DefinitionError("No choice of dependent coordinates and speeds makes the "
-                              "constraint Jacobian invertible.")
-    system.q_ind = [q for q in q_all if q not in q_dep]
-    system.q_dep = q_dep
-    system.u_ind = [u for u in u_all if u not in u_dep]
-    system.u_dep = u_dep
-
-
-def _kinematic_map(system: System) -> dict[sm.Basic, sm.Expr]:
-    """Solve the kinematic differential equations for the coordinate derivatives."""
-    qdots = [q.diff(_t) for q in system.q]
-    if not system.kdes:
-        return {}
-    solution = sm.solve_linear_system_LU(
-        sm.Matrix(system.kdes).jacobian(qdots).row_join(
-            -msubs(sm.Matrix(system.kdes), dict.fromkeys(qdots, 0))), qdots)
-    return {q: solution[qd] for q, qd in zip(system.q, qdots)}
 
 
 class ConnectionBase(BrimBase, abstract=True):
