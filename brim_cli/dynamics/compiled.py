@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from brim_cli.dynamics.runtime import FUNCTIONS, Engine
+from brim_cli.dynamics.sizes import SpecSizes
 
 __all__ = ["CompiledModel", "available", "casadi", "run_program"]
 
@@ -91,7 +92,7 @@ def _matrix(array: np.ndarray) -> Any:
                                              else v for v in row]) for row in array])
 
 
-class CompiledModel:
+class CompiledModel(SpecSizes):
     """The equations of a spec as CasADi functions (see the module docstring).
 
     Attributes
@@ -166,19 +167,7 @@ class CompiledModel:
         self._functions: dict[str, Any] = {}
         self.build_time = time.perf_counter() - start
 
-    # Sizes ------------------------------------------------------------------------
-    @property
-    def n_q(self) -> int:
-        return self.spec["n_q"]
-
-    @property
-    def n_u(self) -> int:
-        return self.spec["n_u"]
-
-    @property
-    def n_states(self) -> int:
-        return self.spec["n_q"] + self.spec["n_u"]
-
+    # Sizes (SpecSizes) ----------------------------------------------------------------
     @property
     def dependent(self) -> list[int]:
         """Indices in ``x`` of the dependent coordinates and speeds."""

@@ -42,6 +42,7 @@ from brim_cli import forked
 from brim_cli.dynamics.codegen import (
     NumericFunction, Program, count_operations, directional_derivative, linear_jacobian)
 from brim_cli.dynamics.runtime import Engine
+from brim_cli.dynamics.sizes import SpecSizes
 from brim_cli.inertia import inertia_matrix as central_inertia
 
 __all__ = ["EquationsOfMotion", "NumericEquationsOfMotion", "form_eoms"]
@@ -192,6 +193,235 @@ def _uniform_field_potential(load: Force, system: System, to_u: Any,
     return -to_u(vector.dot(position))
 
 
+@dataclass
+class _Variables:
+    """A System's coordinates and speeds, and the plain symbols the pieces are formed in.
+
+    Differentiation with respect to plain symbols is several times faster than
+    with respect to functions of time, so every piece is formed in plain
+    symbols: ``qs`` for the coordinates, ``ss`` for the speeds followed by the
+    auxiliary speeds. ``qdot_map`` gives each coordinate's rate in the speeds
+    (from the kinematic differential equations) and ``qdot`` the same in plain
+    symbols; ``aux_zero`` sets the auxiliary speeds to zero.
+    """
+
+    q: list[sm.Basic]
+    u: list[sm.Basic]
+    u_aux: list[sm.Basic]
+    speeds: list[sm.Basic]
+    qdot_map: dict[sm.Basic, sm.Expr]
+    plain: dict[sm.Basic, sm.Symbol]
+    qs: list[sm.Symbol]
+    ss: list[sm.Symbol]
+    qdot: sm.Matrix
+    aux_zero: dict[sm.Symbol, int]
+
+    @classmethod
+    def of(cls, system: System) -> _Variables:
+        """The variables of ``system``, its kinematic differential equations solved."""
+        q, u, ua = list(system.q), list(system.u), list(system.u_aux)
+        speeds = [*u, *ua]
+        qdot_map = _kinematic_map(system)
+        plain = {x: sm.Symbol(f"_{x.func.__name__}") for x in [*q, *speeds]}
+        qs = [plain[x] for x in q]
+        ss = [plain[x] for x in speeds]
+        qdot = sm.Matrix([qdot_map[qi.diff(_t)] for qi in q]).xreplace(plain)
+        return cls(q, u, ua, speeds, qdot_map, plain, qs, ss, qdot,
+                   dict.fromkeys(ss[len(u):], 0))
+
+    def to_u(self, expr: Any) -> Any:
+        """``expr`` with the coordinates' rates in the speeds, in plain symbols."""
+        return msubs(expr, self.qdot_map).xreplace(self.plain)
+
+
+def _velocity_reader(system: System) -> Any:
+    """A function of a point: its velocity in the inertial frame, as `form_eoms` forms it.
+
+    A ModelSystem's points carry velocities written for sympy's Kane's method; the
+    same vectors written along the position chain have smaller body-frame components.
+    """
+    N = system.frame
+    chains = getattr(system, "chain_velocities", None) or {}
+
+    def velocity(point: Any) -> Vector:
+        v = point.vel(N)
+        exported, chain = chains.get(point, (None, None))
+        return chain if exported is v else v
+
+    return velocity
+
+
+def _moving_bodies(system: System, variables: _Variables, velocity: Any
+                   ) -> tuple[list[tuple[Any, Any, sm.Matrix, Any, sm.Matrix, sm.Matrix]],
+                              list[sm.Expr]]:
+    """The bodies with mass that move, with their velocities in their frames.
+
+    Each entry is ``(body, is_rigid, inertia, frame, v, w)``; the second list
+    holds the velocities with the auxiliary speeds zero, whose rates along the
+    coordinates are (with those of the velocity constraints) the bias.
+    """
+    N, to_u, aux_zero = system.frame, variables.to_u, variables.aux_zero
+    moving: list[tuple[Any, Any, sm.Matrix, Any, sm.Matrix, sm.Matrix]] = []
+    motion: list[sm.Expr] = []
+    for body in system.bodies:
+        is_rigid = isinstance(body, RigidBody)
+        inertia_matrix = central_inertia(body) if is_rigid else sm.zeros(3, 3)
+        if body.mass == 0 and inertia_matrix == sm.zeros(3, 3):
+            continue
+        frame = body.frame if is_rigid else N
+        v = to_u(velocity(body.masscenter).to_matrix(frame))
+        w = to_u(body.frame.ang_vel_in(N).to_matrix(frame)) if is_rigid else sm.zeros(3, 1)
+        if v == sm.zeros(3, 1) and w == sm.zeros(3, 1):
+            continue  # fixed in the inertial frame (e.g. a Newtonian body): no terms
+        moving.append((body, is_rigid, inertia_matrix, frame, v, w))
+        motion += [*msubs(v, aux_zero), *msubs(w, aux_zero)]
+    return moving, motion
+
+
+@dataclass
+class _Bodies:
+    """The bodies' terms, and where a load can reuse their partial velocities."""
+
+    terms: list[_BodyTerms]
+    frames: list[Any]  # the frame each body's terms are expressed in
+    at_masscenter: dict[Any, int]  # mass centre -> body index
+    of_frame: dict[Any, int]  # rigid body frame -> body index
+
+
+def _body_terms(moving: list[tuple[Any, Any, sm.Matrix, Any, sm.Matrix, sm.Matrix]],
+                ss: list[sm.Symbol]) -> _Bodies:
+    """Mass, inertia and partial velocities of each moving body."""
+    bodies = _Bodies([], [], {}, {})
+    for body, is_rigid, inertia_matrix, frame, v, w in moving:
+        bodies.at_masscenter[body.masscenter] = len(bodies.terms)
+        if is_rigid:
+            bodies.of_frame[body.frame] = len(bodies.terms)
+        bodies.terms.append(_BodyTerms(body.name, body.mass, inertia_matrix,
+                                       linear_jacobian(v, ss), linear_jacobian(w, ss)))
+        bodies.frames.append(frame)
+    return bodies
+
+
+def _load_terms(system: System, variables: _Variables, velocity: Any, bodies: _Bodies
+                ) -> tuple[list[_LoadTerms], list[_LoadTerms], sm.Expr]:
+    """The loads' terms, those of the noncontributing forces apart, and the potential.
+
+    A load at a body's mass centre (a torque on its frame) reuses the body's
+    partial velocities; the others get their own, shared by the loads at the
+    same point (frame). A load whose point moves with the auxiliary speeds only
+    is a noncontributing force (the second list). The potential energy is the
+    springs' (declared, `ModelSystem.spring_energy`) and gravity's (found here).
+    """
+    N, to_u, ss = system.frame, variables.to_u, variables.ss
+    n_u = len(variables.u)
+    all_loads = [*system.loads, *(ld for act in system.actuators for ld in act.to_loads())]
+    loads: list[_LoadTerms] = []
+    reaction_loads: list[_LoadTerms] = []
+    jacobians: dict[tuple[Any, Any], sm.Matrix] = {}
+    potential = to_u(sm.sympify(getattr(system, "spring_energy", 0)))
+    for load in all_loads:
+        if isinstance(load, Force):
+            potential += _uniform_field_potential(load, system, to_u, variables.plain)
+            index = bodies.at_masscenter.get(load.point)
+            kind, where = "force", load.point
+        elif isinstance(load, Torque):
+            index = bodies.of_frame.get(load.frame)
+            kind, where = "torque", load.frame
+        else:  # pragma: no cover - sympy has only these two
+            raise TypeError(f"Unknown load {load!r}.")
+        if index is not None:
+            vector = to_u(load.vector.to_matrix(bodies.frames[index]))
+            if vector != sm.zeros(3, 1):
+                loads.append(_LoadTerms(kind, vector, body=index))
+            continue
+        frame = _single_frame(load.vector, N)
+        vector = to_u(load.vector.to_matrix(frame))
+        if vector == sm.zeros(3, 1):
+            continue
+        key = (where, frame)
+        if key not in jacobians:
+            vel = (velocity(load.point) if kind == "force" else load.frame.ang_vel_in(N))
+            jacobians[key] = linear_jacobian(to_u(vel.to_matrix(frame)), ss)
+        jac = jacobians[key]
+        terms = _LoadTerms(kind, vector, jacobian=jac)
+        moves_with_aux_only = bool(variables.u_aux) and jac[:, :n_u] == sm.zeros(3, n_u)
+        (reaction_loads if moves_with_aux_only else loads).append(terms)
+    return loads, reaction_loads, potential
+
+
+def _reaction_gains(reaction_loads: list[_LoadTerms], reactions: list[sm.Basic] | None,
+                    variables: _Variables
+                    ) -> tuple[list[sm.Basic], sm.Matrix, list[_LoadTerms]]:
+    """The noncontributing forces, their gains in the generalized forces, and the rest.
+
+    Default reactions: every dynamic symbol of the noncontributing loads. The
+    third list holds those loads whose generalized force has more than the
+    reactions (they are loads as well).
+    """
+    if reactions is None:
+        found: set[sm.Basic] = set()
+        for terms in reaction_loads:
+            found |= _dyn(terms.vector)
+        reactions = sorted(found, key=str)
+    reactions = list(reactions)
+    n_u = len(variables.u)
+    gains = sm.zeros(len(variables.speeds), len(reactions))
+    also_loads: list[_LoadTerms] = []
+    for terms in reaction_loads:
+        generalized = terms.jacobian.T * terms.vector
+        if reactions:
+            gains += linear_jacobian(generalized, reactions)
+        leftover = msubs(generalized, dict.fromkeys(reactions, 0))
+        if leftover != sm.zeros(*leftover.shape):
+            also_loads.append(terms)
+    if reactions and gains[:n_u, :] != sm.zeros(n_u, len(reactions)):
+        raise ValueError("A noncontributing force does work in the motion: its point "
+                         "moves with the generalized speeds, not only the auxiliary ones.")
+    return reactions, gains, also_loads
+
+
+def _constraint_terms(system: System, variables: _Variables, velocity_constraints: sm.Matrix
+                      ) -> tuple[sm.Matrix, sm.Matrix, sm.Matrix, sm.Matrix]:
+    """Holonomic constraints and their Jacobian; ``A`` and ``b`` of ``A u + b = 0``."""
+    ss = variables.ss
+    holonomic = sm.Matrix(system.holonomic_constraints).xreplace(variables.plain)
+    hol_jac = holonomic.jacobian(variables.qs) if len(holonomic) else sm.zeros(
+        0, len(variables.q))
+    if len(velocity_constraints):
+        vel_jac = linear_jacobian(velocity_constraints, ss)
+        vel_bias = msubs(velocity_constraints, dict.fromkeys(ss, 0))
+    else:
+        vel_jac = sm.zeros(0, len(variables.speeds))
+        vel_bias = sm.zeros(0, 1)
+    return holonomic, hol_jac, vel_jac, vel_bias
+
+
+def _inputs_and_parameters(pieces: list[sm.Matrix], reactions: list[sm.Basic],
+                           motion: list[sm.Expr], plain: dict[sm.Basic, sm.Symbol]
+                           ) -> tuple[list[sm.Basic], list[sm.Basic]]:
+    """The inputs (dynamic symbols but the reactions) and parameters of the pieces.
+
+    Raises when a piece has a time derivative that is not a coordinate's rate,
+    or when a velocity depends on an input (prescribed motion).
+    """
+    dynamic: set[sm.Basic] = set()
+    free: set[sm.Basic] = set()
+    for piece in pieces:
+        for expr in piece:
+            dynamic |= _dyn(expr)
+            free |= _free(expr)
+    derivatives = {d for piece in pieces for e in piece for d in sm.sympify(e).atoms(
+        sm.Derivative)}
+    if derivatives:
+        raise ValueError("The equations contain time derivatives that are not coordinates' "
+                         f"rates: {', '.join(sorted(map(str, derivatives))[:5])}.")
+    inputs = sorted(dynamic - set(reactions), key=str)
+    if any(sm.sympify(e).has(*inputs) for e in motion) if inputs else False:
+        raise NotImplementedError("Velocities or constraints that depend on inputs "
+                                  "(prescribed motion) are not supported yet.")
+    return inputs, sorted(free - set(plain.values()), key=str)
+
+
 def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> EquationsOfMotion:
     """Form the pieces of the equations of motion of ``system``.
 
@@ -223,49 +453,16 @@ def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> Equ
     """
     times: dict[str, float] = {}
     start = time.perf_counter()
-    N = system.frame
-    q, u, ua = list(system.q), list(system.u), list(system.u_aux)
-    speeds = [*u, *ua]
-    qdot_map = _kinematic_map(system)
-    # Differentiation with respect to plain symbols is several times faster than
-    # with respect to functions of time, so the pieces are formed in plain symbols.
-    plain = {x: sm.Symbol(f"_{x.func.__name__}") for x in [*q, *speeds]}
-    qs = [plain[x] for x in q]
-    ss = [plain[x] for x in speeds]
-    qdot = sm.Matrix([qdot_map[qi.diff(_t)] for qi in q]).xreplace(plain)
-    aux_zero = dict.fromkeys(ss[len(u):], 0)
+    variables = _Variables.of(system)
+    qs, qdot = variables.qs, variables.qdot
     times["kinematics"] = time.perf_counter() - start
 
-    def to_u(expr: Any) -> Any:
-        return msubs(expr, qdot_map).xreplace(plain)
-
-    # A ModelSystem's points carry velocities written for sympy's Kane's method; the
-    # same vectors written along the position chain have smaller body-frame components.
-    chains = getattr(system, "chain_velocities", None) or {}
-
-    def velocity(point: Any) -> Vector:
-        v = point.vel(N)
-        exported, chain = chains.get(point, (None, None))
-        return chain if exported is v else v
-
     start = time.perf_counter()
-    moving: list[tuple[Any, Any, sm.Matrix, Any, sm.Matrix, sm.Matrix]] = []
-    motion: list[sm.Expr] = []  # velocities with u_aux = 0, whose rates are the bias
-    for body in system.bodies:
-        is_rigid = isinstance(body, RigidBody)
-        inertia_matrix = central_inertia(body) if is_rigid else sm.zeros(3, 3)
-        if body.mass == 0 and inertia_matrix == sm.zeros(3, 3):
-            continue
-        frame = body.frame if is_rigid else N
-        v = to_u(velocity(body.masscenter).to_matrix(frame))
-        w = to_u(body.frame.ang_vel_in(N).to_matrix(frame)) if is_rigid else sm.zeros(3, 1)
-        if v == sm.zeros(3, 1) and w == sm.zeros(3, 1):
-            continue  # fixed in the inertial frame (e.g. a Newtonian body): no terms
-        moving.append((body, is_rigid, inertia_matrix, frame, v, w))
-        motion += [*msubs(v, aux_zero), *msubs(w, aux_zero)]
-    velocity_constraints = to_u(sm.Matrix(system.velocity_constraints))
+    velocity = _velocity_reader(system)
+    moving, motion = _moving_bodies(system, variables, velocity)
+    velocity_constraints = variables.to_u(sm.Matrix(system.velocity_constraints))
     if len(velocity_constraints):
-        motion += list(msubs(velocity_constraints, aux_zero))
+        motion += list(msubs(velocity_constraints, variables.aux_zero))
     # The bias (the rates of the motion along the coordinates) is the one piece that
     # needs none of the others: a forked copy forms it while this process forms the
     # partial velocities (brim_cli.forked; in turn where there is no fork).
@@ -273,83 +470,19 @@ def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> Equ
     times["bodies"] = time.perf_counter() - start
     try:
         start = time.perf_counter()
-        bodies: list[_BodyTerms] = []
-        body_frames: list[Any] = []
-        at_masscenter: dict[Any, int] = {}
-        of_frame: dict[Any, int] = {}
-        for body, is_rigid, inertia_matrix, frame, v, w in moving:
-            at_masscenter[body.masscenter] = len(bodies)
-            if is_rigid:
-                of_frame[body.frame] = len(bodies)
-            bodies.append(_BodyTerms(body.name, body.mass, inertia_matrix,
-                                     linear_jacobian(v, ss), linear_jacobian(w, ss)))
-            body_frames.append(frame)
+        bodies = _body_terms(moving, variables.ss)
         times["bodies"] += time.perf_counter() - start
 
         start = time.perf_counter()
-        all_loads = [*system.loads, *(ld for act in system.actuators for ld in act.to_loads())]
-        loads: list[_LoadTerms] = []
-        reaction_loads: list[_LoadTerms] = []
-        jacobians: dict[tuple[Any, Any], sm.Matrix] = {}
-        # Springs declare their energy (ModelSystem.spring_energy); gravity's is found here.
-        potential = to_u(sm.sympify(getattr(system, "spring_energy", 0)))
-        for load in all_loads:
-            if isinstance(load, Force):
-                potential += _uniform_field_potential(load, system, to_u, plain)
-                index = at_masscenter.get(load.point)
-                kind, where = "force", load.point
-            elif isinstance(load, Torque):
-                index = of_frame.get(load.frame)
-                kind, where = "torque", load.frame
-            else:  # pragma: no cover - sympy has only these two
-                raise TypeError(f"Unknown load {load!r}.")
-            if index is not None:
-                vector = to_u(load.vector.to_matrix(body_frames[index]))
-                if vector != sm.zeros(3, 1):
-                    loads.append(_LoadTerms(kind, vector, body=index))
-                continue
-            frame = _single_frame(load.vector, N)
-            vector = to_u(load.vector.to_matrix(frame))
-            if vector == sm.zeros(3, 1):
-                continue
-            key = (where, frame)
-            if key not in jacobians:
-                vel = (velocity(load.point) if kind == "force" else load.frame.ang_vel_in(N))
-                jacobians[key] = linear_jacobian(to_u(vel.to_matrix(frame)), ss)
-            jac = jacobians[key]
-            terms = _LoadTerms(kind, vector, jacobian=jac)
-            moves_with_aux_only = bool(ua) and jac[:, :len(u)] == sm.zeros(3, len(u))
-            (reaction_loads if moves_with_aux_only else loads).append(terms)
-        if reactions is None:
-            found: set[sm.Basic] = set()
-            for terms in reaction_loads:
-                found |= _dyn(terms.vector)
-            reactions = sorted(found, key=str)
-        reactions = list(reactions)
-        gains = sm.zeros(len(speeds), len(reactions))
-        for terms in reaction_loads:
-            generalized = terms.jacobian.T * terms.vector
-            if reactions:
-                gains += linear_jacobian(generalized, reactions)
-            leftover = msubs(generalized, dict.fromkeys(reactions, 0))
-            if leftover != sm.zeros(*leftover.shape):
-                loads.append(terms)
-        if reactions and gains[:len(u), :] != sm.zeros(len(u), len(reactions)):
-            raise ValueError("A noncontributing force does work in the motion: its point "
-                             "moves with the generalized speeds, not only the auxiliary ones.")
+        loads, reaction_loads, potential = _load_terms(system, variables, velocity, bodies)
+        reactions, gains, also_loads = _reaction_gains(reaction_loads, reactions, variables)
+        loads += also_loads
         times["loads"] = time.perf_counter() - start
 
         start = time.perf_counter()
-        holonomic = sm.Matrix(system.holonomic_constraints).xreplace(plain)
-        hol_jac = holonomic.jacobian(qs) if len(holonomic) else sm.zeros(0, len(q))
-        if len(velocity_constraints):
-            vel_jac = linear_jacobian(velocity_constraints, ss)
-            vel_bias = msubs(velocity_constraints, dict.fromkeys(ss, 0))
-        else:
-            vel_jac = sm.zeros(0, len(speeds))
-            vel_bias = sm.zeros(0, 1)
+        holonomic, hol_jac, vel_jac, vel_bias = _constraint_terms(
+            system, variables, velocity_constraints)
         times["constraints"] = time.perf_counter() - start
-
 
         start = time.perf_counter()
         bias = forked.result(bias_job)
@@ -360,33 +493,19 @@ def form_eoms(system: System, *, reactions: list[sm.Basic] | None = None) -> Equ
         bias = directional_derivative(motion, qs, list(qdot))
     times["bias"] = time.perf_counter() - start
 
-
-    pieces = [qdot, sm.Matrix([potential]), *(m for b in bodies for m in (b.inertia, b.jv, b.jw)),
+    terms = bodies.terms
+    pieces = [qdot, sm.Matrix([potential]), *(m for b in terms for m in (b.inertia, b.jv, b.jw)),
               *(ld.vector for ld in loads), *(ld.jacobian for ld in loads
                                                if ld.jacobian is not None),
               gains, holonomic, hol_jac, vel_jac, vel_bias,
-              sm.Matrix([b.mass for b in bodies]), sm.Matrix(motion)]
-    dynamic: set[sm.Basic] = set()
-    free: set[sm.Basic] = set()
-    for piece in pieces:
-        for expr in piece:
-            dynamic |= _dyn(expr)
-            free |= _free(expr)
-    derivatives = {d for piece in pieces for e in piece for d in sm.sympify(e).atoms(
-        sm.Derivative)}
-    if derivatives:
-        raise ValueError("The equations contain time derivatives that are not coordinates' "
-                         f"rates: {', '.join(sorted(map(str, derivatives))[:5])}.")
-    inputs = sorted(dynamic - set(reactions), key=str)
-    if any(sm.sympify(e).has(*inputs) for e in motion) if inputs else False:
-        raise NotImplementedError("Velocities or constraints that depend on inputs "
-                                  "(prescribed motion) are not supported yet.")
+              sm.Matrix([b.mass for b in terms]), sm.Matrix(motion)]
+    inputs, parameters = _inputs_and_parameters(pieces, reactions, motion, variables.plain)
     return EquationsOfMotion(
-        system=system, q=q, u=u, u_aux=ua, plain=plain, q_dep=list(system.q_dep),
-        u_dep=list(system.u_dep), qdot=qdot, bodies=bodies, loads=loads,
-        reactions=reactions, reaction_gains=gains, holonomic=holonomic,
-        holonomic_jacobian=hol_jac, velocity_jacobian=vel_jac, velocity_bias=vel_bias,
-        bias=bias, inputs=inputs, parameters=sorted(free - set(plain.values()), key=str),
+        system=system, q=variables.q, u=variables.u, u_aux=variables.u_aux,
+        plain=variables.plain, q_dep=list(system.q_dep), u_dep=list(system.u_dep), qdot=qdot,
+        bodies=terms, loads=loads, reactions=reactions, reaction_gains=gains,
+        holonomic=holonomic, holonomic_jacobian=hol_jac, velocity_jacobian=vel_jac,
+        velocity_bias=vel_bias, bias=bias, inputs=inputs, parameters=parameters,
         potential_energy=potential, timings=times)
 
 
@@ -400,7 +519,7 @@ def _symbol_from(record: list[str]) -> sm.Basic:
     return dynamicsymbols(name) if kind == "f" else sm.Symbol(name)
 
 
-class NumericEquationsOfMotion:
+class NumericEquationsOfMotion(SpecSizes):
     """Numeric state derivatives, constraints, energies and contact forces.
 
     The state is ``x = [q, u]`` in the order of the System (independent
@@ -514,37 +633,7 @@ class NumericEquationsOfMotion:
             self._compiled = CompiledModel(self.spec, len(self.parameters))
         return self._compiled
 
-    # Sizes and names -------------------------------------------------------------------------
-    @property
-    def n_q(self) -> int:
-        """Number of coordinates."""
-        return self.spec["n_q"]
-
-    @property
-    def n_u(self) -> int:
-        """Number of speeds."""
-        return self.spec["n_u"]
-
-    @property
-    def n_aux(self) -> int:
-        """Number of auxiliary speeds."""
-        return self.spec["n_aux"]
-
-    @property
-    def n_constraints(self) -> int:
-        """Number of velocity constraints."""
-        return self.spec["n_constraints"]
-
-    @property
-    def n_holonomic(self) -> int:
-        """Number of holonomic constraints."""
-        return self.spec["n_holonomic"]
-
-    @property
-    def n_bodies(self) -> int:
-        """Number of bodies with mass."""
-        return self.spec["n_bodies"]
-
+    # Sizes (SpecSizes) and names -------------------------------------------------------------
     @property
     def operations(self) -> int:
         """Operations of the generated numeric code (after common subexpressions)."""
