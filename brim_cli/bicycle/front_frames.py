@@ -7,6 +7,7 @@ from typing import Any
 import sympy as sm
 from sympy.physics.mechanics import Force, Point, RigidBody, System, dynamicsymbols, inertia
 
+from brim_cli.bicycle.hubs import WheelAndSteerHubs
 from brim_cli.core import Attachment, Hub, ModelBase, set_default_convention
 from brim_cli.core.base import inertia_matrix
 from brim_cli.core.drawing import Line
@@ -16,22 +17,12 @@ __all__ = ["FrontFrameBase", "RigidFrontFrame", "RigidFrontFrameMoore",
            "SuspensionRigidFrontFrame", "SuspensionRigidFrontFrameMoore"]
 
 
-class FrontFrameBase(ModelBase, abstract=True):
+class FrontFrameBase(WheelAndSteerHubs, ModelBase, abstract=True):
     """Base class of front frames.
 
     A front frame offers a ``steer_hub`` (joined to the rear frame's), a
     ``wheel_hub`` (for the front wheel) and two hand grips.
     """
-
-    @property
-    def wheel_hub(self) -> Hub:
-        """Attachment of the front wheel."""
-        return self._wheel_hub
-
-    @property
-    def steer_hub(self) -> Hub:
-        """Attachment to the rear frame; its axis is the steer axis."""
-        return self._steer_hub
 
     @property
     def left_hand_grip(self) -> Attachment:

@@ -7,6 +7,7 @@ from typing import Any
 import sympy as sm
 from sympy.physics.mechanics import Point, RigidBody, System, inertia
 
+from brim_cli.bicycle.hubs import WheelAndSteerHubs
 from brim_cli.core import Attachment, Hub, ModelBase, set_default_convention
 from brim_cli.core.base import inertia_matrix
 from brim_cli.core.drawing import Line
@@ -16,23 +17,13 @@ from brim_cli.parameters.values import (
 __all__ = ["RearFrameBase", "RigidRearFrame", "RigidRearFrameMoore"]
 
 
-class RearFrameBase(ModelBase, abstract=True):
+class RearFrameBase(WheelAndSteerHubs, ModelBase, abstract=True):
     """Base class of rear frames.
 
     A rear frame offers a ``wheel_hub`` (for the rear wheel), a ``steer_hub``
     (for the front frame), a ``saddle`` (for the rider's pelvis) and a
     ``bottom_bracket`` point (for the cranks).
     """
-
-    @property
-    def wheel_hub(self) -> Hub:
-        """Attachment of the rear wheel."""
-        return self._wheel_hub
-
-    @property
-    def steer_hub(self) -> Hub:
-        """Attachment of the front frame; its axis is the steer axis."""
-        return self._steer_hub
 
     @property
     def saddle(self) -> Attachment:
