@@ -7,30 +7,22 @@ from typing import Any
 import sympy as sm
 from sympy.physics.mechanics import Force, Point, RigidBody, System, dynamicsymbols, inertia
 
+from brim_cli.bicycle.hubs import WheelAndSteerHubs
 from brim_cli.core import Attachment, Hub, ModelBase, set_default_convention
 from brim_cli.core.base import inertia_matrix
+from brim_cli.core.drawing import Line
 from brim_cli.parameters.values import ParameterValues, hand_grip_offsets, moore_parameters
 
 __all__ = ["FrontFrameBase", "RigidFrontFrame", "RigidFrontFrameMoore",
            "SuspensionRigidFrontFrame", "SuspensionRigidFrontFrameMoore"]
 
 
-class FrontFrameBase(ModelBase, abstract=True):
+class FrontFrameBase(WheelAndSteerHubs, ModelBase, abstract=True):
     """Base class of front frames.
 
     A front frame offers a ``steer_hub`` (joined to the rear frame's), a
     ``wheel_hub`` (for the front wheel) and two hand grips.
     """
-
-    @property
-    def wheel_hub(self) -> Hub:
-        """Attachment of the front wheel."""
-        return self._wheel_hub
-
-    @property
-    def steer_hub(self) -> Hub:
-        """Attachment to the rear frame; its axis is the steer axis."""
-        return self._steer_hub
 
     @property
     def left_hand_grip(self) -> Attachment:
@@ -43,8 +35,6 @@ class FrontFrameBase(ModelBase, abstract=True):
         return self._right_hand_grip
 
     def _plot_items(self) -> list:
-        from brim_cli.simulation.plotter import Line
-
         return [Line([self.wheel_hub.point, self.steer_hub.point, self.left_hand_grip.point]),
                 Line([self.steer_hub.point, self.right_hand_grip.point])]
 

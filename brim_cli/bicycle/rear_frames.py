@@ -7,31 +7,23 @@ from typing import Any
 import sympy as sm
 from sympy.physics.mechanics import Point, RigidBody, System, inertia
 
+from brim_cli.bicycle.hubs import WheelAndSteerHubs
 from brim_cli.core import Attachment, Hub, ModelBase, set_default_convention
 from brim_cli.core.base import inertia_matrix
+from brim_cli.core.drawing import Line
 from brim_cli.parameters.values import (
     ParameterValues, bottom_bracket_offsets, moore_parameters, saddle_offsets)
 
 __all__ = ["RearFrameBase", "RigidRearFrame", "RigidRearFrameMoore"]
 
 
-class RearFrameBase(ModelBase, abstract=True):
+class RearFrameBase(WheelAndSteerHubs, ModelBase, abstract=True):
     """Base class of rear frames.
 
     A rear frame offers a ``wheel_hub`` (for the rear wheel), a ``steer_hub``
     (for the front frame), a ``saddle`` (for the rider's pelvis) and a
     ``bottom_bracket`` point (for the cranks).
     """
-
-    @property
-    def wheel_hub(self) -> Hub:
-        """Attachment of the rear wheel."""
-        return self._wheel_hub
-
-    @property
-    def steer_hub(self) -> Hub:
-        """Attachment of the front frame; its axis is the steer axis."""
-        return self._steer_hub
 
     @property
     def saddle(self) -> Attachment:
@@ -44,8 +36,6 @@ class RearFrameBase(ModelBase, abstract=True):
         return self._bottom_bracket
 
     def _plot_items(self) -> list:
-        from brim_cli.simulation.plotter import Line
-
         return [Line([self.bottom_bracket, self.saddle.point, self.wheel_hub.point,
                       self.steer_hub.point, self.bottom_bracket])]
 
