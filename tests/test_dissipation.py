@@ -48,7 +48,7 @@ def _power(model, system, loads):
             power += load.vector.dot(load.point.vel(frame))
         else:
             power += load.vector.dot(load.frame.ang_vel_in(frame))
-    from brim_cli.core.base import _kinematic_map
+    from brim_cli.core.dependents import kinematic_map as _kinematic_map
 
     kdes = {q.diff(_t): rate for q, rate in _kinematic_map(system).items()}
     return me.msubs(power, kdes, dict.fromkeys(system.u_aux, 0))
@@ -143,7 +143,7 @@ def test_every_declared_spring_energy_is_the_potential_of_its_spring(model):
     So trajectory.csv's potential energy (gravity plus every declared spring) makes a
     conservative model's total energy constant.
     """
-    from brim_cli.core.base import _kinematic_map
+    from brim_cli.core.dependents import kinematic_map as _kinematic_map
 
     model_, system, _ = model
     kdes = {q.diff(_t): rate for q, rate in _kinematic_map(system).items()}

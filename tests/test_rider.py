@@ -261,7 +261,8 @@ def test_identically_zero_constraints_are_left_out():
 
 
 def test_rank_deficient_constraints_are_an_error():
-    from brim_cli.core.base import DefinitionError, _choose
+    from brim_cli.core.base import DefinitionError
+    from brim_cli.core.dependents import choose_dependent as _choose
 
     q = sm.symbols("a b c")
     with pytest.raises(DefinitionError, match="not independent"):

@@ -32,16 +32,14 @@ import sympy as sm
 from sympy.physics.mechanics import Particle, RigidBody, System, dynamicsymbols
 
 from brim_cli.core.auxiliary import AuxiliaryDataHandler
-from brim_cli.core.dependents import apply_dependent_split, choose_dependent, kinematic_map
+from brim_cli.core.dependents import apply_dependent_split
 from brim_cli.core.errors import DefinitionError
 from brim_cli.core.registry import REGISTRY
 from brim_cli.core.slots import ConnectionSlot, ModelSlot, Slot
 from brim_cli.core.symbols import is_named, symbols_of
 from brim_cli.inertia import inertia_entries, inertia_matrix  # noqa: F401
 
-# Importable from here as they always were: the components read a body's inertia, and
-# tests check the choice of dependent speeds and the kinematic map, through this module.
-_choose, _kinematic_map = choose_dependent, kinematic_map
+# Importable from here as they always were: the components read a body's inertia here.
 
 __all__ = ["BrimBase", "ConnectionBase", "LoadGroupBase", "ModelBase", "ModelSystem", "PHASES",
            "SymbolInfo", "DefinitionError"]
