@@ -165,7 +165,7 @@ def finite(value: float | None, option: str, *, positive: bool = False,
 def parse_speeds(text: str, option: str = "--speeds", limit: int | None = None
                  ) -> list[float]:
     """Speeds from ``start:stop:step`` (stop included) or a comma-separated list."""
-    from brim_cli.dynamics.stability import parse_speeds as parse
+    from brim_cli.speeds import parse_speeds as parse
 
     try:
         return parse(text, limit=limit)

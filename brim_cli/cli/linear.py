@@ -127,7 +127,7 @@ def _linear_model(file: str | None, bicycle: str = "Benchmark", rider: str | Non
 
 def _inputs(numeric: Any, given: list[str] | None) -> dict:
     """``--input NAME=VALUE`` options as input values; the others are 0 (and said so)."""
-    from brim_cli.dynamics.stability import symbol_name
+    from brim_cli.naming import symbol_name
     from brim_cli.model_files.loader import suggest
 
     by_name = {symbol_name(r): r for r in numeric.inputs}
@@ -215,7 +215,8 @@ def eig(
     """
     import numpy as np
 
-    from brim_cli.dynamics.stability import UprightMotion, eigenvalue_sweep, symbol_name
+    from brim_cli.dynamics.stability import UprightMotion, eigenvalue_sweep
+    from brim_cli.naming import symbol_name
 
     if as_json and as_csv:
         raise UsageError("choose one of --json and --csv")
@@ -298,8 +299,8 @@ def linearize(
     import numpy as np
 
     import brim_cli as bc
-    from brim_cli.dynamics.stability import (
-        canonical_matrices, symbol_name, upright_linearization)
+    from brim_cli.dynamics.stability import canonical_matrices, upright_linearization
+    from brim_cli.naming import symbol_name
 
     if as_json and as_csv:
         raise UsageError("choose one of --json and --csv")

@@ -28,6 +28,7 @@ from brim_cli.model_files.expressions import ExpressionError, evaluate, parse_ex
 from brim_cli.model_files.loader import LIST_HINT, LoadedFile, suggest
 from brim_cli.model_files.paths import PathError, resolve_path
 from brim_cli.model_files.sources import Diagnostic, FileError, KeyPath, read_document
+from brim_cli.naming import symbol_name
 from brim_cli.parameters import BicycleParameterError, load_bicycle
 from brim_cli.parameters.values import ParameterValues, gravity_given
 
@@ -169,14 +170,10 @@ def _known_symbols(root: ModelBase, extra: list[sm.Basic] = ()) -> dict[str, sm.
     known: dict[str, sm.Basic] = {}
     for comp in root._walk():
         for sym in [*comp.q, *comp.u, *comp.symbol_info]:
-            known[_name(sym)] = sym
+            known[symbol_name(sym)] = sym
     for sym in [*root.get_all_symbols(), *extra]:
-        known[_name(sym)] = sym
+        known[symbol_name(sym)] = sym
     return known
-
-
-def _name(symbol: sm.Basic) -> str:
-    return symbol.func.__name__ if _is_input(symbol) else str(symbol)
 
 
 class _ParameterSet:
@@ -314,8 +311,8 @@ def _read_parameter_entries(built: BuiltModel, out: _Collector, *,
             value = values.get(symbol)
             if info.positive and value is not None and not value > 0:
                 out.add(built.origins.get(symbol, ("parameters",)),
-                        f"{_name(symbol)} = {value:g}: {info.description.rstrip('.').lower()} "
-                        "must be above zero")
+                        f"{symbol_name(symbol)} = {value:g}: "
+                        f"{info.description.rstrip('.').lower()} must be above zero")
 
 
 class _StoredValues:
@@ -350,8 +347,8 @@ class _StoredValues:
         import tempfile
 
         try:
-            data = {"values": {_name(s): float(v) for s, v in values.items()},
-                    "unavailable": {_name(s): str(r) for s, r in values.unavailable.items()},
+            data = {"values": {symbol_name(s): float(v) for s, v in values.items()},
+                    "unavailable": {symbol_name(s): str(r) for s, r in values.unavailable.items()},
                     "g": g}
             self.path.parent.mkdir(parents=True, exist_ok=True)
             handle, scratch = tempfile.mkstemp(dir=self.path.parent, prefix=".tmp-")
@@ -393,7 +390,7 @@ def _stored_values(loaded: LoadedFile, entry: dict, base: Path,
             "entry": {k: entry.get(k) for k in ("bicycle", "rider", "include_rider")},
             "data": digest.hexdigest(), "model": loaded.data.get("model"),
             "known": None if known_values is None else sorted(
-                (_name(s), float(v)) for s, v in known_values.items()),
+                (symbol_name(s), float(v)) for s, v in known_values.items()),
             "versions": _versions(), "packages": packages}, sort_keys=True, default=str)
     except (OSError, TypeError, ValueError):
         return None
@@ -630,7 +627,7 @@ def _apply_loads(loaded: LoadedFile, root: ModelBase, system: System,
             out.add(path, str(exc))
             return None
         for sym in expr.atoms(sm.core.function.AppliedUndef):
-            if _name(sym) not in before and sym not in extra:
+            if symbol_name(sym) not in before and sym not in extra:
                 extra.append(sym)
         return expr
 
@@ -672,7 +669,7 @@ def _check_simulation(loaded: LoadedFile, root: ModelBase, system: System,
     animation vectors. (Inputs and controllers are checked when simulating, against
     the inputs of the equations of motion.)"""
     settings = loaded.data.get("simulation") or {}
-    states = {_name(s) for s in [*system.q, *system.u]}
+    states = {symbol_name(s) for s in [*system.q, *system.u]}
     if settings:
         _check_output_rows(settings, out)
         _check_controllers(settings, root, system, extra, out)
@@ -683,16 +680,16 @@ def _check_simulation(loaded: LoadedFile, root: ModelBase, system: System,
                     f"{suggest(name, sorted(states | {'forward_speed'}))}")
     roll = next((c.roll_coordinate for c in root._walk() if hasattr(c, "roll_coordinate")),
                 None)
-    given = (settings.get("initial_conditions") or {}).get(_name(roll)) if roll is not None \
+    given = (settings.get("initial_conditions") or {}).get(symbol_name(roll)) if roll is not None \
         else None
     fall = settings.get("fall", {})
     if isinstance(given, int | float) and fall is not None:
         from brim_cli.simulation.run import starts_fallen
 
-        fallen = starts_fallen(_name(roll), float(given),
+        fallen = starts_fallen(symbol_name(roll), float(given),
                                float((fall or {}).get("roll_limit", 1.0)))
         if fallen:
-            out.add(("simulation", "initial_conditions", _name(roll)), fallen)
+            out.add(("simulation", "initial_conditions", symbol_name(roll)), fallen)
     known = _known_symbols(root, extra)
     vectors = []
     for i, entry in enumerate((settings.get("animation") or {}).get("vectors") or []):
@@ -725,7 +722,7 @@ def _check_optimization(loaded: LoadedFile, root: ModelBase, system: System,
         return
     from brim_cli.optimal_control.model_file import check_section
 
-    states = [_name(s) for s in [*system.q, *system.u]]
+    states = [symbol_name(s) for s in [*system.q, *system.u]]
     known = _known_symbols(root, extra)
     dynamic = [n for n, s in known.items() if _is_input(s)]
     constants = [n for n, s in known.items() if not isinstance(
@@ -766,7 +763,7 @@ def _check_controllers(settings: dict[str, Any], root: ModelBase, system: System
     inputs = settings.get("inputs") or {}
     base = out.loaded.path.parent
     known = _known_symbols(root, extra)
-    states = {_name(s) for s in [*system.q, *system.u, *system.u_aux]}
+    states = {symbol_name(s) for s in [*system.q, *system.u, *system.u_aux]}
     model_inputs = {n for n, s in known.items() if _is_input(s)} - states
     signals = states | model_inputs
     gravity = out.loaded.data.get("gravity")
@@ -854,11 +851,11 @@ def _check_sweep(loaded: LoadedFile, root: ModelBase, system: System,
         return
     from brim_cli.sweeps.points import check_sweep_names
 
-    parameters = {_name(s) for s in root.get_all_symbols() if not _is_input(s)}
+    parameters = {symbol_name(s) for s in root.get_all_symbols() if not _is_input(s)}
     if gravity is not None:
         parameters.add(str(gravity))
     check_sweep_names(sweep, loaded.data.get("simulation"), sorted(parameters),
-                      [_name(s) for s in [*system.q, *system.u]],
+                      [symbol_name(s) for s in [*system.q, *system.u]],
                       lambda path, message: out.add(("sweep", *path), message))
     points, largest, largest_count = 1, None, 0
     for name, axis in (sweep.get("grid") or {}).items():
@@ -892,7 +889,7 @@ def _check_sweep(loaded: LoadedFile, root: ModelBase, system: System,
                 "BRIM_MAX_SWEEP_POINTS=N)")
     speeds = sweep.get("speeds")
     if isinstance(speeds, str):
-        from brim_cli.dynamics.stability import parse_speeds
+        from brim_cli.speeds import parse_speeds
 
         try:
             parse_speeds(speeds)
@@ -914,7 +911,7 @@ def _apply_split(loaded: LoadedFile, system: System, out: _Collector) -> None:
              "velocity constraints")):
         if kind not in split:
             continue
-        names = {_name(s): s for s in states}
+        names = {symbol_name(s): s for s in states}
         chosen = []
         first: dict[str, int] = {}
         for i, name in enumerate(split[kind]):
@@ -939,6 +936,5 @@ def _apply_split(loaded: LoadedFile, system: System, out: _Collector) -> None:
             system.q_ind, system.q_dep = independent, chosen
         else:
             system.u_ind, system.u_dep = independent, chosen
-
 
 

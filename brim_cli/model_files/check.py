@@ -36,9 +36,9 @@ import sympy as sm
 
 import brim_cli
 from brim_cli.dynamics import SteadyStateError, steady_state
-from brim_cli.dynamics.stability import (
-    NoForwardSpeedError, eigenvalue_sweep, forward_speed_symbol, symbol_name)
+from brim_cli.dynamics.stability import NoForwardSpeedError, eigenvalue_sweep, forward_speed_symbol
 from brim_cli.model_files.derive import Derived
+from brim_cli.naming import symbol_name
 
 __all__ = ["CHECK_FORMAT", "Difference", "GoldenFileError", "compare", "fingerprint",
            "golden_path", "model_files", "read_golden"]

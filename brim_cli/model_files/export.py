@@ -21,6 +21,7 @@ from sympy.printing.latex import LatexPrinter
 
 from brim_cli.dynamics import runtime
 from brim_cli.dynamics.eoms import EquationsOfMotion
+from brim_cli.naming import symbol_name
 
 __all__ = ["latex_names", "python_module", "symbolic_exports"]
 
@@ -60,7 +61,7 @@ def _infer_components(eoms: EquationsOfMotion) -> list[str]:
     and their prefixes."""
     found: set[str] = set()
     for symbol in [*eoms.q, *eoms.u, *eoms.u_aux]:
-        tokens = _plain_name(symbol).split("_")
+        tokens = symbol_name(symbol).split("_")
         for i in range(len(tokens) - 1, 0, -1):
             if re.fullmatch(r"[qu]\d*", tokens[i]):
                 found.add("_".join(tokens[:i]))
@@ -71,18 +72,13 @@ def _infer_components(eoms: EquationsOfMotion) -> list[str]:
     return sorted(found)
 
 
-def _plain_name(symbol: Any) -> str:
-    return symbol.func.__name__ if isinstance(symbol, sm.core.function.AppliedUndef) \
-        else str(symbol)
-
-
 def latex_names(symbols: Any, components: Any) -> dict[str, str]:
     """LaTeX of each symbol's name: the component's key in the field's notation
     (``bicycle_q4`` -> ``q_{4}``), with the component as a superscript where two
     components have the same key (``q_{1}^{\\text{rear wheel}}``)."""
     components = sorted(set(components), key=len, reverse=True)
     split: dict[str, tuple[str | None, str]] = {}
-    for name in {_plain_name(s) for s in symbols}:
+    for name in {symbol_name(s) for s in symbols}:
         owner = next((c for c in components if name.startswith(c + "_")), None)
         if owner is None and re.fullmatch(r"\w+_[A-Za-z]{1,3}\d*", name):
             owner = name.rsplit("_", 1)[0]  # a load group's symbol: steer_T
@@ -181,7 +177,7 @@ def symbolic_exports(eoms: EquationsOfMotion, components: Any = None) -> dict[st
     names = latex_names(symbols, _infer_components(eoms) if components is None
                         else components)
     printer = _FieldPrinter(names)
-    legend = ", ".join(f"${names[_plain_name(s)]}$: \\verb|{_plain_name(s)}|"
+    legend = ", ".join(f"${names[symbol_name(s)]}$: \\verb|{symbol_name(s)}|"
                        for s in symbols)
     lines = [r"% Equations of motion derived by brim_cli.",
              r"% Symbols as the model file names them: " + legend.replace("\n", " "),

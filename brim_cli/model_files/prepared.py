@@ -50,6 +50,7 @@ from typing import Any
 
 from brim_cli import limits
 from brim_cli.model_files.loader import LoadedFile
+from brim_cli.naming import symbol_name
 
 __all__ = ["PreparedModel", "RecordedModel", "read_prepared", "simulation_part",
            "write_prepared"]
@@ -103,14 +104,7 @@ class RecordedModel:
 
     def describe(self, symbol: Any) -> str:
         """Description of a state, input or reaction, as the built model gave it."""
-        return self._descriptions.get(_name(symbol), "")
-
-
-def _name(symbol: Any) -> str:
-    import sympy as sm
-
-    return symbol.func.__name__ if isinstance(symbol, sm.core.function.AppliedUndef) \
-        else str(symbol)
+        return self._descriptions.get(symbol_name(symbol), "")
 
 
 def _number(value: Any) -> int | float:
@@ -130,7 +124,7 @@ def simulation_part(built: Any, numeric: Any, drawing: dict | None) -> dict | No
         return None
     signals = [*numeric.state, *numeric.inputs, *numeric.reactions]
     return {"values": [[str(s), _number(built.values[s])] for s in keys],
-            "descriptions": {_name(s): built.describe(s) for s in signals},
+            "descriptions": {symbol_name(s): built.describe(s) for s in signals},
             "drawing": drawing}
 
 

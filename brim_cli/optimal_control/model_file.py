@@ -19,8 +19,8 @@ from typing import Any
 import numpy as np
 import sympy as sm
 
-from brim_cli.dynamics.stability import symbol_name
 from brim_cli.model_files.loader import FileError, suggest
+from brim_cli.naming import symbol_name
 from brim_cli.optimal_control.problem import (Guess, InstanceConstraint, OptimalControlProblem,
                                               ProblemError, Signals, Term)
 

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 import sympy as sm
 
-from brim_cli.dynamics.stability import symbol_name
+from brim_cli.naming import symbol_name
 from brim_cli.optimal_control.transcription import (COLLOCATIONS, Block, NodeFunctions,
                                                     Transcription)
 

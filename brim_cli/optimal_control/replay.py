@@ -42,7 +42,7 @@ from typing import Any
 import numpy as np
 import sympy as sm
 
-from brim_cli.dynamics.stability import symbol_name
+from brim_cli.naming import symbol_name
 
 __all__ = ["Replay", "replay"]
 

@@ -38,6 +38,7 @@ import sympy as sm
 from pydantic import BaseModel, ConfigDict, Field
 
 from brim_cli.model_files.expressions import ExpressionError, parse_expression
+from brim_cli.naming import symbol_name
 
 __all__ = ["CONTROLLERS", "Controller", "ControllerError", "NotSymbolic", "SignalContext",
            "SymbolicSignals", "bind_inputs", "controller_from_dict"]
@@ -79,8 +80,8 @@ class SignalContext:
         self.constants = dict(constants)
         self.base_dir = base_dir or Path.cwd()
         self.steady_state = steady_state
-        self.state_index = {_name(s): i for i, s in enumerate(numeric.state)}
-        self.input_names = [_name(r) for r in numeric.inputs]
+        self.state_index = {symbol_name(s): i for i, s in enumerate(numeric.state)}
+        self.input_names = [symbol_name(r) for r in numeric.inputs]
         self.functions: dict[str, Callable[[float, np.ndarray], float]] = {}
         self._evaluating: list[str] = []
         self.binding: str | None = None  # the input whose controller is being bound
@@ -117,11 +118,6 @@ class SignalContext:
         hint = f"; did you mean {' or '.join(map(repr, close))}?" if close else ""
         raise ControllerError(f"unknown signal {name!r}{hint} (signals are coordinates, "
                               "speeds and inputs by name)")
-
-
-def _name(symbol: sm.Basic) -> str:
-    return symbol.func.__name__ if isinstance(symbol, sm.core.function.AppliedUndef) \
-        else str(symbol)
 
 
 class NotSymbolic(ValueError):
@@ -251,7 +247,7 @@ class Expression(Controller):
     def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
         from brim_cli.dynamics.codegen import NumericFunction
 
-        constants = {_name(k): v for k, v in context.constants.items()}
+        constants = {symbol_name(k): v for k, v in context.constants.items()}
         used: dict[str, sm.Symbol] = {}
 
         def resolve(name: str) -> sm.Basic:

@@ -61,6 +61,7 @@ import numpy as np
 import sympy as sm
 
 from brim_cli import interrupts
+from brim_cli.naming import symbol_name
 from brim_cli.simulation.controllers import NotSymbolic, StatefulInput, SymbolicSignals
 
 __all__ = ["COMPILED_SOLVERS", "CompiledIntegration", "IntegrationOutcome"]
@@ -75,11 +76,6 @@ _SHARED = ("dependent", "independent", "_inputs_of", "_rhs_of", "native", "_ode"
            "_consistent", "_integrators", "_symbols", "_daes")
 
 COMPILED_SOLVERS = ("cvodes", "idas")
-
-
-def _name(symbol: sm.Basic) -> str:
-    return symbol.func.__name__ if isinstance(symbol, sm.core.function.AppliedUndef) \
-        else str(symbol)
 
 
 @dataclass
@@ -144,9 +140,9 @@ class CompiledIntegration:
         self.n = n
         t, x = casadi.MX.sym("t"), casadi.MX.sym("x", n)
         p_sym = casadi.MX.sym("p", len(self.p))
-        functions = {_name(r): f for r, f in inputs.items()}
-        names = [_name(r) for r in numeric.inputs]
-        signals = SymbolicSignals([_name(s) for s in numeric.state], functions, t, x)
+        functions = {symbol_name(r): f for r, f in inputs.items()}
+        names = [symbol_name(r) for r in numeric.inputs]
+        signals = SymbolicSignals([symbol_name(s) for s in numeric.state], functions, t, x)
         self.path, self.note = "compiled", ""
         try:
             r = casadi.vertcat(*[signals.input(name) for name in names]) if names \
@@ -326,7 +322,7 @@ class CompiledIntegration:
         self._use_split(best)
         self.splits.append({"t": float(t),
                             "condition": condition if np.isfinite(condition) else None,
-                            "dependent": [_name(self.numeric.state[i]) for i in best]})
+                            "dependent": [symbol_name(self.numeric.state[i]) for i in best]})
         return True
 
     def _native_ode(self, outputs: int = 250) -> Any:

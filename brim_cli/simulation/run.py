@@ -29,12 +29,12 @@ from brim_cli import forked
 from brim_cli.model_files.derive import Derived
 from brim_cli.model_files.loader import suggest
 from brim_cli.model_files.sources import Diagnostic, FileError
+from brim_cli.naming import symbol_name
 from brim_cli.simulation.controllers import (
     ControllerError, SignalContext, bind_inputs, controller_from_dict)
 from brim_cli.simulation.simulator import InitializationError, SimulationResult, Simulator
 
 __all__ = ["PreparedRun", "prepare", "prepare_recorded", "write_animation", "write_results"]
-
 
 
 @dataclass
@@ -108,11 +108,6 @@ class PreparedRun:
             solver=kind,
             method=solver["method"], rtol=solver["rtol"], atol=solver["atol"],
             max_step=solver["max_step"] or np.inf, progress=progress)
-
-
-def _name(symbol: sm.Basic) -> str:
-    return symbol.func.__name__ if isinstance(symbol, sm.core.function.AppliedUndef) \
-        else str(symbol)
 
 
 def prepare(derived: Derived) -> PreparedRun:
@@ -189,7 +184,7 @@ def simulator_for(numeric: Any, motion: Any, values: dict[sm.Basic, float],
         raise FileError([locate(("parameters",), "no value for "
                                 f"{', '.join(sorted(map(str, missing)))}; give them in "
                                 "parameters.values")])
-    states = {_name(s): s for s in numeric.state}
+    states = {symbol_name(s): s for s in numeric.state}
     initial = dict(settings.get("initial_conditions") or {})
     speed = float(initial.pop("forward_speed", 0.0))
     guess = motion.guess(numeric, speed, values)
@@ -233,13 +228,13 @@ def simulator_for(numeric: Any, motion: Any, values: dict[sm.Basic, float],
         if exc.input_name and exc.key:
             where = (*where, exc.key)
         raise FileError([locate(where, str(exc))]) from None
-    simulator.inputs = {r: functions[_name(r)] for r in numeric.inputs}
+    simulator.inputs = {r: functions[symbol_name(r)] for r in numeric.inputs}
     simulator.initial_conditions = guess
     fall = settings.get("fall", {})
     if fall is not None and motion.roll is not None:
         limit = float((fall or {}).get("roll_limit", 1.0))
         index = motion.roll
-        roll = _name(numeric.state[index])
+        roll = symbol_name(numeric.state[index])
         fallen = starts_fallen(roll, float(guess.get(numeric.state[index], 0.0)), limit)
         if fallen:
             raise FileError([locate(
@@ -263,12 +258,12 @@ def _trajectory_table(run: PreparedRun, result: SimulationResult) -> tuple[list[
     simulator, numeric = run.simulator, run.simulator.numeric
     inputs = simulator.input_history(result.t, result.x)
     p = simulator._p
-    columns = ["t", *[_name(s) for s in numeric.state], *[_name(r) for r in numeric.inputs]]
+    columns = ["t", *[symbol_name(s) for s in numeric.state], *[symbol_name(r) for r in numeric.inputs]]
     blocks = [result.t[None, :], result.x, inputs]
     if numeric.reactions:
         forces = np.array([numeric.engine.reaction_forces(t, x, r, p)
                            for t, x, r in zip(result.t, result.x.T, inputs.T)]).T
-        columns += [_name(r) for r in numeric.reactions]
+        columns += [symbol_name(r) for r in numeric.reactions]
         blocks.append(forces)
     kinetic = [numeric.kinetic_energy(t, x, r, p) for t, x, r in
                zip(result.t, result.x.T, inputs.T)]
@@ -293,7 +288,7 @@ def column_descriptions(run: PreparedRun, columns: list[str]) -> list[dict[str, 
 
     numeric, built = run.simulator.numeric, run.derived.built
     units = signal_units(numeric, run.simulator._p)
-    by_name = {_name(s): s for s in [*numeric.state, *numeric.inputs, *numeric.reactions]}
+    by_name = {symbol_name(s): s for s in [*numeric.state, *numeric.inputs, *numeric.reactions]}
     out = []
     for name in columns:
         if name == "t":
@@ -338,9 +333,9 @@ def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun
 
     numeric = run.simulator.numeric
     units = signal_units(numeric, run.simulator._p)
-    groups = {"coordinates.png": [_name(s) for s in numeric.q],
-              "speeds.png": [_name(s) for s in numeric.u],
-              "inputs.png": [_name(r) for r in numeric.inputs]}
+    groups = {"coordinates.png": [symbol_name(s) for s in numeric.q],
+              "speeds.png": [symbol_name(s) for s in numeric.u],
+              "inputs.png": [symbol_name(r) for r in numeric.inputs]}
     written = []
     t = table[0]
     for filename, names in groups.items():
@@ -574,7 +569,7 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
         "duration_requested": float(settings["duration"]),
         "solver": run.solver,
         "output_step": float(settings.get("output_step", 0.01)),
-        "initial_state": {_name(s): v for s, v in
+        "initial_state": {symbol_name(s): v for s, v in
                           zip(run.simulator.numeric.state, run.simulator.x0.tolist())},
         "parameters": {str(k): v for k, v in sorted(built.values.items(), key=str)},
         "inputs": settings.get("inputs", {}),

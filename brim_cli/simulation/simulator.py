@@ -34,14 +34,10 @@ import sympy as sm
 from brim_cli import interrupts
 from brim_cli.dynamics import (
     NumericEquationsOfMotion, SteadyStateError, form_eoms, parameter_vector, steady_state)
+from brim_cli.naming import symbol_name
 from brim_cli.simulation.controllers import StatefulInput
 
 __all__ = ["InitializationError", "SimulationResult", "Simulator"]
-
-
-def _label(symbol: sm.Basic) -> str:
-    return symbol.func.__name__ if isinstance(symbol, sm.core.function.AppliedUndef) \
-        else str(symbol)
 
 
 class InitializationError(ValueError):
@@ -173,13 +169,13 @@ class Simulator:
         if unknown:
             raise ValueError("Initial conditions for what is not a coordinate or speed: "
                              f"{', '.join(map(str, unknown))}.")
-        bad = [f"{_label(s)} = {v}" for s, v in self._initial_conditions.items()
+        bad = [f"{symbol_name(s)} = {v}" for s, v in self._initial_conditions.items()
                if not np.isfinite(v)]
         if bad:
             raise InitializationError(f"the initial conditions must be finite numbers: "
                                       f"{', '.join(bad)}.")
         parameters = set(numeric.parameters)
-        bad = [f"{_label(s)} = {v}" for s, v in self._constants.items()
+        bad = [f"{symbol_name(s)} = {v}" for s, v in self._constants.items()
                if s in parameters and not np.isfinite(v)]
         if bad:
             raise ValueError(f"The parameters must be finite numbers: {', '.join(bad)}.")
@@ -200,7 +196,7 @@ class Simulator:
                 f"residual at the guess ({residual[worst]:.3g} before solving)."
                 if len(residual) else str(exc)) from None
         if not np.all(np.isfinite(x0)):
-            bad = [_label(s) for s, v in zip(numeric.state, x0) if not np.isfinite(v)]
+            bad = [symbol_name(s) for s, v in zip(numeric.state, x0) if not np.isfinite(v)]
             raise InitializationError(f"the consistent initial state is not finite in "
                                       f"{', '.join(bad)}.")
         self._x0 = x0
@@ -219,7 +215,7 @@ class Simulator:
                           dtype=float)
         if not np.all(np.isfinite(values)):
             bad = [(r, v) for r, v in zip(self.numeric.inputs, values) if not np.isfinite(v)]
-            raise ValueError("the input " + ", ".join(f"{_label(r)} is {v}" for r, v in bad)
+            raise ValueError("the input " + ", ".join(f"{symbol_name(r)} is {v}" for r, v in bad)
                              + f" at t = {t:.6g} s")
         return values
 

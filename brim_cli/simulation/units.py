@@ -22,16 +22,12 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-import sympy as sm
+
+from brim_cli.naming import symbol_name
 
 __all__ = ["UNKNOWN", "axis_label", "signal_units"]
 
 UNKNOWN = "unit not known"
-
-
-def _name(symbol: sm.Basic) -> str:
-    return symbol.func.__name__ if isinstance(symbol, sm.core.function.AppliedUndef) \
-        else str(symbol)
 
 
 def _random_state(numeric: Any, seed: int) -> np.ndarray:
@@ -62,7 +58,7 @@ def signal_units(numeric: Any, p: Any) -> dict[str, str | None]:
         for j, speed in enumerate(numeric.u):
             unit = "rad/s" if jw[j] > 1e-12 else ("m/s" if jv[j] > 1e-12 else None)
             speed_units.append(unit)
-            units[_name(speed)] = unit
+            units[symbol_name(speed)] = unit
         # Coordinates: q' = M(q) u, linear in u; a row with one entry of +-1 is q' = +-u.
         rates = np.empty((nq, nu))
         for j in range(nu):
@@ -75,13 +71,13 @@ def signal_units(numeric: Any, p: Any) -> dict[str, str | None]:
             unit = None
             if len(nonzero) == 1 and abs(abs(rates[i, nonzero[0]]) - 1.0) < 1e-12:
                 unit = {"rad/s": "rad", "m/s": "m"}.get(speed_units[nonzero[0]])
-            units[_name(coordinate)] = unit
+            units[symbol_name(coordinate)] = unit
         units.update(_input_units(numeric, p, no_inputs))
     except Exception:  # noqa: BLE001 - units are a label; without them the plots still draw
         for symbol in [*numeric.q, *numeric.u, *numeric.inputs]:
-            units.setdefault(_name(symbol), None)
+            units.setdefault(symbol_name(symbol), None)
     for reaction in numeric.reactions:
-        units[_name(reaction)] = "N"
+        units[symbol_name(reaction)] = "N"
     return units
 
 
@@ -104,7 +100,7 @@ def _input_units(numeric: Any, p: Any, no_inputs: np.ndarray) -> dict[str, str |
         # the same amount at every state; a gain times a state does not.
         if rows and np.allclose(changes[0], changes[1], rtol=1e-9, atol=1e-12):
             unit = "N m" if rows <= torque_rows else ("N" if rows <= force_rows else None)
-        units[_name(symbol)] = unit
+        units[symbol_name(symbol)] = unit
     return units
 
 

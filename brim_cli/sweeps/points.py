@@ -25,11 +25,12 @@ from typing import Any
 import numpy as np
 import sympy as sm
 
-from brim_cli.dynamics.stability import parse_speeds, symbol_name
 from brim_cli.model_files.build import BuiltModel
 from brim_cli.model_files.expressions import ExpressionError, parse_expression
 from brim_cli.model_files.loader import suggest
 from brim_cli.model_files.sources import Diagnostic, FileError
+from brim_cli.naming import symbol_name
+from brim_cli.speeds import parse_speeds
 
 __all__ = ["Point", "SweepPlan", "plan_sweep"]
 

@@ -20,7 +20,8 @@ from typing import Any
 
 import numpy as np
 
-from brim_cli.dynamics.stability import UprightMotion, eigenvalue_sweep, symbol_name
+from brim_cli.dynamics.stability import UprightMotion, eigenvalue_sweep
+from brim_cli.naming import symbol_name
 
 __all__ = ["SweepPayload", "payload_for", "run_point"]
 
