@@ -165,12 +165,13 @@ def main() -> int:
 
     from brim_cli.model_files import build_model, load_model_file
     from brim_cli.model_files.derive import derive
-    from brim_cli.simulation.run import _animation, _plots, _trajectory_table, prepare
+    from brim_cli.simulation.run import _animation, _plots, prepare
+    from brim_cli.simulation.tables import trajectory_table
 
     start = time.perf_counter()
     run = prepare(derive(build_model(load_model_file(str(MODEL)))))
     result = run.solve()
-    columns, table = _trajectory_table(run, result)
+    columns, table = trajectory_table(run.simulator, result)
     fps = float(run.settings.get("animation", {}).get("fps", 25.0))
     print(f"{MODEL.name}: built, derived (or restored) and simulated in "
           f"{time.perf_counter() - start:.1f} s; {len(result.t)} output times, "

@@ -375,7 +375,7 @@ def test_outputs_are_written_atomically(tmp_path, monkeypatch):
     def broken(*args, **kwargs):
         raise RuntimeError("disk full")
 
-    monkeypatch.setattr(run_module, "_csv_text", broken)
+    monkeypatch.setattr(run_module, "csv_text", broken)
     out = tmp_path / "out"
     assert main(["simulate", str(MODELS / "rolling_disc.yaml"), "-o", str(out)]) == 1
     assert not out.exists() and list(tmp_path.iterdir()) == []  # nor the scratch folder

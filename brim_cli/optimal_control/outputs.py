@@ -63,11 +63,11 @@ def _style(ax: Any, title: str, ylabel: str, xlabel: str | None = None) -> None:
 
 
 def _save(figure: Any, path: Path, rows: int, columns: int) -> None:
-    from brim_cli.simulation.run import _margins_in_inches
+    from brim_cli.simulation.figures import margins_in_inches
 
-    # brim simulate's margins (in inches, not tight_layout: see _plots there)
-    _margins_in_inches(figure, rows, columns, left=0.62, right=0.12, bottom=0.42, top=0.5,
-                       between_columns=0.72, between_rows=0.45)
+    # brim simulate's margins (in inches, not tight_layout: see margins_in_inches)
+    margins_in_inches(figure, rows, columns, left=0.62, right=0.12, bottom=0.42, top=0.5,
+                      between_columns=0.72, between_rows=0.45)
     figure.savefig(path, dpi=90)
 
 
@@ -204,10 +204,10 @@ def _path(path: Path, solution: Any, tracking: Sequence[dict[str, Any]],
                    f"{against} {_unit_label(units, against)}")
         figure.suptitle(f"Tracking of {title}", fontsize=10)
         # the second column has its own x label: more room below each row
-        from brim_cli.simulation.run import _margins_in_inches
+        from brim_cli.simulation.figures import margins_in_inches
 
-        _margins_in_inches(figure, len(terms), columns, left=0.62, right=0.15, bottom=0.45,
-                           top=0.5, between_columns=0.75, between_rows=0.7)
+        margins_in_inches(figure, len(terms), columns, left=0.62, right=0.15, bottom=0.45,
+                          top=0.5, between_columns=0.75, between_rows=0.7)
         figure.savefig(path, dpi=90)
     finally:
         plt.close(figure)

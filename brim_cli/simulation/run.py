@@ -10,8 +10,6 @@ folder, which ``brim simulate`` moves into place only when all are made.
 
 from __future__ import annotations
 
-import csv
-import io
 import json
 import math
 import platform
@@ -32,7 +30,9 @@ from brim_cli.model_files.sources import Diagnostic, FileError
 from brim_cli.naming import symbol_name
 from brim_cli.simulation.controllers import (
     ControllerError, SignalContext, bind_inputs, controller_from_dict)
+from brim_cli.simulation.figures import margins_in_inches
 from brim_cli.simulation.simulator import InitializationError, SimulationResult, Simulator
+from brim_cli.simulation.tables import csv_text, trajectory_table
 
 __all__ = ["PreparedRun", "prepare", "prepare_recorded", "write_animation", "write_results"]
 
@@ -254,26 +254,6 @@ def simulator_for(numeric: Any, motion: Any, values: dict[sm.Basic, float],
     return simulator
 
 
-def _trajectory_table(run: PreparedRun, result: SimulationResult) -> tuple[list[str], np.ndarray]:
-    simulator, numeric = run.simulator, run.simulator.numeric
-    inputs = simulator.input_history(result.t, result.x)
-    p = simulator._p
-    columns = ["t", *[symbol_name(s) for s in numeric.state], *[symbol_name(r) for r in numeric.inputs]]
-    blocks = [result.t[None, :], result.x, inputs]
-    if numeric.reactions:
-        forces = np.array([numeric.engine.reaction_forces(t, x, r, p)
-                           for t, x, r in zip(result.t, result.x.T, inputs.T)]).T
-        columns += [symbol_name(r) for r in numeric.reactions]
-        blocks.append(forces)
-    kinetic = [numeric.kinetic_energy(t, x, r, p) for t, x, r in
-               zip(result.t, result.x.T, inputs.T)]
-    potential = [numeric.potential_energy(t, x, p, r) for t, x, r in
-                 zip(result.t, result.x.T, inputs.T)]
-    columns += ["kinetic_energy", "potential_energy"]
-    blocks += [np.array([kinetic]), np.array([potential])]
-    return columns, np.vstack(blocks)
-
-
 ENERGY_COLUMNS = {
     "kinetic_energy": "Kinetic energy u^T M u / 2 of every body.",
     "potential_energy": "Potential energy: gravity's (zero with every coordinate at zero) "
@@ -300,27 +280,6 @@ def column_descriptions(run: PreparedRun, columns: list[str]) -> list[dict[str, 
             out.append({"name": name, "unit": units.get(name),
                         "description": built.describe(symbol) if symbol is not None else ""})
     return out
-
-
-def _csv_text(columns: list[str], table: np.ndarray) -> str:
-    buffer = io.StringIO()
-    writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(columns)
-    for row in table.T:
-        writer.writerow([repr(float(v)) for v in row])
-    return buffer.getvalue()
-
-
-def _margins_in_inches(figure: Any, rows: int, columns: int, *, left: float, right: float,
-                       bottom: float, top: float, between_columns: float,
-                       between_rows: float) -> None:
-    """``subplots_adjust`` with every margin and gap given in inches."""
-    width, height = figure.get_size_inches()
-    axes_width = (width - left - right - (columns - 1) * between_columns) / columns
-    axes_height = (height - bottom - top - (rows - 1) * between_rows) / rows
-    figure.subplots_adjust(left=left / width, right=1 - right / width, bottom=bottom / height,
-                           top=1 - top / height, wspace=between_columns / axes_width,
-                           hspace=between_rows / axes_height)
 
 
 def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun) -> list[str]:
@@ -361,8 +320,8 @@ def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun
                         fontsize=10)
         # Margins in inches instead of tight_layout, which measures every tick label
         # (half the plotting time) to arrive at nearly the same margins every time.
-        _margins_in_inches(figure, rows, columns_, left=0.62, right=0.12, bottom=0.42,
-                           top=0.5, between_columns=0.72, between_rows=0.4)
+        margins_in_inches(figure, rows, columns_, left=0.62, right=0.12, bottom=0.42,
+                          top=0.5, between_columns=0.72, between_rows=0.4)
         figure.savefig(folder / filename, dpi=90)
         plt.close(figure)
         written.append(filename)
@@ -522,8 +481,8 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
     scratch.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     notes: list[str] = []
-    columns, table = _trajectory_table(run, result)
-    files = {"trajectory.csv": _csv_text(columns, table)}
+    columns, table = trajectory_table(run.simulator, result)
+    files = {"trajectory.csv": csv_text(columns, table)}
     for name, text in files.items():
         (scratch / name).write_text(text, encoding="utf-8")
     made = list(files)

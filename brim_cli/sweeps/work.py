@@ -119,7 +119,8 @@ def _eigenvalues(payload: SweepPayload, point: dict[str, Any]) -> dict[str, Any]
 
 def _simulation(payload: SweepPayload, point: dict[str, Any]) -> dict[str, Any]:
     from brim_cli.model_files.sources import Diagnostic, FileError, Location, format_path
-    from brim_cli.simulation.run import PreparedRun, _csv_text, _trajectory_table, simulator_for
+    from brim_cli.simulation.run import PreparedRun, simulator_for
+    from brim_cli.simulation.tables import csv_text, trajectory_table
 
     numeric = payload.numeric
     values = payload.values_for(point["parameters"])
@@ -152,8 +153,8 @@ def _simulation(payload: SweepPayload, point: dict[str, Any]) -> dict[str, Any]:
     if result.status == "failed":
         outcome["error"] = result.message
     if payload.save_trajectories:
-        columns, table = _trajectory_table(run, result)
-        outcome["trajectory_csv"] = _csv_text(columns, table)
+        columns, table = trajectory_table(simulator, result)
+        outcome["trajectory_csv"] = csv_text(columns, table)
     return outcome
 
 
