@@ -37,7 +37,8 @@ def trajectory_table(simulator: Simulator, result: SimulationResult
     numeric = simulator.numeric
     inputs = simulator.input_history(result.t, result.x)
     p = simulator._p
-    columns = ["t", *[symbol_name(s) for s in numeric.state], *[symbol_name(r) for r in numeric.inputs]]
+    columns = ["t", *[symbol_name(s) for s in numeric.state],
+               *[symbol_name(r) for r in numeric.inputs]]
     blocks = [result.t[None, :], result.x, inputs]
     if numeric.reactions:
         forces = np.array([numeric.engine.reaction_forces(t, x, r, p)
