@@ -222,18 +222,19 @@ def test_idas_chooses_new_algebraic_states_where_the_old_ones_fail(rider_file_ru
                                                                    monkeypatch):
     """Started on the rider's declared dependent states, IDAS fails at the left arm's
     singular configuration (0.27 s) and goes on with better ones from the last output."""
-    from brim_cli.simulation.integrators import CompiledIntegration, _dependent
+    from brim_cli.simulation.algebraic_states import AlgebraicStates, declared_dependent
+    from brim_cli.simulation.integrators import CompiledIntegration
 
     run, grid, reference = rider_file_run
-    best = CompiledIntegration._split
-    declared = tuple(_dependent(run.simulator.numeric))
+    best = AlgebraicStates.best
+    declared = tuple(declared_dependent(run.simulator.numeric))
     calls = []
 
     def declared_first(self, jacobian):
         calls.append(1)
         return declared if len(calls) == 1 else best(self, jacobian)
 
-    monkeypatch.setattr(CompiledIntegration, "_split", declared_first)
+    monkeypatch.setattr(AlgebraicStates, "best", declared_first)
     sim = run.simulator
     integration = CompiledIntegration(sim.numeric, sim._p, sim.inputs, "idas", 1e-10, 1e-10)
     outcome = integration.run(grid[:51], sim.x0)  # 0.5 s: one block

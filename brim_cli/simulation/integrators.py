@@ -48,12 +48,8 @@ from the output before.
 
 from __future__ import annotations
 
-import contextlib
-import io
 import os
-import re
-import tempfile
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -62,15 +58,14 @@ import sympy as sm
 
 from brim_cli import interrupts
 from brim_cli.naming import symbol_name
+from brim_cli.simulation.algebraic_states import AlgebraicStates, declared_dependent
+from brim_cli.simulation.consistency import ConsistentOutputs
 from brim_cli.simulation.controllers import NotSymbolic, StatefulInput, SymbolicSignals
+from brim_cli.simulation.stepping import BlockStepping
+from brim_cli.simulation.sundials import solver_message
 
 __all__ = ["COMPILED_SOLVERS", "CompiledIntegration", "IntegrationOutcome"]
 
-# IDAS: the algebraic states are chosen again when the current choice is this many
-# times worse conditioned than the best (a factor, so that two choices of about the
-# same condition do not alternate), at most this many times in a run
-_RESPLIT, _MAX_SPLITS = 10.0, 50
-_FIRST_BLOCK, _BLOCK = 50, 200  # output times per integrator call
 # What a CompiledIntegration given ``shared`` takes from an earlier one of the same set-up
 _SHARED = ("dependent", "independent", "_inputs_of", "_rhs_of", "native", "_ode", "_dae",
            "_consistent", "_integrators", "_symbols", "_daes")
@@ -94,6 +89,58 @@ class IntegrationOutcome:
     events: list[dict[str, Any]] = field(default_factory=list)
     # IDAS: the algebraic states from each time on ({"t", "condition", "dependent"})
     algebraic_states: list[dict[str, Any]] = field(default_factory=list)
+
+
+class InputExpressions:
+    """The inputs of a compiled integration as CasADi expressions of ``t`` and ``x``.
+
+    Every input with a symbolic form (the controllers of model files) becomes part
+    of the integrator's graph (``path == "compiled"``), with the controllers'
+    internal states ``z`` and their rates ``z_rate`` beside the model's. Where one
+    is a plain Python function, all are called back from the integrator instead
+    (``path == "python inputs"``, through ``callback``), unless that is refused.
+
+    Raises
+    ------
+    NotSymbolic
+        When an input has no symbolic form and ``require_compiled`` is set, or
+        an input without one has internal states (they cannot be called back).
+    """
+
+    def __init__(self, numeric: Any,
+                 inputs: Mapping[sm.Basic, Callable[[float, np.ndarray], float]],
+                 t: Any, x: Any, require_compiled: bool = False) -> None:
+        import casadi
+
+        self.t, self.x = t, x
+        n = numeric.n_q + numeric.n_u
+        functions = {symbol_name(r): f for r, f in inputs.items()}
+        names = [symbol_name(r) for r in numeric.inputs]
+        signals = SymbolicSignals([symbol_name(s) for s in numeric.state], functions, t, x)
+        self.path, self.note = "compiled", ""
+        self.callback: Any = None
+        try:
+            r = casadi.vertcat(*[signals.input(name) for name in names]) if names \
+                else casadi.MX(0, 1)
+        except NotSymbolic as exc:
+            if require_compiled:
+                raise NotSymbolic(f"{exc}; the compiled path was required: give it a "
+                                  "symbolic form (a model-file controller, or a function "
+                                  "with a .symbolic attribute), or allow the slower path "
+                                  "(require_compiled=False)") from None
+            stateful = [name for name, f in functions.items() if isinstance(f, StatefulInput)]
+            if stateful:
+                raise NotSymbolic(f"{exc}, and {', '.join(stateful)} have internal states: "
+                                  "give every input a symbolic form, or use the "
+                                  "'projection' solver") from None
+            self.path, self.note = "python inputs", f"{exc}: called back from the integrator"
+            signals.states, signals.rates = [], []
+            self.callback = _InputCallback(numeric, inputs, n)
+            r = self.callback(t, x) if names else casadi.MX(0, 1)
+        self.r = r
+        self.n_states = len(signals.states)
+        self.z = casadi.vertcat(*signals.states) if signals.states else casadi.MX(0, 1)
+        self.z_rate = casadi.vertcat(*signals.rates) if signals.rates else casadi.MX(0, 1)
 
 
 class CompiledIntegration:
@@ -135,48 +182,20 @@ class CompiledIntegration:
         self.numeric, self.solver = numeric, solver
         self.p = np.asarray(p, dtype=float)
         self.rtol, self.atol, self.max_step = float(rtol), float(atol), float(max_step)
-        self.splits: list[dict[str, Any]] = []  # IDAS: the algebraic states chosen in run()
+        self._algebraic = AlgebraicStates(numeric)  # IDAS: the choices of run()
         n = numeric.n_q + numeric.n_u
         self.n = n
         t, x = casadi.MX.sym("t"), casadi.MX.sym("x", n)
         p_sym = casadi.MX.sym("p", len(self.p))
-        functions = {symbol_name(r): f for r, f in inputs.items()}
-        names = [symbol_name(r) for r in numeric.inputs]
-        signals = SymbolicSignals([symbol_name(s) for s in numeric.state], functions, t, x)
-        self.path, self.note = "compiled", ""
-        try:
-            r = casadi.vertcat(*[signals.input(name) for name in names]) if names \
-                else casadi.MX(0, 1)
-        except NotSymbolic as exc:
-            if require_compiled:
-                raise NotSymbolic(f"{exc}; the compiled path was required: give it a "
-                                  "symbolic form (a model-file controller, or a function "
-                                  "with a .symbolic attribute), or allow the slower path "
-                                  "(require_compiled=False)") from None
-            stateful = [name for name, f in functions.items() if isinstance(f, StatefulInput)]
-            if stateful:
-                raise NotSymbolic(f"{exc}, and {', '.join(stateful)} have internal states: "
-                                  "give every input a symbolic form, or use the "
-                                  "'projection' solver") from None
-            self.path, self.note = "python inputs", f"{exc}: called back from the integrator"
-            signals.states, signals.rates = [], []
-            self._callback = _InputCallback(numeric, inputs, n)
-            r = self._callback(t, x) if names else casadi.MX(0, 1)
-        self.n_controller_states = len(signals.states)
-        z = casadi.vertcat(*signals.states) if signals.states else casadi.MX(0, 1)
-        z_rate = casadi.vertcat(*signals.rates) if signals.rates else casadi.MX(0, 1)
+        signals = InputExpressions(numeric, inputs, t, x, require_compiled)
+        self.path, self.note = signals.path, signals.note
+        if signals.callback is not None:
+            self._callback = signals.callback
+        r, z, z_rate = signals.r, signals.z, signals.z_rate
+        self.n_controller_states = signals.n_states
         key = None
         if shared is not None and self.path == "compiled":
-            # What a set-up is made of: the equations (this object; the entry keeps it,
-            # so its id is not reused), the inputs and the controller states' rates as
-            # expressions (their constants exactly, as serialized), the number of
-            # parameters, the solver and its tolerances. The parameter values and the
-            # start are not in it: they are inputs of its functions.
-            import hashlib
-
-            signal_function = casadi.Function("brim_signals", [t, x, z], [r, z_rate])
-            key = (id(numeric), solver, self.rtol, self.atol, self.max_step, len(self.p),
-                   hashlib.sha256(signal_function.serialize().encode()).hexdigest())
+            key = self._setup_key(signals)
             made = shared.get(key)
             if made is not None and made[0] is numeric:
                 self.__dict__.update(made[1])
@@ -186,6 +205,21 @@ class CompiledIntegration:
             if len(shared) >= 8:  # a sweep of controller settings: keep memory flat
                 shared.pop(next(iter(shared)))
             shared[key] = (numeric, {name: getattr(self, name) for name in _SHARED})
+
+    def _setup_key(self, signals: InputExpressions) -> tuple:
+        """What a set-up is made of: the equations (this object; the entry keeps it,
+        so its id is not reused), the inputs and the controller states' rates as
+        expressions (their constants exactly, as serialized), the number of
+        parameters, the solver and its tolerances. The parameter values and the
+        start are not in it: they are inputs of its functions."""
+        import hashlib
+
+        import casadi
+
+        t, x, z = signals.t, signals.x, signals.z
+        signal_function = casadi.Function("brim_signals", [t, x, z], [signals.r, signals.z_rate])
+        return (id(self.numeric), self.solver, self.rtol, self.atol, self.max_step, len(self.p),
+                hashlib.sha256(signal_function.serialize().encode()).hexdigest())
 
     def _make(self, numeric: Any, t: Any, x: Any, z: Any, r: Any, z_rate: Any,
               p_sym: Any) -> None:
@@ -198,14 +232,14 @@ class CompiledIntegration:
         # The stored functions: no graph is built when they are on disk (0.8 s for the
         # tutorial bicycle-rider, see brim_cli.dynamics.function_store)
         xdot = model_function(numeric, "rhs")(t, x, r, p_sym)
-        declared = _dependent(numeric)
+        declared = declared_dependent(numeric)
         self._inputs_of = casadi.Function("inputs", [t, x, z, p_sym], [r])
         self._rhs_of = casadi.Function("xdot", [t, x, z, p_sym], [xdot])
         self.native = False
         self._ode = None
         self._symbols = (t, x, z, p_sym, xdot, z_rate)
         self._daes: dict[tuple[int, ...], dict[str, Any]] = {}
-        self.dependent = declared  # the algebraic states of IDAS: see _split
+        self.dependent = declared  # the algebraic states of IDAS: choose_algebraic_states
         self.independent = [i for i in range(n) if i not in declared]
         if self.solver == "cvodes" or not declared:
             self._dae = self._shifted({"x": casadi.vertcat(x, z), "t": t, "p": p_sym,
@@ -214,7 +248,7 @@ class CompiledIntegration:
             self._use_split(tuple(declared))  # until run() chooses at the start
         if self.path == "compiled" and "alg" not in self._dae:
             self._ode = self._native_ode()
-        self._consistent = _ConsistentOutputs(numeric, declared)
+        self._consistent = ConsistentOutputs(numeric, declared)
         self._integrators: dict[tuple, Any] = {}
 
     def _shifted(self, dae: dict[str, Any]) -> dict[str, Any]:
@@ -237,7 +271,7 @@ class CompiledIntegration:
         The differential states are the others: their rates are those of the ODE,
         and the algebraic ones are defined by all the constraints ``h(q) = 0``,
         ``A(q) u + b = 0``, an index-1 DAE wherever the constraint Jacobian is
-        nonsingular in them (see `_split`)."""
+        nonsingular in them (see `AlgebraicStates.best`)."""
         import casadi
 
         from brim_cli.dynamics.function_store import model_function
@@ -263,66 +297,25 @@ class CompiledIntegration:
         self._dae = dae
         self.dependent, self.independent = list(dependent), independent
 
-    def _split(self, jacobian: np.ndarray) -> tuple[int, ...]:
-        """The best-conditioned choice of algebraic states where the constraint
-        Jacobian ``d[h; A u + b]/dx`` is ``jacobian``.
-
-        The holonomic constraints depend on the coordinates only, so the Jacobian
-        of the algebraic equations in the algebraic states is block triangular,
-        ``[dh/dq_d, 0; dv/dq_d, A_d]``: nonsingular when both diagonal blocks are.
-        Each block takes the columns a QR factorization with column pivoting
-        takes first (of ``dh/dq`` as many as the model has dependent coordinates,
-        of ``A`` as many as it has dependent speeds). The model's declared
-        dependent states (those its initial conditions are solved for) are one
-        such choice, but a fixed one becomes singular where a closed loop passes a
-        configuration in which those coordinates cannot move the loop's end: the
-        tutorial rider's left arm, whose shoulder flexion and rotation are
-        dependent, at 0.27, 1.25, 1.72, 2.03 and 2.47 s of its 2.5 s (condition
-        numbers up to 1.3e5 on a 1 ms grid, against 15 at the start; IDAS failed
-        at those times). The pivoted choice (the steer angle instead of the left
-        shoulder's rotation) stays below 60 over the run.
-        """
-        nq, nh = self.numeric.n_q, self.numeric.n_holonomic
-        declared = _dependent(self.numeric)
-        n_coordinates = sum(1 for i in declared if i < nq)
-        coordinates = _pivoted_columns(jacobian[:nh, :nq], n_coordinates)
-        speeds = _pivoted_columns(jacobian[nh:, nq:], len(declared) - n_coordinates)
-        return tuple(coordinates + [nq + i for i in speeds])
+    @property
+    def splits(self) -> list[dict[str, Any]]:
+        """IDAS: the algebraic states chosen in the last `run`, each from a time on
+        (see `AlgebraicStates.choices`)."""
+        return self._algebraic.choices
 
     def _constraint_jacobian(self, t: float, x: np.ndarray) -> np.ndarray:
         return np.asarray(self._consistent.constraints(t, x[:self.n], self.p)[1])
 
-    def _condition(self, jacobian: np.ndarray, split: Sequence[int]) -> float:
-        """Condition number of a split: the larger one of its two diagonal blocks."""
-        nq, nh = self.numeric.n_q, self.numeric.n_holonomic
-        coordinates = [i for i in split if i < nq]
-        speeds = [i - nq for i in split if i >= nq]
-        blocks = [jacobian[:nh, :nq][:, coordinates], jacobian[nh:, nq:][:, speeds]]
-        with np.errstate(all="ignore"):
-            values = [np.linalg.cond(b) for b in blocks if b.size]
-        worst = max(values, default=1.0)
-        return float(worst) if np.isfinite(worst) else np.inf
-
-    def _resplit(self, t: float, x: np.ndarray, failed: bool = False) -> bool:
-        """Choose the algebraic states again at ``(t, x)``: at the start, where the
-        current ones have become `_RESPLIT` times worse conditioned than the best,
-        or where IDAS failed with them (and the best differ); True when they
-        changed."""
-        if "alg" not in self._dae or len(self.splits) > _MAX_SPLITS:
+    def choose_algebraic_states(self, t: float, x: np.ndarray, failed: bool = False) -> bool:
+        """Choose the algebraic states again at ``(t, x)`` (`AlgebraicStates.choose`)
+        and make them those of the DAE; True when they changed."""
+        if "alg" not in self._dae or self._algebraic.exhausted:
             return False
-        jacobian = self._constraint_jacobian(t, x)
-        best = self._split(jacobian)
-        condition, current = self._condition(jacobian, best), np.inf
-        if self.splits:
-            if best == tuple(self.dependent):
-                return False
-            current = self._condition(jacobian, self.dependent)
-            if not failed and current < _RESPLIT * condition:
-                return False
+        best = self._algebraic.choose(t, self._constraint_jacobian(t, x), self.dependent,
+                                      failed)
+        if best is None:
+            return False
         self._use_split(best)
-        self.splits.append({"t": float(t),
-                            "condition": condition if np.isfinite(condition) else None,
-                            "dependent": [symbol_name(self.numeric.state[i]) for i in best]})
         return True
 
     def _native_ode(self, outputs: int = 250) -> Any:
@@ -366,8 +359,8 @@ class CompiledIntegration:
                            nonlinear_solver_iteration="functional")
         return options
 
-    def _integrate(self, t0: float, times: np.ndarray, y0: np.ndarray
-                   ) -> tuple[np.ndarray, dict[str, Any]]:
+    def integrate(self, t0: float, times: np.ndarray, y0: np.ndarray
+                  ) -> tuple[np.ndarray, dict[str, Any]]:
         """States (with controller states) at ``times``; raises RuntimeError on failure.
 
         Adams with functional iterations first; where it gives up (stiff springs, a
@@ -398,7 +391,7 @@ class CompiledIntegration:
                                                [float(v) for v in relative], options)
             except RuntimeError as exc:  # not a failure of the integration: say so
                 raise ValueError(f"cannot set up the {plugin} integrator: "
-                                 f"{_solver_message(exc)}") from None
+                                 f"{solver_message(exc)}") from None
             if len(self._integrators) < 16:
                 self._integrators[key] = integrator
         n, nz = self.n, self.n_controller_states
@@ -421,72 +414,17 @@ class CompiledIntegration:
             ) -> IntegrationOutcome:
         """Integrate from ``x0`` at ``grid[0]`` over the output times ``grid``.
 
-        The grid is integrated in blocks of output times, each one call of the
-        integrator taking a fraction of a second, so that Ctrl-C is acted on, the
-        progress is reported and a fall stops the run between blocks.
+        The grid is integrated in blocks of output times (`BlockStepping`), each one
+        call of the integrator taking a fraction of a second, so that Ctrl-C is acted
+        on, the progress is reported and a fall stops the run between blocks; the
+        outputs are then made consistent (`ConsistentOutputs`).
         """
         grid = np.asarray(grid, dtype=float)
         y0 = np.concatenate([np.asarray(x0, dtype=float), np.zeros(self.n_controller_states)])
-        status, message, steps, evaluations = "complete", "", 0, 0
-        columns, reached = [y0[:, None]], 0
-        fired: list[dict[str, Any]] = []
-        size = _FIRST_BLOCK
-        self.splits = []
-        self._resplit(grid[0], y0)  # IDAS: the best-conditioned algebraic states
-        while reached < len(grid) - 1 and status == "complete":
-            stop = min(reached + size, len(grid) - 1)
-            block = grid[reached:stop + 1]
-            failure = ""
-            if reached:
-                self._resplit(block[0], columns[-1][:, -1])
-            try:
-                with _captured_stderr() as printed:
-                    y, stats = self._integrate(block[0], block[1:], columns[-1][:, -1])
-            except RuntimeError as exc:  # keep what was reached; an event before it wins
-                interrupts.raise_if_pending()  # CasADi may report an interrupt as an error
-                good, y = self._last_good(block, columns[-1][:, -1], _failure_time(printed))
-                stats, stop, block = {}, reached + good, block[:good + 1]
-                last = y[:, -1] if good else columns[-1][:, -1]
-                # IDAS fails where its algebraic states stop being defined by the
-                # constraints: go on from the last output with better ones
-                if not self._resplit(grid[stop], last, failed=True):
-                    failure = (f"the {self.solver} solver failed after t = "
-                               f"{grid[stop]:.4f} s: {_solver_message(exc)}"
-                               f"{self._why(grid, stop, y, columns)}")
-            interrupts.raise_if_pending()
-            steps += int(stats.get("nsteps", 0))
-            evaluations += int(stats.get("nfevals", stats.get("nres", 0)))
-            previous = columns[-1][:, -1]
-            for name, function in events:
-                values = np.array([function(ti, yi[:self.n]) for ti, yi in zip(block[1:], y.T)])
-                crossed = np.flatnonzero(values <= 0)
-                if len(crossed):
-                    k = int(crossed[0])
-                    before = previous if k == 0 else y[:, k - 1]
-                    t_event, y_event = self._locate(function, block[k], before, block[k + 1],
-                                                    y[:, k])
-                    y = np.concatenate([y[:, :k], y_event[:, None]], axis=1)
-                    grid = np.append(grid[:reached + k + 1], t_event)
-                    status, message = name, f"event '{name}' at t = {t_event:.4f} s"
-                    fired = [{"name": name, "t": float(t_event)}]
-                    stop = reached + k + 1
-                    break
-            columns.append(y)
-            reached = stop
-            if failure and status == "complete":
-                status, message = "failed", failure
-            if progress is not None:
-                progress(float(grid[reached]))
-            # The blocks depend on the grid only, never on timings, so that a run
-            # gives the same numbers every time (a sweep's points on any worker):
-            # 50 outputs, then 200 at a time (one integrator set up for each size).
-            # Where they end is where CVODES restarts, which moves the outputs by
-            # the tolerance; an optimization started from a simulated guess can be
-            # that sensitive (equal blocks made docs/optimal_control.md's example
-            # stop converging), so the blocks stay as the tests were made with.
-            size = _BLOCK
-        y = np.concatenate(columns, axis=1)
-        grid = grid[:y.shape[1]]
+        self._algebraic.choices = []
+        self.choose_algebraic_states(grid[0], y0)  # IDAS: the best-conditioned ones
+        stepped = BlockStepping(self, events, progress).run(grid, y0)
+        grid, y, status, message = stepped.t, stepped.y, stepped.status, stepped.message
         x = y[:self.n]
         x, raw, final = self._consistent.outputs(grid, x, self.p, consistent)
         inputs = self._input_history(grid, x, y[self.n:])
@@ -498,21 +436,8 @@ class CompiledIntegration:
             # cannot take one step has one row, and brim simulate writes nothing)
             keep = max(int(np.argmin(finite)), 1)
             grid, x, inputs = grid[:keep], x[:, :keep], inputs[:, :keep]
-        return IntegrationOutcome(grid, x, inputs, status, message, raw, final, steps,
-                                  evaluations, fired, list(self.splits))
-
-    def _why(self, grid: np.ndarray, stop: int, y: np.ndarray, columns: list) -> str:
-        """Why the equations stopped, when it is that they cannot be evaluated beyond
-        the last output: their value a little later is not finite."""
-        last = y[:, -1] if y.shape[1] else columns[-1][:, -1]
-        step = grid[stop + 1] - grid[stop] if stop + 1 < len(grid) else 1e-3
-        with np.errstate(all="ignore"):
-            for fraction in (0.5, 1.0):
-                t = grid[stop] + fraction * step
-                if not np.all(np.isfinite(self._rates(t, last))):
-                    return (f" (the equations could not be evaluated: they are not finite at "
-                            f"t = {t:.4f} s)")
-        return ""
+        return IntegrationOutcome(grid, x, inputs, status, message, raw, final, stepped.steps,
+                                  stepped.evaluations, stepped.events, list(self.splits))
 
     def _input_history(self, grid: np.ndarray, x: np.ndarray, z: np.ndarray) -> np.ndarray:
         n_inputs = len(self.numeric.inputs)
@@ -521,240 +446,15 @@ class CompiledIntegration:
         mapped = self._inputs_of.map(len(grid))
         return np.asarray(mapped(grid[None, :], x, z, self.p)).reshape(n_inputs, len(grid))
 
-    def _last_good(self, grid: np.ndarray, y0: np.ndarray, failed_at: float | None
-                   ) -> tuple[int, np.ndarray]:
-        """The last output index reachable: the output before the time the solver
-        reported, else by bisection on shorter grids (each failing attempt is slow)."""
-        good, states = 0, np.zeros((len(y0), 0))
-        low, high = 1, len(grid) - 1  # grid[high] failed
-        if failed_at is not None:
-            before = int(np.searchsorted(grid, failed_at, side="left")) - 1
-            if before >= 1:
-                try:
-                    with _captured_stderr():
-                        y, _ = self._integrate(grid[0], grid[1:before + 1], y0)
-                    return before, y
-                except RuntimeError:
-                    high = before
-        for _ in range(6):  # a failing attempt is slow: at most 6
-            if low >= high:
-                break
-            middle = (low + high) // 2
-            try:
-                with _captured_stderr():
-                    y, _ = self._integrate(grid[0], grid[1:middle + 1], y0)
-            except RuntimeError:
-                high = middle
-            else:
-                good, states, low = middle, y, middle + 1
-        return good, states
-
-    def _locate(self, function: Callable, t0: float, y0: np.ndarray, t1: float,
-                y1: np.ndarray) -> tuple[float, np.ndarray]:
-        """Where ``function`` crosses zero between two outputs, and the state there."""
-        n = self.n
-        f0 = self._rates(t0, y0)
-        f1 = self._rates(t1, y1)
-        h = t1 - t0
-
-        def state(t: float) -> np.ndarray:  # cubic Hermite interpolant
-            s = (t - t0) / h
-            return ((2 * s**3 - 3 * s**2 + 1) * y0 + (s**3 - 2 * s**2 + s) * h * f0
-                    + (-2 * s**3 + 3 * s**2) * y1 + (s**3 - s**2) * h * f1)
-
-        low, high = t0, t1
-        for _ in range(60):
-            middle = 0.5 * (low + high)
-            if function(middle, state(middle)[:n]) > 0:
-                low = middle
-            else:
-                high = middle
-            if high - low < 1e-12 * max(1.0, abs(t1)):
-                break
-        t_event = high
-        try:
-            with _captured_stderr():
-                y, _ = self._integrate(t0, np.array([t_event]), y0)
-            return t_event, y[:, 0]
-        except RuntimeError:
-            return t_event, state(t_event)
-
-    def _rates(self, t: float, y: np.ndarray) -> np.ndarray:
+    def rates(self, t: float, y: np.ndarray) -> np.ndarray:
+        """Rates of the states with the inputs applied (zero for the controller states:
+        they are not needed exactly to locate an event)."""
         z = y[self.n:]
         xdot = np.asarray(self._rhs_of(t, y[:self.n], z, self.p)).reshape(-1)
         if not self.n_controller_states:
             return xdot
         # the controller states' rates are not needed exactly to locate an event
         return np.concatenate([xdot, np.zeros(self.n_controller_states)])
-
-
-@contextlib.contextmanager
-def _captured_stderr() -> Iterator[list[str]]:
-    """SUNDIALS' errors, kept from the terminal and given to the caller (the lines are
-    in the list after the block).
-
-    CasADi writes them to Python's ``sys.stderr``, which is not file descriptor 2
-    in a notebook or a pytest-xdist worker (there the failure time was lost and
-    `_last_good` bisected, 24 s for one failing attempt on the rider); what C code
-    writes to the descriptor itself is captured as well."""
-    lines: list[str] = []
-    text = io.StringIO()
-    try:
-        saved = os.dup(2)
-    except OSError:  # no file descriptor 2 (an embedded interpreter): Python's stream only
-        with contextlib.redirect_stderr(text):
-            yield lines
-        lines.extend(text.getvalue().splitlines())
-        return
-    with tempfile.TemporaryFile(mode="w+b") as sink:
-        os.dup2(sink.fileno(), 2)
-        try:
-            with contextlib.redirect_stderr(text):
-                yield lines
-        finally:
-            os.dup2(saved, 2)
-            os.close(saved)
-            sink.seek(0)
-            lines.extend(sink.read(100_000).decode("utf-8", "replace").splitlines())
-            lines.extend(text.getvalue().splitlines())
-
-
-_FAILED_AT = re.compile(r"At t\s*=\s*([-+0-9.eE]+)")
-
-
-def _failure_time(lines: list[str]) -> float | None:
-    times = [float(m.group(1)) for line in lines for m in [_FAILED_AT.search(line)] if m]
-    return min(times) if times else None
-
-
-def _solver_message(exc: Exception) -> str:
-    text = str(exc)
-    for marker in ("returned ", "Error in"):
-        if marker in text:
-            tail = text.rsplit(marker, 1)[-1].strip()
-            return tail.split(". Consult")[0].strip().strip('"') if marker == "returned " \
-                else text.splitlines()[-1].strip()
-    return text.splitlines()[-1].strip() if text else type(exc).__name__
-
-
-def _dependent(numeric: Any) -> list[int]:
-    """`CompiledModel.dependent` from the spec, without building the graph."""
-    spec, nq = numeric.spec, numeric.n_q
-    return [*spec.get("dependent_coordinates", []),
-            *[nq + i for i in spec.get("dependent_speeds", [])]]
-
-
-def _pivoted_columns(matrix: np.ndarray, count: int) -> list[int]:
-    """The ``count`` columns a QR factorization with column pivoting takes first
-    (Businger and Golub: each time the column of largest norm orthogonal to those
-    taken), in increasing order.
-
-    Examples
-    --------
-    >>> _pivoted_columns(np.array([[1.0, 0.0, 2.0], [0.0, 1e-9, 0.0]]), 2)
-    [1, 2]
-    """
-    rest = np.array(matrix, dtype=float)
-    chosen: list[int] = []
-    for _ in range(min(count, rest.shape[1])):
-        norms = np.einsum("ij,ij->j", rest, rest)
-        norms[chosen] = -1.0
-        k = int(np.argmax(norms))
-        chosen.append(k)
-        norm = np.sqrt(norms[k])
-        if norm > 0:
-            direction = rest[:, k] / norm
-            rest -= np.outer(direction, direction @ rest)
-    return sorted(chosen)
-
-
-class _ConsistentOutputs:
-    """Constraint residuals of many states at once, and the states moved onto the
-    constraints (least-norm Gauss-Newton steps, every output time in one mapped
-    evaluation)."""
-
-    def __init__(self, numeric: Any, dependent: list[int]) -> None:
-        self.dependent = dependent
-        from brim_cli.dynamics.function_store import model_function
-
-        self.n = numeric.n_q + numeric.n_u
-        self.constraints = model_function(numeric, "constraints")
-        self._mapped: dict[int, Any] = {}
-
-    def _map(self, count: int) -> Any:
-        """The constraints mapped over ``count`` states (kept: a sweep's points have
-        the same grid, and making a map costs about as much as evaluating it)."""
-        mapped = self._mapped.get(count)
-        if mapped is None:
-            if len(self._mapped) >= 8:
-                self._mapped.clear()
-            mapped = self._mapped[count] = self.constraints.map(count)
-        return mapped
-
-    def residual(self, grid: np.ndarray, x: np.ndarray, p: np.ndarray) -> float:
-        if not self.dependent or not len(grid):
-            return 0.0
-        mapped = self._map(len(grid))
-        return _largest(np.asarray(mapped(grid[None, :], x, p)[0]))
-
-    def outputs(self, grid: np.ndarray, x: np.ndarray, p: np.ndarray,
-                consistent: bool = True) -> tuple[np.ndarray, float, float]:
-        """The outputs, made consistent with ``consistent``, and the largest residual
-        before and after: the numbers of `residual`, `solve`, `residual`, without
-        evaluating again what the solve evaluated (its first residual is the one
-        before; when it stops on a residual, that is the one after)."""
-        if not self.dependent or not len(grid):
-            return x, 0.0, 0.0
-        if not consistent:
-            raw = self.residual(grid, x, p)
-            return x, raw, raw
-        x, first, last = self._steps(grid, x, p)
-        return x, _largest(first), (_largest(last) if last is not None else
-                                    self.residual(grid, x, p))
-
-    def solve(self, grid: np.ndarray, x: np.ndarray, p: np.ndarray,
-              tolerance: float = 1e-13, iterations: int = 8) -> np.ndarray:
-        """The nearest consistent states: Gauss-Newton steps of least norm in all
-        states, ``dx = -J^+ c`` (well conditioned wherever the constraints are
-        independent, unlike a solve for the dependent states alone, which is
-        singular where the split of the dependent states is: the rider's arms)."""
-        return self._steps(grid, x, p, tolerance, iterations)[0]
-
-    def _steps(self, grid: np.ndarray, x: np.ndarray, p: np.ndarray,
-               tolerance: float = 1e-13, iterations: int = 8
-               ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
-        """`solve`, with the residuals of the given states and of the states returned
-        (None when the last step was not evaluated)."""
-        x = np.array(x, dtype=float)
-        mapped = self._map(len(grid))
-        first = last = None
-        for _ in range(iterations):
-            residual, jacobian = (np.asarray(v) for v in mapped(grid[None, :], x, p))
-            if first is None:
-                first = residual
-            if not np.all(np.isfinite(residual)) or \
-                    np.max(np.abs(residual), initial=0.0) < tolerance:
-                last = residual
-                break
-            m, count = residual.shape[0], len(grid)
-            # every output at once: dx = -J^T (J J^T)^-1 c
-            blocks = jacobian.reshape(m, count, self.n).transpose(1, 0, 2)
-            gram = blocks @ blocks.transpose(0, 2, 1)
-            try:
-                weights = np.linalg.solve(gram, residual.T[:, :, None])
-            except np.linalg.LinAlgError:  # dependent constraints somewhere: one by one
-                weights = np.stack([np.linalg.lstsq(g, c, rcond=None)[0][:, None]
-                                    for g, c in zip(gram, residual.T)])
-            x -= (blocks.transpose(0, 2, 1) @ weights)[:, :, 0].T
-        if first is None:  # no step asked for
-            first = last = np.asarray(mapped(grid[None, :], x, p)[0])
-        return x, first, last
-
-
-def _largest(values: np.ndarray) -> float:
-    """The largest finite residual (nan when none is finite)."""
-    finite = values[np.isfinite(values)]
-    return float(np.max(np.abs(finite))) if finite.size else float("nan")
 
 
 def _callback_class() -> type:
