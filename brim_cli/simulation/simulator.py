@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -35,41 +34,13 @@ from brim_cli import interrupts
 from brim_cli.dynamics import (
     NumericEquationsOfMotion, SteadyStateError, form_eoms, parameter_vector, steady_state)
 from brim_cli.naming import symbol_name
-from brim_cli.simulation.controllers import StatefulInput
+from brim_cli.simulation.results import SimulationResult
 
 __all__ = ["InitializationError", "SimulationResult", "Simulator"]
 
 
 class InitializationError(ValueError):
     """The initial conditions cannot be made to satisfy the constraints."""
-
-
-@dataclass
-class SimulationResult:
-    """What `Simulator.solve` produced; ``status`` is "complete", an event name, or "failed"."""
-
-    t: np.ndarray
-    x: np.ndarray  # (n_states, n_times)
-    status: str = "complete"
-    message: str = ""
-    wall_time: float = 0.0
-    evaluations: int = 0
-    max_residual: float = 0.0
-    events: list[dict[str, Any]] = field(default_factory=list)
-    solver: str = ""  # "cvodes", "idas", or scipy's method with "projection"/"solve_ivp"
-    path: str = ""  # "compiled", "python inputs" (called back) or "python" (scipy)
-    raw_residual: float | None = None  # before the outputs were made consistent
-    inputs: np.ndarray | None = None  # (n_inputs, n_times) when the integrator gave them
-    steps: int = 0
-    note: str = ""
-    native: bool = False  # the integrator evaluated native (C) code
-    # IDAS: which states were algebraic from when (see brim_cli.simulation.integrators)
-    algebraic_states: list[dict[str, Any]] = field(default_factory=list)
-
-    @property
-    def complete(self) -> bool:
-        """Whether the whole time span was integrated."""
-        return self.status == "complete"
 
 
 class Simulator:
@@ -289,124 +260,21 @@ class Simulator:
                              f"{solver!r}.")
         if self._x0 is None:
             self.initialize()
-        times = np.asarray(t_span, dtype=float)
-        if t_eval is not None:
-            grid = np.asarray(t_eval, dtype=float)
-        elif times.size == 2:
-            step = 0.01
-            count = int(round((times[1] - times[0]) / step))
-            grid = np.linspace(times[0], times[0] + count * step, count + 1)
-            if grid[-1] < times[1] - 1e-12:
-                grid = np.append(grid, times[1])
-        else:
-            grid = times
-        if grid.size < 2 or np.any(np.diff(grid) <= 0):
-            raise ValueError("Output times must increase, at least two of them.")
+        grid = _output_grid(t_span, t_eval)
         if solver in ("cvodes", "idas", "dae"):
             return self._solve_compiled(grid, "idas" if solver == "dae" else solver, rtol,
                                         atol, max_step, progress, require_compiled)
-        counter = [0]
-        n = len(self._x0)
-        stateful = [f for f in self._inputs.values() if isinstance(f, StatefulInput)]
-        offsets = np.cumsum([0, *[f.n_states for f in stateful]])
+        return self._solve_scipy(grid, solver, method, rtol, atol, max_step, progress)
 
-        def unpack(y: np.ndarray) -> np.ndarray:
-            for f, start_, stop_ in zip(stateful, offsets[:-1], offsets[1:]):
-                f.z = y[n + start_:n + stop_]
-            return y[:n]
+    def _solve_scipy(self, grid: np.ndarray, solver: str, method: str, rtol: float,
+                     atol: float, max_step: float, progress: Callable[[float], None] | None
+                     ) -> SimulationResult:
+        from brim_cli.simulation.scipy_integration import ScipyIntegration
 
-        def rhs(t: float, y: np.ndarray) -> np.ndarray:
-            counter[0] += 1
-            x = unpack(y)
-            xdot = self.eval_rhs(t, x)
-            if not stateful:
-                return xdot
-            return np.concatenate([xdot, *[f.derivative(t, x) for f in stateful]])
-
-        def project(y: np.ndarray, t: float) -> np.ndarray:
-            return np.concatenate([self.project(y[:n], t), y[n:]])
-
-        y0 = np.concatenate([self._x0, np.zeros(offsets[-1])])
-
-        events = []
-        for name, function in self.events:
-            def event(t: float, y: np.ndarray, f=function) -> float:
-                return f(t, y[:n])
-            event.terminal = True  # type: ignore[attr-defined]
-            event.__name__ = name
-            events.append(event)
-        # scipy.integrate costs 0.5-1 s to import: only the scipy paths load it
-        from scipy.integrate import solve_ivp
-
-        start = time.perf_counter()
-        states = [y0.copy()]
-        reached = [grid[0]]
-        status, message, fired = "complete", "", []
-        if solver == "solve_ivp":
-            try:
-                solution = solve_ivp(rhs, (grid[0], grid[-1]), y0, method=method, rtol=rtol,
-                                     atol=atol, t_eval=grid, events=events or None,
-                                     max_step=max_step)
-            except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
-                solution = None  # without output times between, only the start is kept
-                status = "failed"
-                message = f"the equations could not be evaluated: {type(exc).__name__}: {exc}"
-            if solution is not None:
-                states = list(solution.y.T)
-                reached = list(solution.t)
-            if solution is not None and solution.status == 1:
-                index = next(i for i, e in enumerate(solution.t_events) if len(e))
-                status, message = self.events[index][0], \
-                    f"event '{self.events[index][0]}' at t = {solution.t_events[index][0]:.4f} s"
-                fired.append({"name": status, "t": float(solution.t_events[index][0])})
-            elif solution is not None and solution.status < 0:
-                status, message = "failed", solution.message
-        else:
-            x = y0.copy()
-            for t0, t1 in zip(grid[:-1], grid[1:]):
-                try:
-                    solution = solve_ivp(rhs, (t0, t1), x, method=method, rtol=rtol,
-                                         atol=atol, events=events or None, max_step=max_step)
-                except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
-                    status = "failed"
-                    message = f"the equations could not be evaluated after t = {t0:.4f} s: " \
-                              f"{type(exc).__name__}: {exc}"
-                    break
-                if solution.status < 0:
-                    status = "failed"
-                    message = f"the solver failed at t = {solution.t[-1]:.4f} s: " \
-                              f"{solution.message}"
-                    break
-                if solution.status == 1:
-                    index = next(i for i, e in enumerate(solution.t_events) if len(e))
-                    t_event = float(solution.t_events[index][0])
-                    x_event = project(solution.y_events[index][0], t_event)
-                    states.append(x_event)
-                    reached.append(t_event)
-                    status = self.events[index][0]
-                    message = f"event '{status}' at t = {t_event:.4f} s"
-                    fired.append({"name": status, "t": t_event})
-                    break
-                try:
-                    x = project(solution.y[:, -1], t1)
-                except np.linalg.LinAlgError as exc:
-                    status, message = "failed", f"the constraints became singular at t = " \
-                        f"{t1:.4f} s: {exc}"
-                    break
-                if not np.all(np.isfinite(x)):
-                    status, message = "failed", f"the state is not finite at t = {t1:.4f} s"
-                    break
-                states.append(x)
-                reached.append(t1)
-                if progress is not None:
-                    progress(t1)
-        y_all = np.array(states).T
-        x_all, t_all = y_all[:n], np.array(reached)
-        unpack(y_all[:, -1])
-        result = SimulationResult(
-            t_all, x_all, status, message, time.perf_counter() - start, counter[0],
-            max(self.residual(xi, ti) for ti, xi in zip(t_all, x_all.T)), fired,
-            solver=f"{method} ({solver})", path="python")
+        integration = ScipyIntegration(self.eval_rhs, self.project, self.residual,
+                                       self._inputs, self.events, method, rtol, atol,
+                                       max_step)
+        result = integration.run(grid, self._x0, solver, progress)
         self._result = result
         return result
 
@@ -447,3 +315,23 @@ class Simulator:
     def x(self) -> np.ndarray:
         """States of the last simulation, shape (n_states, n_times)."""
         return self.result.x
+
+
+def _output_grid(t_span: Sequence[float] | np.ndarray, t_eval: Sequence[float] | None
+                 ) -> np.ndarray:
+    """The output times of `Simulator.solve`: ``t_eval``, else every 0.01 s of a
+    ``(start, stop)`` span (and its stop), else the times given."""
+    times = np.asarray(t_span, dtype=float)
+    if t_eval is not None:
+        grid = np.asarray(t_eval, dtype=float)
+    elif times.size == 2:
+        step = 0.01
+        count = int(round((times[1] - times[0]) / step))
+        grid = np.linspace(times[0], times[0] + count * step, count + 1)
+        if grid[-1] < times[1] - 1e-12:
+            grid = np.append(grid, times[1])
+    else:
+        grid = times
+    if grid.size < 2 or np.any(np.diff(grid) <= 0):
+        raise ValueError("Output times must increase, at least two of them.")
+    return grid
