@@ -12,7 +12,7 @@ from brim_cli.dynamics import linearize
 from brim_cli.model_files import FileError, build_model, load_model_file
 from brim_cli.model_files.derive import derive
 from brim_cli.simulation.controllers import (
-    CONTROLLERS, ControllerError, SignalContext, StatefulInput, bind_inputs,
+    CONTROLLERS, Controller, ControllerError, SignalContext, StatefulInput, bind_inputs,
     controller_from_dict)
 from brim_cli.simulation.run import prepare
 
@@ -48,6 +48,34 @@ def test_every_controller_kind_is_in_the_schema():
     schema = json_schema_text()
     for kind in CONTROLLERS:
         assert f'"const": "{kind}"' in schema
+
+
+def test_a_controller_names_its_type_once_in_its_class_statement(monkeypatch):
+    from pydantic import BaseModel, ValidationError
+
+    monkeypatch.setitem(CONTROLLERS, "ramp", None)  # taken out of the registry afterwards
+
+    class Ramp(Controller, kind="ramp"):
+        """``slope * t + offset``."""
+
+        class Parameters(BaseModel):
+            slope: float
+            offset: float = 0.0
+
+    assert CONTROLLERS["ramp"] is Ramp and Ramp.kind == "ramp"
+    # the type that selects it comes first, then the declared settings in their order
+    assert list(Ramp.Parameters.model_fields) == ["type", "slope", "offset"]
+    assert Ramp.Parameters.__qualname__.endswith("Ramp.Parameters")
+    ramp = controller_from_dict({"type": "ramp", "slope": 2.0})
+    assert isinstance(ramp, Ramp) and ramp.parameters.offset == 0.0
+    with pytest.raises(ValidationError):
+        Ramp.Parameters(type="sine", slope=1.0)
+
+
+def test_every_registered_controller_is_chosen_by_its_type():
+    for kind, cls in CONTROLLERS.items():
+        assert cls.kind == kind and next(iter(cls.Parameters.model_fields)) == "type"
+        assert cls.Parameters.model_fields["type"].default == kind
 
 
 def test_lqr_holds_the_bicycle_up_below_the_stable_speed_range(tmp_path):

@@ -35,13 +35,13 @@ from typing import Any, ClassVar, Literal
 
 import numpy as np
 import sympy as sm
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, create_model
 
 from brim_cli.model_files.expressions import ExpressionError, parse_expression
 from brim_cli.naming import symbol_name
 
 __all__ = ["CONTROLLERS", "Controller", "ControllerError", "NotSymbolic", "SignalContext",
-           "SymbolicSignals", "bind_inputs", "controller_from_dict"]
+           "SymbolicSignals", "bind_inputs", "controller_from_dict", "typed_parameters"]
 
 
 class ControllerError(ValueError):
@@ -186,11 +186,32 @@ def _symbolic_clip(value: Any, limit: float | None) -> Any:
     return value if limit is None else casadi.fmin(casadi.fmax(value, -limit), limit)
 
 
+class _Params(BaseModel):
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)  # numbers are finite
+
+
+CONTROLLERS: dict[str, type[Controller]] = {}
+
+
 class Controller:
-    """Base of controllers: parameters in ``Parameters``, behaviour in `bind`."""
+    """Base of controllers: parameters in ``Parameters``, behaviour in `bind`.
+
+    A controller names its type in its class statement, ``class Sine(Controller,
+    kind="sine")``, and declares its settings in a nested ``Parameters`` (a
+    pydantic model). The type registers it in `CONTROLLERS` under that name,
+    and its ``Parameters`` get the field model files choose it with,
+    ``type: Literal["sine"]``, before their own (see `typed_parameters`).
+    """
 
     kind: ClassVar[str] = ""
     Parameters: ClassVar[type[BaseModel]]
+
+    def __init_subclass__(cls, kind: str = "", **options: Any) -> None:
+        super().__init_subclass__(**options)
+        if kind:
+            cls.kind = kind
+            cls.Parameters = typed_parameters(cls.__dict__["Parameters"], kind)
+            CONTROLLERS[kind] = cls
 
     def __init__(self, **parameters: Any) -> None:
         self.parameters = self.Parameters(**parameters)
@@ -203,30 +224,26 @@ class Controller:
         return f"{type(self).__name__}({self.parameters!r})"
 
 
-class _Params(BaseModel):
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)  # numbers are finite
-
-
-CONTROLLERS: dict[str, type[Controller]] = {}
-
-
-def _register(cls: type[Controller]) -> type[Controller]:
-    CONTROLLERS[cls.kind] = cls
-    return cls
+def typed_parameters(declared: type[BaseModel], kind: str) -> type[BaseModel]:
+    """``declared`` with the field ``type: Literal[kind] = kind`` first: what selects
+    the controller in a model file (the schema's discriminator)."""
+    fields: dict[str, Any] = {name: (info.annotation, info)
+                              for name, info in declared.model_fields.items()}
+    typed = create_model(declared.__name__, __base__=declared.__bases__[0],
+                         __module__=declared.__module__, __doc__=declared.__doc__,
+                         type=(Literal[kind], kind), **fields)
+    typed.__qualname__ = declared.__qualname__
+    return typed
 
 
 def _clip(value: float, limit: float | None) -> float:
     return value if limit is None else max(-limit, min(limit, value))
 
 
-@_register
-class Constant(Controller):
+class Constant(Controller, kind="constant"):
     """A constant input."""
 
-    kind = "constant"
-
     class Parameters(_Params):
-        type: Literal["constant"] = "constant"
         value: float
 
     def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
@@ -234,14 +251,10 @@ class Constant(Controller):
         return _with_symbolic(lambda t, x: value, lambda s: value)
 
 
-@_register
-class Expression(Controller):
+class Expression(Controller, kind="expression"):
     """An expression of ``t``, the states, other inputs and the parameters."""
 
-    kind = "expression"
-
     class Parameters(_Params):
-        type: Literal["expression"] = "expression"
         expression: str | float
 
     def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
@@ -276,14 +289,10 @@ class Expression(Controller):
                               symbolic)
 
 
-@_register
-class Sine(Controller):
+class Sine(Controller, kind="sine"):
     """``amplitude * sin(2 pi frequency t + phase) + offset``."""
 
-    kind = "sine"
-
     class Parameters(_Params):
-        type: Literal["sine"] = "sine"
         amplitude: float
         frequency: float = Field(description="Hz")
         phase: float = 0.0
@@ -300,14 +309,10 @@ class Sine(Controller):
             + p.offset)
 
 
-@_register
-class Chirp(Controller):
+class Chirp(Controller, kind="chirp"):
     """A sine sweeping linearly from ``f0`` to ``f1`` Hz over ``duration`` seconds."""
 
-    kind = "chirp"
-
     class Parameters(_Params):
-        type: Literal["chirp"] = "chirp"
         amplitude: float
         f0: float
         f1: float
@@ -328,14 +333,10 @@ class Chirp(Controller):
             2 * math.pi * (p.f0 * t + rate * t * t / 2)) + p.offset, symbolic)
 
 
-@_register
-class Step(Controller):
+class Step(Controller, kind="step"):
     """``initial`` before ``time``, ``value`` from then on."""
 
-    kind = "step"
-
     class Parameters(_Params):
-        type: Literal["step"] = "step"
         time: float
         value: float
         initial: float = 0.0
@@ -348,18 +349,14 @@ class Step(Controller):
                               lambda s: casadi.if_else(s.t >= p.time, p.value, p.initial))
 
 
-@_register
-class Proportional(Controller):
+class Proportional(Controller, kind="proportional"):
     """Saturated proportional feedback: ``clip(gain * (signal - reference))``.
 
     The tutorial's steer torque ``-10 * clip(roll_rate / 0.2, -1, 1)`` is
     ``gain: -50, saturation: 10`` on the roll rate.
     """
 
-    kind = "proportional"
-
     class Parameters(_Params):
-        type: Literal["proportional"] = "proportional"
         signal: str
         gain: float
         reference: float = 0.0
@@ -390,18 +387,14 @@ class StatefulInput:
         return self._derivative(t, x, self.z)
 
 
-@_register
-class PID(Controller):
+class PID(Controller, kind="pid"):
     """``kp e + ki integral(e) + kd de/dt`` of ``e = reference - signal``, saturated.
 
     The derivative uses ``rate`` (a signal, e.g. the speed of the coordinate);
     without it the derivative term must be 0.
     """
 
-    kind = "pid"
-
     class Parameters(_Params):
-        type: Literal["pid"] = "pid"
         signal: str
         kp: float = 0.0
         ki: float = 0.0
@@ -434,8 +427,7 @@ class PID(Controller):
             [p.reference - read(t, x)])), symbolic)
 
 
-@_register
-class LQR(Controller):
+class LQR(Controller, kind="lqr"):
     """Linear-quadratic state feedback about upright motion at ``speed``.
 
     The gains come from the linearization of the model (independent states
@@ -443,10 +435,7 @@ class LQR(Controller):
     input; the feedback acts on the deviation from the steady motion.
     """
 
-    kind = "lqr"
-
     class Parameters(_Params):
-        type: Literal["lqr"] = "lqr"
         speed: float = Field(description="Forward speed of the linearization, m/s.")
         q: float | list[float] = Field(default=1.0, description="State weights: one number "
                                        "or one per reduced state.")
@@ -497,14 +486,10 @@ class LQR(Controller):
                               symbolic)
 
 
-@_register
-class TimeSeries(Controller):
+class TimeSeries(Controller, kind="time_series"):
     """A column of a CSV file (with a header), interpolated linearly in time."""
 
-    kind = "time_series"
-
     class Parameters(_Params):
-        type: Literal["time_series"] = "time_series"
         file: str
         column: str
         time_column: str = "t"
