@@ -51,14 +51,14 @@ def test_every_controller_kind_is_in_the_schema():
 
 
 def test_a_controller_names_its_type_once_in_its_class_statement(monkeypatch):
-    from pydantic import BaseModel, ValidationError
+    from pydantic import ValidationError
 
     monkeypatch.setitem(CONTROLLERS, "ramp", None)  # taken out of the registry afterwards
 
     class Ramp(Controller, kind="ramp"):
         """``slope * t + offset``."""
 
-        class Parameters(BaseModel):
+        class Parameters:
             slope: float
             offset: float = 0.0
 

@@ -197,10 +197,11 @@ class Controller:
     """Base of controllers: parameters in ``Parameters``, behaviour in `bind`.
 
     A controller names its type in its class statement, ``class Sine(Controller,
-    kind="sine")``, and declares its settings in a nested ``Parameters`` (a
-    pydantic model). The type registers it in `CONTROLLERS` under that name,
-    and its ``Parameters`` get the field model files choose it with,
-    ``type: Literal["sine"]``, before their own (see `typed_parameters`).
+    kind="sine")``, and declares its settings in a nested ``class Parameters:``
+    as a pydantic model's fields are written (annotations, with defaults or
+    ``Field``). The type registers it in `CONTROLLERS` under that name, and
+    `typed_parameters` makes its ``Parameters`` the pydantic model of those
+    settings after the field model files choose it with, ``type: Literal["sine"]``.
     """
 
     kind: ClassVar[str] = ""
@@ -224,16 +225,31 @@ class Controller:
         return f"{type(self).__name__}({self.parameters!r})"
 
 
-def typed_parameters(declared: type[BaseModel], kind: str) -> type[BaseModel]:
-    """``declared`` with the field ``type: Literal[kind] = kind`` first: what selects
-    the controller in a model file (the schema's discriminator)."""
-    fields: dict[str, Any] = {name: (info.annotation, info)
-                              for name, info in declared.model_fields.items()}
-    typed = create_model(declared.__name__, __base__=declared.__bases__[0],
-                         __module__=declared.__module__, __doc__=declared.__doc__,
-                         type=(Literal[kind], kind), **fields)
-    typed.__qualname__ = declared.__qualname__
-    return typed
+def typed_parameters(declared: type, kind: str) -> type[BaseModel]:
+    """The pydantic model of a controller's declared settings, after the field
+    ``type: Literal[kind] = kind`` that selects the controller in a model file (the
+    schema's discriminator); finite numbers only, no other keys.
+
+    ``declared`` is a plain class of annotations and defaults, so that each
+    controller's model is built once, at import, as before.
+
+    Examples
+    --------
+    >>> class Parameters:
+    ...     gain: float
+    ...     reference: float = 0.0
+    >>> model = typed_parameters(Parameters, "proportional")
+    >>> list(model.model_fields)
+    ['type', 'gain', 'reference']
+    >>> model(type="proportional", gain=2.0)
+    Parameters(type='proportional', gain=2.0, reference=0.0)
+    """
+    namespace = vars(declared)
+    fields: dict[str, Any] = {name: (annotation, namespace.get(name, ...))
+                              for name, annotation in namespace.get("__annotations__", {}).items()}
+    return create_model(declared.__name__, __base__=_Params, __module__=declared.__module__,
+                        __qualname__=declared.__qualname__, __doc__=declared.__doc__,
+                        type=(Literal[kind], kind), **fields)
 
 
 def _clip(value: float, limit: float | None) -> float:
@@ -243,7 +259,7 @@ def _clip(value: float, limit: float | None) -> float:
 class Constant(Controller, kind="constant"):
     """A constant input."""
 
-    class Parameters(_Params):
+    class Parameters:
         value: float
 
     def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
@@ -254,7 +270,7 @@ class Constant(Controller, kind="constant"):
 class Expression(Controller, kind="expression"):
     """An expression of ``t``, the states, other inputs and the parameters."""
 
-    class Parameters(_Params):
+    class Parameters:
         expression: str | float
 
     def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
@@ -292,7 +308,7 @@ class Expression(Controller, kind="expression"):
 class Sine(Controller, kind="sine"):
     """``amplitude * sin(2 pi frequency t + phase) + offset``."""
 
-    class Parameters(_Params):
+    class Parameters:
         amplitude: float
         frequency: float = Field(description="Hz")
         phase: float = 0.0
@@ -312,7 +328,7 @@ class Sine(Controller, kind="sine"):
 class Chirp(Controller, kind="chirp"):
     """A sine sweeping linearly from ``f0`` to ``f1`` Hz over ``duration`` seconds."""
 
-    class Parameters(_Params):
+    class Parameters:
         amplitude: float
         f0: float
         f1: float
@@ -336,7 +352,7 @@ class Chirp(Controller, kind="chirp"):
 class Step(Controller, kind="step"):
     """``initial`` before ``time``, ``value`` from then on."""
 
-    class Parameters(_Params):
+    class Parameters:
         time: float
         value: float
         initial: float = 0.0
@@ -356,7 +372,7 @@ class Proportional(Controller, kind="proportional"):
     ``gain: -50, saturation: 10`` on the roll rate.
     """
 
-    class Parameters(_Params):
+    class Parameters:
         signal: str
         gain: float
         reference: float = 0.0
@@ -394,7 +410,7 @@ class PID(Controller, kind="pid"):
     without it the derivative term must be 0.
     """
 
-    class Parameters(_Params):
+    class Parameters:
         signal: str
         kp: float = 0.0
         ki: float = 0.0
@@ -435,7 +451,7 @@ class LQR(Controller, kind="lqr"):
     input; the feedback acts on the deviation from the steady motion.
     """
 
-    class Parameters(_Params):
+    class Parameters:
         speed: float = Field(description="Forward speed of the linearization, m/s.")
         q: float | list[float] = Field(default=1.0, description="State weights: one number "
                                        "or one per reduced state.")
@@ -489,7 +505,7 @@ class LQR(Controller, kind="lqr"):
 class TimeSeries(Controller, kind="time_series"):
     """A column of a CSV file (with a header), interpolated linearly in time."""
 
-    class Parameters(_Params):
+    class Parameters:
         file: str
         column: str
         time_column: str = "t"
