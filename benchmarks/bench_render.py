@@ -74,14 +74,14 @@ def _old_plotter_class() -> type:
 def old_plots(folder: Path, columns: list[str], table: np.ndarray, run: Any) -> None:
     import matplotlib.pyplot as plt
 
-    from brim_cli.simulation.run import _name
+    from brim_cli.naming import symbol_name
     from brim_cli.simulation.units import UNKNOWN, signal_units
 
     numeric = run.simulator.numeric
     units = signal_units(numeric, run.simulator._p)
-    groups = {"coordinates.png": [_name(s) for s in numeric.q],
-              "speeds.png": [_name(s) for s in numeric.u],
-              "inputs.png": [_name(r) for r in numeric.inputs]}
+    groups = {"coordinates.png": [symbol_name(s) for s in numeric.q],
+              "speeds.png": [symbol_name(s) for s in numeric.u],
+              "inputs.png": [symbol_name(r) for r in numeric.inputs]}
     t = table[0]
     for filename, names in groups.items():
         if not names:
