@@ -121,7 +121,7 @@ class ModelArtifact:
         record; every symbol of a built model)."""
         if self.built is not None:
             return self.built.describe(symbol)
-        from brim_cli.dynamics.stability import symbol_name
+        from brim_cli.naming import symbol_name
 
         return self.descriptions.get(symbol_name(symbol), "")
 

@@ -48,13 +48,13 @@ import hashlib
 import json
 import os
 import stat
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from brim_cli import limits
 from brim_cli.model_files.artifact import ModelArtifact
 from brim_cli.model_files.loader import LoadedFile
+from brim_cli.naming import symbol_name
 from brim_cli.store import DERIVATIONS, PREPARED, default_file_mode, installed, write_text
 
 __all__ = ["read_prepared", "record_key", "write_prepared"]
@@ -71,8 +71,6 @@ def _simulation_part(model: ModelArtifact) -> dict | None:
     """What a simulate run with the record needs of a built ``model`` (None when its
     values cannot be identified by name)."""
     import sympy as sm
-
-    from brim_cli.dynamics.stability import symbol_name
 
     built, numeric = model.require_built(), model.numeric
     keys = sorted(built.values, key=str)

@@ -15,9 +15,10 @@ Examples
 >>> import tempfile
 >>> from pathlib import Path
 >>> import sympy as sm
->>> from brim_cli.parameters.values import ParameterValues
+>>> from brim_cli.naming import symbol_name
+from brim_cli.parameters.values import ParameterValues
 >>> a, g = sm.symbols("a g")
->>> stored = StoredValues(Path(tempfile.mkdtemp()) / "k.json", name=str)
+>>> stored = StoredValues(Path(tempfile.mkdtemp()) / "k.json")
 >>> stored.write(ParameterValues({a: 1.5}), 9.81)
 >>> values, data_set = stored.read({"a": a})
 >>> dict(values), data_set.parameters
@@ -27,10 +28,10 @@ Examples
 from __future__ import annotations
 
 import json
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from brim_cli.naming import symbol_name
 from brim_cli.parameters.values import ParameterValues
 from brim_cli.store import write_text
 
@@ -55,13 +56,13 @@ class StoredValues:
     ----------
     path : Path
         The entry's file (`brim_cli.store.PARAMETERS` ``.path(key=...)``).
-    name : callable
-        The name of a symbol, as the model's table of known symbols has it.
+
+    Symbols are kept by `brim_cli.naming.symbol_name`, as the model's table of known
+    symbols names them.
     """
 
-    def __init__(self, path: Path, name: Callable[[Any], str]) -> None:
+    def __init__(self, path: Path) -> None:
         self.path = path
-        self.name = name
 
     def read(self, known: dict[str, Any]) -> tuple[ParameterValues, Any] | None:
         """The values (by the symbols of ``known``) and a data set with the entry's ``g``
@@ -79,7 +80,7 @@ class StoredValues:
 
     def write(self, values: ParameterValues, g: float | None) -> None:
         """Keep ``values`` and ``g`` (best effort: a cache only)."""
-        name = self.name
+        name = symbol_name
         try:
             data = {"values": {name(s): float(v) for s, v in values.items()},
                     "unavailable": {name(s): str(r) for s, r in values.unavailable.items()},

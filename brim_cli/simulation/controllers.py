@@ -35,12 +35,13 @@ from typing import Any, ClassVar, Literal
 
 import numpy as np
 import sympy as sm
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, create_model
 
 from brim_cli.model_files.expressions import ExpressionError, parse_expression
+from brim_cli.naming import symbol_name
 
 __all__ = ["CONTROLLERS", "Controller", "ControllerError", "NotSymbolic", "SignalContext",
-           "SymbolicSignals", "bind_inputs", "controller_from_dict"]
+           "SymbolicSignals", "bind_inputs", "controller_from_dict", "typed_parameters"]
 
 
 class ControllerError(ValueError):
@@ -79,8 +80,8 @@ class SignalContext:
         self.constants = dict(constants)
         self.base_dir = base_dir or Path.cwd()
         self.steady_state = steady_state
-        self.state_index = {_name(s): i for i, s in enumerate(numeric.state)}
-        self.input_names = [_name(r) for r in numeric.inputs]
+        self.state_index = {symbol_name(s): i for i, s in enumerate(numeric.state)}
+        self.input_names = [symbol_name(r) for r in numeric.inputs]
         self.functions: dict[str, Callable[[float, np.ndarray], float]] = {}
         self._evaluating: list[str] = []
         self.binding: str | None = None  # the input whose controller is being bound
@@ -117,11 +118,6 @@ class SignalContext:
         hint = f"; did you mean {' or '.join(map(repr, close))}?" if close else ""
         raise ControllerError(f"unknown signal {name!r}{hint} (signals are coordinates, "
                               "speeds and inputs by name)")
-
-
-def _name(symbol: sm.Basic) -> str:
-    return symbol.func.__name__ if isinstance(symbol, sm.core.function.AppliedUndef) \
-        else str(symbol)
 
 
 class NotSymbolic(ValueError):
@@ -190,11 +186,33 @@ def _symbolic_clip(value: Any, limit: float | None) -> Any:
     return value if limit is None else casadi.fmin(casadi.fmax(value, -limit), limit)
 
 
+class _Params(BaseModel):
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)  # numbers are finite
+
+
+CONTROLLERS: dict[str, type[Controller]] = {}
+
+
 class Controller:
-    """Base of controllers: parameters in ``Parameters``, behaviour in `bind`."""
+    """Base of controllers: parameters in ``Parameters``, behaviour in `bind`.
+
+    A controller names its type in its class statement, ``class Sine(Controller,
+    kind="sine")``, and declares its settings in a nested ``class Parameters:``
+    as a pydantic model's fields are written (annotations, with defaults or
+    ``Field``). The type registers it in `CONTROLLERS` under that name, and
+    `typed_parameters` makes its ``Parameters`` the pydantic model of those
+    settings after the field model files choose it with, ``type: Literal["sine"]``.
+    """
 
     kind: ClassVar[str] = ""
     Parameters: ClassVar[type[BaseModel]]
+
+    def __init_subclass__(cls, kind: str = "", **options: Any) -> None:
+        super().__init_subclass__(**options)
+        if kind:
+            cls.kind = kind
+            cls.Parameters = typed_parameters(cls.__dict__["Parameters"], kind)
+            CONTROLLERS[kind] = cls
 
     def __init__(self, **parameters: Any) -> None:
         self.parameters = self.Parameters(**parameters)
@@ -207,30 +225,41 @@ class Controller:
         return f"{type(self).__name__}({self.parameters!r})"
 
 
-class _Params(BaseModel):
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)  # numbers are finite
+def typed_parameters(declared: type, kind: str) -> type[BaseModel]:
+    """The pydantic model of a controller's declared settings, after the field
+    ``type: Literal[kind] = kind`` that selects the controller in a model file (the
+    schema's discriminator); finite numbers only, no other keys.
 
+    ``declared`` is a plain class of annotations and defaults, so that each
+    controller's model is built once, at import, as before.
 
-CONTROLLERS: dict[str, type[Controller]] = {}
-
-
-def _register(cls: type[Controller]) -> type[Controller]:
-    CONTROLLERS[cls.kind] = cls
-    return cls
+    Examples
+    --------
+    >>> class Parameters:
+    ...     gain: float
+    ...     reference: float = 0.0
+    >>> model = typed_parameters(Parameters, "proportional")
+    >>> list(model.model_fields)
+    ['type', 'gain', 'reference']
+    >>> model(type="proportional", gain=2.0)
+    Parameters(type='proportional', gain=2.0, reference=0.0)
+    """
+    namespace = vars(declared)
+    fields: dict[str, Any] = {name: (annotation, namespace.get(name, ...))
+                              for name, annotation in namespace.get("__annotations__", {}).items()}
+    return create_model(declared.__name__, __base__=_Params, __module__=declared.__module__,
+                        __qualname__=declared.__qualname__, __doc__=declared.__doc__,
+                        type=(Literal[kind], kind), **fields)
 
 
 def _clip(value: float, limit: float | None) -> float:
     return value if limit is None else max(-limit, min(limit, value))
 
 
-@_register
-class Constant(Controller):
+class Constant(Controller, kind="constant"):
     """A constant input."""
 
-    kind = "constant"
-
-    class Parameters(_Params):
-        type: Literal["constant"] = "constant"
+    class Parameters:
         value: float
 
     def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
@@ -238,20 +267,16 @@ class Constant(Controller):
         return _with_symbolic(lambda t, x: value, lambda s: value)
 
 
-@_register
-class Expression(Controller):
+class Expression(Controller, kind="expression"):
     """An expression of ``t``, the states, other inputs and the parameters."""
 
-    kind = "expression"
-
-    class Parameters(_Params):
-        type: Literal["expression"] = "expression"
+    class Parameters:
         expression: str | float
 
     def bind(self, context: SignalContext) -> Callable[[float, np.ndarray], float]:
         from brim_cli.dynamics.codegen import NumericFunction
 
-        constants = {_name(k): v for k, v in context.constants.items()}
+        constants = {symbol_name(k): v for k, v in context.constants.items()}
         used: dict[str, sm.Symbol] = {}
 
         def resolve(name: str) -> sm.Basic:
@@ -280,14 +305,10 @@ class Expression(Controller):
                               symbolic)
 
 
-@_register
-class Sine(Controller):
+class Sine(Controller, kind="sine"):
     """``amplitude * sin(2 pi frequency t + phase) + offset``."""
 
-    kind = "sine"
-
-    class Parameters(_Params):
-        type: Literal["sine"] = "sine"
+    class Parameters:
         amplitude: float
         frequency: float = Field(description="Hz")
         phase: float = 0.0
@@ -304,14 +325,10 @@ class Sine(Controller):
             + p.offset)
 
 
-@_register
-class Chirp(Controller):
+class Chirp(Controller, kind="chirp"):
     """A sine sweeping linearly from ``f0`` to ``f1`` Hz over ``duration`` seconds."""
 
-    kind = "chirp"
-
-    class Parameters(_Params):
-        type: Literal["chirp"] = "chirp"
+    class Parameters:
         amplitude: float
         f0: float
         f1: float
@@ -332,14 +349,10 @@ class Chirp(Controller):
             2 * math.pi * (p.f0 * t + rate * t * t / 2)) + p.offset, symbolic)
 
 
-@_register
-class Step(Controller):
+class Step(Controller, kind="step"):
     """``initial`` before ``time``, ``value`` from then on."""
 
-    kind = "step"
-
-    class Parameters(_Params):
-        type: Literal["step"] = "step"
+    class Parameters:
         time: float
         value: float
         initial: float = 0.0
@@ -352,18 +365,14 @@ class Step(Controller):
                               lambda s: casadi.if_else(s.t >= p.time, p.value, p.initial))
 
 
-@_register
-class Proportional(Controller):
+class Proportional(Controller, kind="proportional"):
     """Saturated proportional feedback: ``clip(gain * (signal - reference))``.
 
     The tutorial's steer torque ``-10 * clip(roll_rate / 0.2, -1, 1)`` is
     ``gain: -50, saturation: 10`` on the roll rate.
     """
 
-    kind = "proportional"
-
-    class Parameters(_Params):
-        type: Literal["proportional"] = "proportional"
+    class Parameters:
         signal: str
         gain: float
         reference: float = 0.0
@@ -394,18 +403,14 @@ class StatefulInput:
         return self._derivative(t, x, self.z)
 
 
-@_register
-class PID(Controller):
+class PID(Controller, kind="pid"):
     """``kp e + ki integral(e) + kd de/dt`` of ``e = reference - signal``, saturated.
 
     The derivative uses ``rate`` (a signal, e.g. the speed of the coordinate);
     without it the derivative term must be 0.
     """
 
-    kind = "pid"
-
-    class Parameters(_Params):
-        type: Literal["pid"] = "pid"
+    class Parameters:
         signal: str
         kp: float = 0.0
         ki: float = 0.0
@@ -438,8 +443,7 @@ class PID(Controller):
             [p.reference - read(t, x)])), symbolic)
 
 
-@_register
-class LQR(Controller):
+class LQR(Controller, kind="lqr"):
     """Linear-quadratic state feedback about upright motion at ``speed``.
 
     The gains come from the linearization of the model (independent states
@@ -447,10 +451,7 @@ class LQR(Controller):
     input; the feedback acts on the deviation from the steady motion.
     """
 
-    kind = "lqr"
-
-    class Parameters(_Params):
-        type: Literal["lqr"] = "lqr"
+    class Parameters:
         speed: float = Field(description="Forward speed of the linearization, m/s.")
         q: float | list[float] = Field(default=1.0, description="State weights: one number "
                                        "or one per reduced state.")
@@ -501,14 +502,10 @@ class LQR(Controller):
                               symbolic)
 
 
-@_register
-class TimeSeries(Controller):
+class TimeSeries(Controller, kind="time_series"):
     """A column of a CSV file (with a header), interpolated linearly in time."""
 
-    kind = "time_series"
-
-    class Parameters(_Params):
-        type: Literal["time_series"] = "time_series"
+    class Parameters:
         file: str
         column: str
         time_column: str = "t"

@@ -10,8 +10,6 @@ folder, which ``brim simulate`` moves into place only when all are made.
 
 from __future__ import annotations
 
-import csv
-import io
 import json
 import math
 import platform
@@ -29,12 +27,14 @@ from brim_cli import forked
 from brim_cli.model_files.artifact import ModelArtifact
 from brim_cli.model_files.loader import suggest
 from brim_cli.model_files.sources import Diagnostic, FileError
+from brim_cli.naming import symbol_name
 from brim_cli.simulation.controllers import (
     ControllerError, SignalContext, bind_inputs, controller_from_dict)
+from brim_cli.simulation.figures import margins_in_inches
 from brim_cli.simulation.simulator import InitializationError, SimulationResult, Simulator
+from brim_cli.simulation.tables import csv_text, trajectory_table
 
 __all__ = ["PreparedRun", "prepare", "write_animation", "write_results"]
-
 
 
 @dataclass
@@ -108,11 +108,6 @@ class PreparedRun:
             max_step=solver["max_step"] or np.inf, progress=progress)
 
 
-def _name(symbol: sm.Basic) -> str:
-    return symbol.func.__name__ if isinstance(symbol, sm.core.function.AppliedUndef) \
-        else str(symbol)
-
-
 def prepare(model: ModelArtifact) -> PreparedRun:
     """Set up the simulation of a model file's model.
 
@@ -166,7 +161,7 @@ def simulator_for(numeric: Any, motion: Any, values: dict[sm.Basic, float],
         raise FileError([locate(("parameters",), "no value for "
                                 f"{', '.join(sorted(map(str, missing)))}; give them in "
                                 "parameters.values")])
-    states = {_name(s): s for s in numeric.state}
+    states = {symbol_name(s): s for s in numeric.state}
     initial = dict(settings.get("initial_conditions") or {})
     speed = float(initial.pop("forward_speed", 0.0))
     guess = motion.guess(numeric, speed, values)
@@ -210,13 +205,13 @@ def simulator_for(numeric: Any, motion: Any, values: dict[sm.Basic, float],
         if exc.input_name and exc.key:
             where = (*where, exc.key)
         raise FileError([locate(where, str(exc))]) from None
-    simulator.inputs = {r: functions[_name(r)] for r in numeric.inputs}
+    simulator.inputs = {r: functions[symbol_name(r)] for r in numeric.inputs}
     simulator.initial_conditions = guess
     fall = settings.get("fall", {})
     if fall is not None and motion.roll is not None:
         limit = float((fall or {}).get("roll_limit", 1.0))
         index = motion.roll
-        roll = _name(numeric.state[index])
+        roll = symbol_name(numeric.state[index])
         fallen = starts_fallen(roll, float(guess.get(numeric.state[index], 0.0)), limit)
         if fallen:
             raise FileError([locate(
@@ -236,26 +231,6 @@ def simulator_for(numeric: Any, motion: Any, values: dict[sm.Basic, float],
     return simulator
 
 
-def _trajectory_table(run: PreparedRun, result: SimulationResult) -> tuple[list[str], np.ndarray]:
-    simulator, numeric = run.simulator, run.simulator.numeric
-    inputs = simulator.input_history(result.t, result.x)
-    p = simulator._p
-    columns = ["t", *[_name(s) for s in numeric.state], *[_name(r) for r in numeric.inputs]]
-    blocks = [result.t[None, :], result.x, inputs]
-    if numeric.reactions:
-        forces = np.array([numeric.engine.reaction_forces(t, x, r, p)
-                           for t, x, r in zip(result.t, result.x.T, inputs.T)]).T
-        columns += [_name(r) for r in numeric.reactions]
-        blocks.append(forces)
-    kinetic = [numeric.kinetic_energy(t, x, r, p) for t, x, r in
-               zip(result.t, result.x.T, inputs.T)]
-    potential = [numeric.potential_energy(t, x, p, r) for t, x, r in
-                 zip(result.t, result.x.T, inputs.T)]
-    columns += ["kinetic_energy", "potential_energy"]
-    blocks += [np.array([kinetic]), np.array([potential])]
-    return columns, np.vstack(blocks)
-
-
 ENERGY_COLUMNS = {
     "kinetic_energy": "Kinetic energy u^T M u / 2 of every body.",
     "potential_energy": "Potential energy: gravity's (zero with every coordinate at zero) "
@@ -270,7 +245,7 @@ def column_descriptions(run: PreparedRun, columns: list[str]) -> list[dict[str, 
 
     numeric = run.simulator.numeric
     units = signal_units(numeric, run.simulator._p)
-    by_name = {_name(s): s for s in [*numeric.state, *numeric.inputs, *numeric.reactions]}
+    by_name = {symbol_name(s): s for s in [*numeric.state, *numeric.inputs, *numeric.reactions]}
     out = []
     for name in columns:
         if name == "t":
@@ -285,27 +260,6 @@ def column_descriptions(run: PreparedRun, columns: list[str]) -> list[dict[str, 
     return out
 
 
-def _csv_text(columns: list[str], table: np.ndarray) -> str:
-    buffer = io.StringIO()
-    writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(columns)
-    for row in table.T:
-        writer.writerow([repr(float(v)) for v in row])
-    return buffer.getvalue()
-
-
-def _margins_in_inches(figure: Any, rows: int, columns: int, *, left: float, right: float,
-                       bottom: float, top: float, between_columns: float,
-                       between_rows: float) -> None:
-    """``subplots_adjust`` with every margin and gap given in inches."""
-    width, height = figure.get_size_inches()
-    axes_width = (width - left - right - (columns - 1) * between_columns) / columns
-    axes_height = (height - bottom - top - (rows - 1) * between_rows) / rows
-    figure.subplots_adjust(left=left / width, right=1 - right / width, bottom=bottom / height,
-                           top=1 - top / height, wspace=between_columns / axes_width,
-                           hspace=between_rows / axes_height)
-
-
 def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun) -> list[str]:
     import matplotlib
 
@@ -316,9 +270,9 @@ def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun
 
     numeric = run.simulator.numeric
     units = signal_units(numeric, run.simulator._p)
-    groups = {"coordinates.png": [_name(s) for s in numeric.q],
-              "speeds.png": [_name(s) for s in numeric.u],
-              "inputs.png": [_name(r) for r in numeric.inputs]}
+    groups = {"coordinates.png": [symbol_name(s) for s in numeric.q],
+              "speeds.png": [symbol_name(s) for s in numeric.u],
+              "inputs.png": [symbol_name(r) for r in numeric.inputs]}
     written = []
     t = table[0]
     for filename, names in groups.items():
@@ -344,8 +298,8 @@ def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun
                         fontsize=10)
         # Margins in inches instead of tight_layout, which measures every tick label
         # (half the plotting time) to arrive at nearly the same margins every time.
-        _margins_in_inches(figure, rows, columns_, left=0.62, right=0.12, bottom=0.42,
-                           top=0.5, between_columns=0.72, between_rows=0.4)
+        margins_in_inches(figure, rows, columns_, left=0.62, right=0.12, bottom=0.42,
+                          top=0.5, between_columns=0.72, between_rows=0.4)
         figure.savefig(folder / filename, dpi=90)
         plt.close(figure)
         written.append(filename)
@@ -503,8 +457,8 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
     scratch.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     notes: list[str] = []
-    columns, table = _trajectory_table(run, result)
-    files = {"trajectory.csv": _csv_text(columns, table)}
+    columns, table = trajectory_table(run.simulator, result)
+    files = {"trajectory.csv": csv_text(columns, table)}
     for name, text in files.items():
         (scratch / name).write_text(text, encoding="utf-8")
     made = list(files)
@@ -550,7 +504,7 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
         "duration_requested": float(settings["duration"]),
         "solver": run.solver,
         "output_step": float(settings.get("output_step", 0.01)),
-        "initial_state": {_name(s): v for s, v in
+        "initial_state": {symbol_name(s): v for s, v in
                           zip(run.simulator.numeric.state, run.simulator.x0.tolist())},
         "parameters": {str(k): v for k, v in sorted(model.values.items(), key=str)},
         "inputs": settings.get("inputs", {}),
