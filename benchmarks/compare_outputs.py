@@ -1,0 +1,357 @@
+"""Every command's outputs for every bundled model file: one revision against another.
+
+``run`` checks REV out into a detached git worktree in a temporary folder (removed
+afterwards) and runs ``brim`` from it (``PYTHONPATH`` set to that worktree, the
+python this script is started with, a fresh empty ``BRIM_CACHE_DIR``), writing for
+each step DIR/<command>/<target>/ with ``argv`` (the command line), ``exit_code``,
+``stdout``, ``stderr`` and, for commands with ``-o``, the folder ``output/``;
+DIR/manifest.json records the revision, the python, the scratch folder and the wall
+time of each step (it is not compared). ``diff`` compares two such trees.
+
+The steps, in this order, one cache for the whole run (so that the cached routes
+are taken as a user meets them):
+
+* for every file in models/ (YAML and TOML), sorted:
+  ``validate``; for files with a ``simulation:`` section ``simulate -o`` twice,
+  first with nothing cached (``simulate-cold``: derives, builds, records the file's
+  prepared record), then again (``simulate-cached``: from the prepared record, the
+  other route); ``derive -o`` (derived now for the files without a simulation, from
+  the cache for the others); ``describe-symbols`` plain and ``--json``;
+  ``eig --speeds 0:10:0.5 -o`` (every bundled file moves forward); ``check FILE``;
+  for the benchmark bicycle files (``benchmark_*``) ``linearize --speed 5`` plain,
+  ``--json`` and ``--csv``; for files with a ``sweep:`` section ``sweep -o`` with
+  ``--workers 2`` and again into a new folder with ``--workers 0`` (in-process);
+  ``optimize -o`` for paper_lane_change_1.yaml only;
+* ``check models`` and ``check --json models`` (the folder of golden files),
+  ``eig --bicycle Browser --rider Jason --speeds 0:10:0.5`` (plain and ``-o``),
+  ``schema``, ``list-components`` plain and ``--json``;
+* ``validate FILE`` for every file in tests/bad_models/, each alone (its own cache).
+
+Skipped, and why: ``optimize`` of paper_lane_change_2..6 (10-20 s each cold, and
+problem 1 already takes the whole route; the set would add about 2 minutes);
+``optimize --replay``, ``plot-sweep`` and ``cache`` (not per model file; ``cache``
+reports the machine's cache, which the redesign changes on purpose); ``--no-cache``
+variants (the same derivation as the cold run). Everything else in the list above
+runs; the whole run takes about 25 minutes on a shared 2-core machine.
+
+Settings that make a run repeatable: ``BRIM_NATIVE=1`` (native code built before
+each simulation: by default it is built only when a timing says it is worth it,
+or in the background for the next run, so whether a run uses it depends on the
+machine's load, and native and virtual-machine results may differ in the last
+bits) and ``BRIM_NATIVE_BACKGROUND=0``; ``COLUMNS=80``, ``TZ=UTC``,
+``MPLBACKEND=Agg``, ``TMPDIR`` inside the scratch folder; every other ``BRIM_*``
+variable is removed. Commands run in the worktree with relative paths
+(``models/x.yaml``, ``-o _outputs/...``, moved into DIR afterwards), so that the
+paths they print are the same in every run.
+
+``diff OLD NEW`` compares every file byte for byte, except (see ``VOLATILE``):
+the scratch folder's path is replaced by ``<scratch>`` in text files; in
+``stderr`` the timings (``in 1.2 s``, ``(3.1 s)``, ``2.0 s to set up``) are
+replaced by ``<time>``; in the JSON outputs listed in ``VOLATILE_KEYS`` those keys
+are removed before an exact comparison. PNG and GIF files are compared by bytes
+and reported separately. It prints one line per differing file and a summary,
+and exits 1 if anything differs (``--common``: only the steps present in both).
+
+Run::
+
+    python benchmarks/compare_outputs.py run --rev 6b87110 --out /work/compare/6b87110
+    python benchmarks/compare_outputs.py run --rev HEAD --out /tmp/compare-new
+    python benchmarks/compare_outputs.py diff /work/compare/6b87110 /tmp/compare-new
+
+``--models GLOB`` and ``--steps GLOB`` (repeatable) run a part (e.g. ``--models
+'rolling*' --steps 'validate' --steps 'simulate*'``); ``--no-bad-models`` skips the
+files of tests/bad_models/.
+"""
+
+from __future__ import annotations
+
+import argparse
+import fnmatch
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+OUTPUT = "{output}"  # stands for the step's output folder in an argv
+TIMEOUT = 1200.0  # seconds for one step; a step that takes longer is recorded as such
+OPTIMIZED = ("paper_lane_change_1.yaml",)
+# Environment variables that change what a run does; set or removed for every step.
+FIXED_ENVIRONMENT = {"BRIM_NATIVE": "1", "BRIM_NATIVE_BACKGROUND": "0", "COLUMNS": "80",
+                     "LINES": "25", "TZ": "UTC", "MPLBACKEND": "Agg",
+                     "PYTHONDONTWRITEBYTECODE": "1"}
+REMOVED_ENVIRONMENT = ("FORCE_COLOR", "NO_COLOR", "PY_COLORS", "CLICOLOR_FORCE", "TERM_PROGRAM")
+
+# What differs between two runs of the same revision, and is stripped before comparing.
+# JSON keys, by file name, removed wherever they occur in the document:
+VOLATILE_KEYS = {
+    # brim simulate, brim optimize: wall time of each phase of the run
+    "metadata.json": ("wall_time_s",),
+}
+# Patterns replaced in stderr (progress lines carry the time each phase took):
+STDERR_TIMINGS = (
+    re.compile(r"\b\d+(?:\.\d+)?(?:e[-+]?\d+)? ?(?:s|ms|us|min)\b(?= to set up)"),
+    re.compile(r"(?<=\bin )\d+(?:\.\d+)?(?:e[-+]?\d+)? ?(?:s|ms|us|min)\b"),
+    re.compile(r"(?<=\()\d+(?:\.\d+)?(?:e[-+]?\d+)? ?(?:s|ms|us|min)(?=\))"),
+)
+BINARY = (".png", ".gif")
+
+
+@dataclass
+class Step:
+    """One ``brim`` command: its folder DIR/<command>/<target> and its arguments."""
+
+    command: str
+    target: str
+    argv: list[str]
+    cache: str = "main"  # the name of the cache folder it runs with
+
+    @property
+    def folder(self) -> str:
+        return f"{self.command}/{self.target}"
+
+
+def _sections(path: Path) -> set[str]:
+    """The top-level keys of a model file (empty when it cannot be read)."""
+    try:
+        text = path.read_text()
+        data = tomllib.loads(text) if path.suffix == ".toml" else yaml.safe_load(text)
+    except Exception:  # noqa: BLE001 - a file brim rejects still gets its steps
+        return set()
+    return set(data) if isinstance(data, dict) else set()
+
+
+def model_steps(tree: Path, name: str) -> list[Step]:
+    """Every step of one file of models/, in the order they run."""
+    file = f"models/{name}"
+    sections = _sections(tree / file)
+    steps = [Step("validate", name, ["validate", file])]
+    if "simulation" in sections:
+        steps += [Step("simulate-cold", name, ["simulate", file, "-o", OUTPUT]),
+                  Step("simulate-cached", name, ["simulate", file, "-o", OUTPUT])]
+    steps += [Step("derive", name, ["derive", file, "-o", OUTPUT]),
+              Step("describe-symbols", name, ["describe-symbols", file]),
+              Step("describe-symbols-json", name, ["describe-symbols", file, "--json"]),
+              Step("eig", name, ["eig", file, "--speeds", "0:10:0.5", "-o", OUTPUT]),
+              Step("check", name, ["check", file])]
+    if name.startswith("benchmark_"):
+        speed = ["linearize", file, "--speed", "5"]
+        steps += [Step("linearize", name, speed),
+                  Step("linearize-json", name, [*speed, "--json"])]
+    if "sweep" in sections:
+        steps += [Step("sweep", name, ["sweep", file, "-o", OUTPUT, "--workers", "2"]),
+                  Step("sweep-in-process", name,
+                       ["sweep", file, "-o", OUTPUT, "--workers", "0"])]
+    if name in OPTIMIZED and "optimization" in sections:
+        steps.append(Step("optimize", name, ["optimize", file, "-o", OUTPUT]))
+    return steps
+
+
+def all_steps(tree: Path, bad_models: str) -> list[Step]:
+    """The steps of a whole run (module docstring), in order."""
+    names = sorted(p.name for p in (tree / "models").iterdir()
+                   if p.suffix in (".yaml", ".yml", ".toml") and p.is_file())
+    steps = [step for name in names for step in model_steps(tree, name)]
+    browser = ["eig", "--bicycle", "Browser", "--rider", "Jason", "--speeds", "0:10:0.5"]
+    steps += [Step("check-folder", "models", ["check", "models"]),
+              Step("check-folder-json", "models", ["check", "--json", "models"]),
+              Step("eig-bundled", "Browser-Jason", browser),
+              Step("eig-bundled-output", "Browser-Jason", [*browser, "-o", OUTPUT]),
+              Step("schema", "-", ["schema"]),
+              Step("list-components", "-", ["list-components"]),
+              Step("list-components-json", "-", ["list-components", "--json"])]
+    bad = [f"tests/bad_models/{p.name}" for p in sorted((tree / "tests" / "bad_models").iterdir())]
+    if bad_models == "each":
+        steps += [Step("validate-bad", Path(path).name, ["validate", path],
+                       cache=f"bad/{Path(path).name}") for path in bad]
+    elif bad_models == "together":
+        steps += [Step("validate-bad", "all", ["validate", *bad], cache="bad"),
+                  Step("validate-bad-json", "all", ["validate", "--json", *bad], cache="bad")]
+    return steps
+
+
+def _environment(tree: Path, cache: Path, scratch: Path) -> dict[str, str]:
+    environment = {key: value for key, value in os.environ.items()
+                   if not key.startswith("BRIM_") and key not in REMOVED_ENVIRONMENT}
+    environment.update(FIXED_ENVIRONMENT, PYTHONPATH=str(tree), BRIM_CACHE_DIR=str(cache),
+                       TMPDIR=str(scratch / "tmp"))
+    return environment
+
+
+def run_step(step: Step, tree: Path, scratch: Path, out: Path) -> float:
+    """Run one step in ``tree``; write its record into ``out``; returns its wall time."""
+    folder = out / step.folder
+    if folder.exists():
+        shutil.rmtree(folder)
+    folder.mkdir(parents=True)
+    relative = f"_outputs/{step.folder}/output"
+    argv = [relative if word == OUTPUT else word for word in step.argv]
+    (tree / relative).parent.mkdir(parents=True, exist_ok=True)
+    cache = scratch / "cache" / step.cache
+    cache.mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()
+    try:
+        done = subprocess.run([sys.executable, "-m", "brim_cli", *argv], cwd=tree,
+                              env=_environment(tree, cache, scratch), capture_output=True,
+                              stdin=subprocess.DEVNULL, timeout=TIMEOUT)
+        code, stdout, stderr = str(done.returncode), done.stdout, done.stderr
+    except subprocess.TimeoutExpired as exc:
+        code, stdout, stderr = f"timeout after {TIMEOUT:g} s", exc.stdout or b"", exc.stderr or b""
+    wall = time.perf_counter() - start
+    (folder / "argv").write_text("brim " + " ".join(argv) + "\n")
+    (folder / "exit_code").write_text(code + "\n")
+    (folder / "stdout").write_bytes(stdout)
+    (folder / "stderr").write_bytes(stderr)
+    if (tree / relative).exists():
+        shutil.move(str(tree / relative), str(folder / "output"))
+    return wall
+
+
+def _selected(step: Step, models: list[str], steps: list[str]) -> bool:
+    return ((not models or any(fnmatch.fnmatch(step.target, m) for m in models))
+            and (not steps or any(fnmatch.fnmatch(step.command, s) for s in steps)))
+
+
+def run(rev: str, out: Path, models: list[str], steps: list[str], bad_models: str) -> int:
+    """Run every selected step of ``rev`` into ``out``; returns 0."""
+    commit = subprocess.run(["git", "rev-parse", "--verify", f"{rev}^{{commit}}"], cwd=ROOT,
+                            check=True, capture_output=True, text=True).stdout.strip()
+    out.mkdir(parents=True, exist_ok=True)
+    manifest: dict = {"rev": rev, "commit": commit, "python": sys.executable,
+                      "environment": FIXED_ENVIRONMENT, "steps": {}}
+    began = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="brim-compare-") as name:
+        scratch = Path(name)
+        (scratch / "tmp").mkdir()
+        tree = scratch / "tree"
+        subprocess.run(["git", "worktree", "add", "--detach", str(tree), commit], cwd=ROOT,
+                       check=True, capture_output=True)
+        manifest["scratch"] = str(scratch)
+        try:
+            chosen = [s for s in all_steps(tree, bad_models) if _selected(s, models, steps)]
+            for number, step in enumerate(chosen, 1):
+                wall = run_step(step, tree, scratch, out)
+                code = (out / step.folder / "exit_code").read_text().strip()
+                manifest["steps"][step.folder] = {"wall_s": round(wall, 2), "exit_code": code}
+                print(f"[{number}/{len(chosen)}] {step.folder}: exit {code} ({wall:.1f} s)",
+                      file=sys.stderr, flush=True)
+        finally:
+            manifest["wall_s"] = round(time.perf_counter() - began, 1)
+            (out / "manifest.json").write_text(json.dumps(manifest, indent=2) + "\n")
+            subprocess.run(["git", "worktree", "remove", "--force", str(tree)], cwd=ROOT,
+                           capture_output=True)
+    print(f"{len(manifest['steps'])} steps of {commit[:10]} in {manifest['wall_s']:.0f} s "
+          f"into {out}", file=sys.stderr)
+    return 0
+
+
+# diff ---------------------------------------------------------------------------------
+def _strip_keys(value, keys: tuple[str, ...]):
+    """``value`` (parsed JSON) without ``keys`` at any depth."""
+    if isinstance(value, dict):
+        return {k: _strip_keys(v, keys) for k, v in value.items() if k not in keys}
+    if isinstance(value, list):
+        return [_strip_keys(v, keys) for v in value]
+    return value
+
+
+def normalized(path: Path, relative: Path, scratch: str) -> bytes:
+    """The bytes of ``path`` as compared: volatile parts replaced (module docstring)."""
+    data = path.read_bytes()
+    if path.suffix.lower() in BINARY:
+        return data
+    try:
+        text = data.decode()
+    except UnicodeDecodeError:
+        return data
+    if scratch:
+        text = text.replace(scratch, "<scratch>")
+    if relative.name == "stderr":
+        for pattern in STDERR_TIMINGS:
+            text = pattern.sub("<time>", text)
+    keys = VOLATILE_KEYS.get(relative.name)
+    if keys:
+        try:
+            text = json.dumps(_strip_keys(json.loads(text), keys), indent=2)
+        except ValueError:
+            pass  # not JSON: compared as it is
+    return text.encode()
+
+
+def _files(top: Path) -> set[Path]:
+    return {p.relative_to(top) for p in top.rglob("*")
+            if p.is_file() and p.relative_to(top) != Path("manifest.json")}
+
+
+def _scratch(top: Path) -> str:
+    try:
+        return json.loads((top / "manifest.json").read_text()).get("scratch", "")
+    except (OSError, ValueError):
+        return ""
+
+
+def diff(old: Path, new: Path, common: bool) -> int:
+    """Print one line per file that differs; returns 1 when any does, else 0."""
+    old_files, new_files = _files(old), _files(new)
+    if common:  # only the steps (DIR/<command>/<target>) that both runs have
+        def steps_of(files: set[Path]) -> set[tuple[str, ...]]:
+            return {p.parts[:2] for p in files if len(p.parts) > 2}
+        both = steps_of(old_files) & steps_of(new_files)
+        old_files = {p for p in old_files if p.parts[:2] in both}
+        new_files = {p for p in new_files if p.parts[:2] in both}
+    old_scratch, new_scratch = _scratch(old), _scratch(new)
+    differ, binary, missing = [], [], []
+    for relative in sorted(old_files | new_files):
+        if relative not in new_files:
+            missing.append(f"only in {old}: {relative}")
+        elif relative not in old_files:
+            missing.append(f"only in {new}: {relative}")
+        elif (normalized(old / relative, relative, old_scratch)
+              != normalized(new / relative, relative, new_scratch)):
+            (binary if relative.suffix.lower() in BINARY else differ).append(
+                f"differs: {relative}")
+    for line in missing + differ + binary:
+        print(line)
+    compared = len(old_files & new_files)
+    print(f"{compared} files compared: {len(differ)} differ, {len(binary)} binary "
+          f"(PNG/GIF) differ, {len(missing)} in one tree only; "
+          f"{len({p.parts[:2] for p in old_files | new_files})} steps")
+    return 1 if differ or binary or missing else 0
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    commands = parser.add_subparsers(dest="action", required=True)
+    running = commands.add_parser("run", help="run every command of REV into DIR")
+    running.add_argument("--rev", required=True, help="git revision to check out and run")
+    running.add_argument("--out", required=True, type=Path, help="folder for the outputs")
+    running.add_argument("--models", action="append", default=[], metavar="GLOB",
+                         help="only targets (model file names) matching GLOB")
+    running.add_argument("--steps", action="append", default=[], metavar="GLOB",
+                         help="only steps (command folder names) matching GLOB")
+    running.add_argument("--bad-models", choices=("together", "each", "none"),
+                         default="together",
+                         help="validate the files of tests/bad_models/ in one command "
+                              "(default), each in its own (170 processes), or not")
+    comparing = commands.add_parser("diff", help="compare two output folders")
+    comparing.add_argument("old", type=Path)
+    comparing.add_argument("new", type=Path)
+    comparing.add_argument("--common", action="store_true",
+                           help="compare only the steps both folders have")
+    args = parser.parse_args()
+    if args.action == "run":
+        return run(args.rev, args.out, args.models, args.steps, args.bad_models)
+    return diff(args.old, args.new, args.common)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
