@@ -8,24 +8,27 @@ each step DIR/<command>/<target>/ with ``argv`` (the command line), ``exit_code`
 DIR/manifest.json records the revision, the python, the scratch folder and the wall
 time of each step (it is not compared). ``diff`` compares two such trees.
 
-The steps, in this order, one cache for the whole run (so that the cached routes
-are taken as a user meets them):
+The steps, in this order, with one cache for the whole run (so that the cached
+routes are taken as a user meets them; the bad models have a cache of their own):
 
 * for every file in models/ (YAML and TOML), sorted:
   ``validate``; for files with a ``simulation:`` section ``simulate -o`` twice,
-  first with nothing cached (``simulate-cold``: derives, builds, records the file's
-  prepared record), then again (``simulate-cached``: from the prepared record, the
-  other route); ``derive -o`` (derived now for the files without a simulation, from
-  the cache for the others); ``describe-symbols`` plain and ``--json``;
+  first with nothing of that file cached (``simulate-cold``: derives, unless an
+  earlier file has the same equations, builds, records the file's prepared record),
+  then again (``simulate-cached``: from the prepared record, the other route);
+  ``derive -o`` (derived now for the files without a simulation, from the cache for
+  the others); ``describe-symbols`` plain and ``--json``;
   ``eig --speeds 0:10:0.5 -o`` (every bundled file moves forward); ``check FILE``;
-  for the benchmark bicycle files (``benchmark_*``) ``linearize --speed 5`` plain,
-  ``--json`` and ``--csv``; for files with a ``sweep:`` section ``sweep -o`` with
+  for the benchmark bicycle files (``benchmark_*``) ``linearize --speed 5`` plain
+  and ``--json``; for files with a ``sweep:`` section ``sweep -o`` with
   ``--workers 2`` and again into a new folder with ``--workers 0`` (in-process);
   ``optimize -o`` for paper_lane_change_1.yaml only;
 * ``check models`` and ``check --json models`` (the folder of golden files),
   ``eig --bicycle Browser --rider Jason --speeds 0:10:0.5`` (plain and ``-o``),
   ``schema``, ``list-components`` plain and ``--json``;
-* ``validate FILE`` for every file in tests/bad_models/, each alone (its own cache).
+* ``validate`` of every file in tests/bad_models/ in one command, plain and ``--json``
+  (which gives each file's problems; ``--bad-models each`` runs one command per
+  file instead, 170 processes, about 10 minutes more).
 
 Skipped, and why: ``optimize`` of paper_lane_change_2..6 (10-20 s each cold, and
 problem 1 already takes the whole route; the set would add about 2 minutes);
@@ -44,29 +47,36 @@ variable is removed. Commands run in the worktree with relative paths
 (``models/x.yaml``, ``-o _outputs/...``, moved into DIR afterwards), so that the
 paths they print are the same in every run.
 
-``diff OLD NEW`` compares every file byte for byte, except (see ``VOLATILE``):
-the scratch folder's path is replaced by ``<scratch>`` in text files; in
-``stderr`` the timings (``in 1.2 s``, ``(3.1 s)``, ``2.0 s to set up``) are
-replaced by ``<time>``; in the JSON outputs listed in ``VOLATILE_KEYS`` those keys
-are removed before an exact comparison. PNG and GIF files are compared by bytes
-and reported separately. It prints one line per differing file and a summary,
-and exits 1 if anything differs (``--common``: only the steps present in both).
+``diff OLD NEW`` compares every file byte for byte, except what two runs of the
+same revision do not repeat (the lists, each with its reason, are ``VOLATILE_KEYS``,
+``VOLATILE_COLUMNS`` and ``TIMINGS`` below): the scratch folder's path (in the
+cache paths of the progress lines) is replaced by ``<scratch>`` in every text file;
+timings in stdout and stderr (``in 1.2 s``, ``(3.1 s)``, ``0.1 s to set up``) by
+``<time>``; the wall-time fields of metadata.json, <name>_summary.json and a sweep's
+point files and summary.csv are stripped and the rest of those files compared
+exactly. PNG and GIF files are compared by bytes and reported separately. It prints
+one line per differing file and a summary, and exits 1 if anything differs
+(``--common``: only the steps present in both trees).
 
 Run::
 
-    python benchmarks/compare_outputs.py run --rev 6b87110 --out /work/compare/6b87110
-    python benchmarks/compare_outputs.py run --rev HEAD --out /tmp/compare-new
-    python benchmarks/compare_outputs.py diff /work/compare/6b87110 /tmp/compare-new
+    python benchmarks/compare_outputs.py run --rev 6b87110 --out ../compare/6b87110
+    python benchmarks/compare_outputs.py run --rev HEAD --out ../compare/new
+    python benchmarks/compare_outputs.py diff ../compare/6b87110 ../compare/new
 
 ``--models GLOB`` and ``--steps GLOB`` (repeatable) run a part (e.g. ``--models
-'rolling*' --steps 'validate' --steps 'simulate*'``); ``--no-bad-models`` skips the
-files of tests/bad_models/.
+'rolling*' --steps 'validate' --steps 'simulate*'``); ``--bad-models none`` skips the
+files of tests/bad_models/. A part gives the same outputs as the whole run only for
+steps that do not depend on what earlier steps cached (validate, describe-symbols,
+schema, list-components, the bad models).
 """
 
 from __future__ import annotations
 
 import argparse
+import csv
 import fnmatch
+import io
 import json
 import os
 import re
@@ -91,18 +101,36 @@ FIXED_ENVIRONMENT = {"BRIM_NATIVE": "1", "BRIM_NATIVE_BACKGROUND": "0", "COLUMNS
                      "PYTHONDONTWRITEBYTECODE": "1"}
 REMOVED_ENVIRONMENT = ("FORCE_COLOR", "NO_COLOR", "PY_COLORS", "CLICOLOR_FORCE", "TERM_PROGRAM")
 
-# What differs between two runs of the same revision, and is stripped before comparing.
-# JSON keys, by file name, removed wherever they occur in the document:
+# What differs between two runs of the same revision, and is stripped before comparing
+# (found by running 6b87110 twice; every other byte was the same both times).
+# Keys of JSON files, by a glob on the file's path in DIR; each value is replaced by
+# "<stripped>" wherever the key occurs (its presence and place are still compared):
 VOLATILE_KEYS = {
-    # brim simulate, brim optimize: wall time of each phase of the run
-    "metadata.json": ("wall_time_s",),
+    # brim simulate: "wall_time_s" (simulation, outputs, form, numeric, restore);
+    # brim optimize: "wall_times" (model, initial_guess, compile, ipopt, figures, ...)
+    "*/metadata.json": ("wall_time_s", "wall_times"),
+    # brim derive -o: <name>_summary.json, "timings_s" (form, numeric, restore)
+    "derive/*_summary.json": ("timings_s",),
+    # brim sweep: one file per point under points/, "wall_time_s" of the point
+    "sweep*/points/*.json": ("wall_time_s",),
 }
-# Patterns replaced in stderr (progress lines carry the time each phase took):
-STDERR_TIMINGS = (
-    re.compile(r"\b\d+(?:\.\d+)?(?:e[-+]?\d+)? ?(?:s|ms|us|min)\b(?= to set up)"),
-    re.compile(r"(?<=\bin )\d+(?:\.\d+)?(?:e[-+]?\d+)? ?(?:s|ms|us|min)\b"),
-    re.compile(r"(?<=\()\d+(?:\.\d+)?(?:e[-+]?\d+)? ?(?:s|ms|us|min)(?=\))"),
+# Columns of CSV files, by a glob on the path (the column is dropped from every row):
+VOLATILE_COLUMNS = {
+    # brim sweep: summary.csv, the wall time of each point
+    "sweep*/summary.csv": ("wall_time_s",),
+}
+# Timings in stdout and stderr, replaced by "<time>": the progress lines of every
+# command ("defined ... (3.1 s)", "linearized at 21 speed(s) (2.2 s)", "evaluations
+# in 0.3 s", "(0.1 s to set up)", "native code: compiled ... in 1.2 s"), brim check's
+# "file: ok (4.1 s)", brim sweep's "computed now ... in 1.2 s" and brim optimize's
+# "1.5 s in IPOPT".
+_SECONDS = r"\d+(?:\.\d+)?(?:e[-+]?\d+)? ?(?:s|ms|us|min)\b"
+TIMINGS = (
+    re.compile(_SECONDS + r"(?= to set up| in IPOPT)"),
+    re.compile(r"(?<=\bin )" + _SECONDS),
+    re.compile(r"(?<=\()" + _SECONDS + r"(?=\))"),
 )
+_NUMBER = re.compile(r"[-+]?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?")
 BINARY = (".png", ".gif")
 
 
@@ -256,16 +284,26 @@ def run(rev: str, out: Path, models: list[str], steps: list[str], bad_models: st
 
 # diff ---------------------------------------------------------------------------------
 def _strip_keys(value, keys: tuple[str, ...]):
-    """``value`` (parsed JSON) without ``keys`` at any depth."""
+    """``value`` (parsed JSON) with the values of ``keys`` at any depth replaced."""
     if isinstance(value, dict):
-        return {k: _strip_keys(v, keys) for k, v in value.items() if k not in keys}
+        return {k: "<stripped>" if k in keys else _strip_keys(v, keys)
+                for k, v in value.items()}
     if isinstance(value, list):
         return [_strip_keys(v, keys) for v in value]
     return value
 
 
+def _matching(table: dict[str, tuple[str, ...]], relative: Path) -> tuple[str, ...]:
+    return tuple(key for pattern, keys in table.items()
+                 if fnmatch.fnmatch(str(relative), pattern) for key in keys)
+
+
 def normalized(path: Path, relative: Path, scratch: str) -> bytes:
-    """The bytes of ``path`` as compared: volatile parts replaced (module docstring)."""
+    """The bytes of ``path`` as compared: volatile parts replaced (module docstring).
+
+    A JSON or CSV file with volatile fields is compared twice in one: its text with
+    every number masked (the layout, the keys, every string) and its parsed content
+    with those fields stripped (every other number exactly)."""
     data = path.read_bytes()
     if path.suffix.lower() in BINARY:
         return data
@@ -275,15 +313,21 @@ def normalized(path: Path, relative: Path, scratch: str) -> bytes:
         return data
     if scratch:
         text = text.replace(scratch, "<scratch>")
-    if relative.name == "stderr":
-        for pattern in STDERR_TIMINGS:
+    if relative.name in ("stdout", "stderr"):
+        for pattern in TIMINGS:
             text = pattern.sub("<time>", text)
-    keys = VOLATILE_KEYS.get(relative.name)
+    keys, columns = _matching(VOLATILE_KEYS, relative), _matching(VOLATILE_COLUMNS, relative)
     if keys:
         try:
-            text = json.dumps(_strip_keys(json.loads(text), keys), indent=2)
+            content = json.dumps(_strip_keys(json.loads(text), keys), indent=1)
         except ValueError:
-            pass  # not JSON: compared as it is
+            return text.encode()  # not JSON: compared as it is
+        text = _NUMBER.sub("#", text) + "\n----\n" + content
+    elif columns:
+        rows = list(csv.reader(io.StringIO(text)))
+        drop = {i for i, name in enumerate(rows[0] if rows else []) if name in columns}
+        kept = [[v for i, v in enumerate(row) if i not in drop] for row in rows]
+        text = _NUMBER.sub("#", text) + "\n----\n" + json.dumps(kept)
     return text.encode()
 
 
