@@ -80,6 +80,7 @@ import io
 import json
 import os
 import re
+import resource
 import shutil
 import subprocess
 import sys
@@ -215,8 +216,9 @@ def _environment(tree: Path, cache: Path, scratch: Path) -> dict[str, str]:
     return environment
 
 
-def run_step(step: Step, tree: Path, scratch: Path, out: Path) -> float:
-    """Run one step in ``tree``; write its record into ``out``; returns its wall time."""
+def run_step(step: Step, tree: Path, scratch: Path, out: Path) -> tuple[float, float]:
+    """Run one step in ``tree``; write its record into ``out``; returns its wall time
+    and the CPU time of its processes (the command and any workers it waited for)."""
     folder = out / step.folder
     if folder.exists():
         shutil.rmtree(folder)
@@ -226,6 +228,7 @@ def run_step(step: Step, tree: Path, scratch: Path, out: Path) -> float:
     (tree / relative).parent.mkdir(parents=True, exist_ok=True)
     cache = scratch / "cache" / step.cache
     cache.mkdir(parents=True, exist_ok=True)
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     try:
         done = subprocess.run([sys.executable, "-m", "brim_cli", *argv], cwd=tree,
@@ -235,13 +238,15 @@ def run_step(step: Step, tree: Path, scratch: Path, out: Path) -> float:
     except subprocess.TimeoutExpired as exc:
         code, stdout, stderr = f"timeout after {TIMEOUT:g} s", exc.stdout or b"", exc.stderr or b""
     wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
     (folder / "argv").write_text("brim " + " ".join(argv) + "\n")
     (folder / "exit_code").write_text(code + "\n")
     (folder / "stdout").write_bytes(stdout)
     (folder / "stderr").write_bytes(stderr)
     if (tree / relative).exists():
         shutil.move(str(tree / relative), str(folder / "output"))
-    return wall
+    return wall, cpu
 
 
 def _selected(step: Step, models: list[str], steps: list[str]) -> bool:
@@ -267,18 +272,20 @@ def run(rev: str, out: Path, models: list[str], steps: list[str], bad_models: st
         try:
             chosen = [s for s in all_steps(tree, bad_models) if _selected(s, models, steps)]
             for number, step in enumerate(chosen, 1):
-                wall = run_step(step, tree, scratch, out)
+                wall, cpu = run_step(step, tree, scratch, out)
                 code = (out / step.folder / "exit_code").read_text().strip()
-                manifest["steps"][step.folder] = {"wall_s": round(wall, 2), "exit_code": code}
-                print(f"[{number}/{len(chosen)}] {step.folder}: exit {code} ({wall:.1f} s)",
-                      file=sys.stderr, flush=True)
+                manifest["steps"][step.folder] = {"wall_s": round(wall, 2),
+                                                  "cpu_s": round(cpu, 2), "exit_code": code}
+                print(f"[{number}/{len(chosen)}] {step.folder}: exit {code} ({wall:.1f} s, "
+                      f"CPU {cpu:.1f} s)", file=sys.stderr, flush=True)
         finally:
             manifest["wall_s"] = round(time.perf_counter() - began, 1)
             (out / "manifest.json").write_text(json.dumps(manifest, indent=2) + "\n")
             subprocess.run(["git", "worktree", "remove", "--force", str(tree)], cwd=ROOT,
                            capture_output=True)
+    cpu = sum(step["cpu_s"] for step in manifest["steps"].values())
     print(f"{len(manifest['steps'])} steps of {commit[:10]} in {manifest['wall_s']:.0f} s "
-          f"into {out}", file=sys.stderr)
+          f"(CPU {cpu:.0f} s) into {out}", file=sys.stderr)
     return 0
 
 
