@@ -35,7 +35,12 @@ problem 1 already takes the whole route; the set would add about 2 minutes);
 ``optimize --replay``, ``plot-sweep`` and ``cache`` (not per model file; ``cache``
 reports the machine's cache, which the redesign changes on purpose); ``--no-cache``
 variants (the same derivation as the cold run). Everything else in the list above
-runs; the whole run takes about 25 minutes on a shared 2-core machine.
+runs: 152 steps, 944 files, 51 MB. The run of 6b87110 took 40 minutes on a 2-core
+machine under a load of 5 to 8 (other test runs; a step's wall time was 2 to 6 times
+its CPU time); about a quarter of it is ``simulate-cold``, and the steps on the
+bicycle-rider files (``*rider*``, ``paper_lane_change_4..6``) take the
+most. On an idle machine it should fit in the 25 minutes this was meant for; to
+shorten it, select parts with ``--models`` and ``--steps`` (below).
 
 Settings that make a run repeatable: ``BRIM_NATIVE=1`` (native code built before
 each simulation: by default it is built only when a timing says it is worth it,
