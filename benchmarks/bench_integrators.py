@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from brim_cli.model_files import build_model, load_model_file
 from brim_cli.model_files.derive import derive
+from brim_cli.pipeline import build_model, load_model_file
 from brim_cli.simulation.run import prepare
 from brim_cli.simulation.simulator import Simulator
 

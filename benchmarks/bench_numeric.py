@@ -51,8 +51,8 @@ def _best(call, repeat: int, rounds: int = 5) -> float:
 def _model(name: str):
     from brim_cli.dynamics import steady_state
     from brim_cli.dynamics.stability import UprightMotion
-    from brim_cli.model_files import build_model, load_model_file
     from brim_cli.model_files.derive import derive
+    from brim_cli.pipeline import build_model, load_model_file
 
     derived = derive(build_model(load_model_file(ROOT / "models" / name)))
     numeric, values = derived.numeric, derived.built.values

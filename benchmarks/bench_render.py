@@ -119,7 +119,7 @@ def old_animation(folder: Path, run: Any, result: Any, fps: float) -> None:
     p = [values[s] for s in parameters]
     figure, ax = plt.subplots(subplot_kw={"projection": "3d"}, figsize=(7, 6))
     plotter = _old_plotter_class()(built.root, ax)
-    for vector in built.vectors:
+    for vector in built.section_data.get("simulation", []):
         plotter.add_vector(vector["vector"], vector["point"], vector["name"], vector["color"],
                            vector["scale"])
     plotter.lambdify_system((numeric.state, numeric.inputs, parameters), skip_unknown=True)
@@ -163,8 +163,8 @@ def main() -> int:
     matplotlib.use("Agg")
     import matplotlib.pyplot  # noqa: F401 - imported once, outside both timings
 
-    from brim_cli.model_files import build_model, load_model_file
     from brim_cli.model_files.derive import derive
+    from brim_cli.pipeline import build_model, load_model_file
     from brim_cli.simulation.run import _animation, _plots, _trajectory_table, prepare
 
     start = time.perf_counter()

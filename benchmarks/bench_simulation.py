@@ -58,8 +58,8 @@ def _rhs_microseconds(path: str, cache: Path) -> float:
     code = f"""
 import os, time, numpy as np
 os.environ["BRIM_CACHE_DIR"] = {str(cache)!r}
-from brim_cli.model_files import build_model, load_model_file
 from brim_cli.model_files.derive import derive
+from brim_cli.pipeline import build_model, load_model_file
 from brim_cli.simulation.run import prepare
 run = prepare(derive(build_model(load_model_file({path!r}))))
 sim = run.simulator

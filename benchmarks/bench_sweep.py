@@ -43,8 +43,8 @@ def _single_run(path: Path, cache: Path) -> float:
     code = f"""
 import os, time
 os.environ["BRIM_CACHE_DIR"] = {str(cache)!r}
-from brim_cli.model_files import build_model, load_model_file
 from brim_cli.model_files.derive import derive
+from brim_cli.pipeline import build_model, load_model_file
 from brim_cli.simulation.run import prepare
 derived = derive(build_model(load_model_file({str(path)!r})))
 best = float("inf")

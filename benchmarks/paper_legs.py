@@ -47,8 +47,8 @@ import numpy as np
 
 from brim_cli.brim.lumped_legs import _leg_bodies, _leg_data, _numbers, _pose
 from brim_cli.core.base import inertia_matrix
-from brim_cli.model_files import build_model, load_model_file
 from brim_cli.parameters import load_bicycle
+from brim_cli.pipeline import build_model, load_model_file
 from brim_cli.rider.segments import TwoPinStickLeftLeg
 
 #: The entries of the rear frame's inertia the paper updates (row, column).

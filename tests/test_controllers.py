@@ -9,8 +9,9 @@ import numpy as np
 import pytest
 
 from brim_cli.dynamics import linearize
-from brim_cli.model_files import FileError, build_model, load_model_file
+from brim_cli.model_files import FileError
 from brim_cli.model_files.derive import derive
+from brim_cli.pipeline import build_model, load_model_file
 from brim_cli.simulation.controllers import (
     CONTROLLERS, ControllerError, SignalContext, StatefulInput, bind_inputs,
     controller_from_dict)
@@ -43,7 +44,7 @@ def _states(run, result, *names):
 
 
 def test_every_controller_kind_is_in_the_schema():
-    from brim_cli.model_files import json_schema_text
+    from brim_cli.pipeline import json_schema_text
 
     schema = json_schema_text()
     for kind in CONTROLLERS:

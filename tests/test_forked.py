@@ -7,8 +7,8 @@ import json
 import pytest
 
 from brim_cli import forked
-from brim_cli.model_files import load_model_file
-from brim_cli.model_files.build import _prefetch_parameters, build_model
+from brim_cli.model_files.build import _prefetch_parameters
+from brim_cli.pipeline import build_model, load_model_file
 
 
 

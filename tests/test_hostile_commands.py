@@ -225,8 +225,8 @@ def test_a_nan_constant_input_from_python_fails_cleanly(benchmark_numeric):
 @pytest.fixture(scope="module")
 def benchmark_numeric():
     from brim_cli.dynamics.stability import UprightMotion
-    from brim_cli.model_files import build_model, load_model_file
     from brim_cli.model_files.derive import derive
+    from brim_cli.pipeline import build_model, load_model_file
 
     derived = derive(build_model(load_model_file(WHIPPLE)))
     motion = UprightMotion.of(derived.built.root, derived.numeric)
@@ -584,8 +584,8 @@ def test_latex_export_reads_like_the_field():
     import sympy as sm
 
     from brim_cli.dynamics import form_eoms
-    from brim_cli.model_files import build_model, load_model_file
     from brim_cli.model_files.export import latex_names, symbolic_exports
+    from brim_cli.pipeline import build_model, load_model_file
 
     built = build_model(load_model_file(WHIPPLE))
     eoms = form_eoms(built.system)

@@ -319,7 +319,8 @@ def test_a_command_option_raises_the_same_limit_the_file_checks_read(tmp_path):
     """--max-rows and $BRIM_MAX_OUTPUT_ROWS are one limit (brim_cli.limits), so the
     option gets a file past validation too, and only for that command."""
     from brim_cli import limits
-    from brim_cli.model_files import FileError, build_model, load_model_file
+    from brim_cli.model_files import FileError
+    from brim_cli.pipeline import build_model, load_model_file
 
     path = tmp_path / "rows.yaml"
     path.write_text(DISC.replace("duration: 3.0", "duration: 3.0\n  output_step: 1e-6"))

@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 from brim_cli.cli.main import main
-from brim_cli.model_files import build_model, load_model_file
 from brim_cli.model_files.derive import derive
+from brim_cli.pipeline import build_model, load_model_file
 from brim_cli.simulation.controllers import SymbolicSignals
 from brim_cli.simulation.run import prepare
 

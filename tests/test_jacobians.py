@@ -18,8 +18,8 @@ from brim_cli.dynamics import NumericEquationsOfMotion, linearize, parameter_vec
 from brim_cli.dynamics import function_store
 from brim_cli.dynamics.jacobians import exact_jacobians
 from brim_cli.dynamics.stability import UprightMotion
-from brim_cli.model_files import build_model, load_model_file
 from brim_cli.model_files.derive import derive
+from brim_cli.pipeline import build_model, load_model_file
 
 MODELS = Path(__file__).resolve().parents[1] / "models"
 

@@ -19,8 +19,8 @@ import brim_cli as bc
 from brim_cli.brim.lumped_legs import lump_legs
 from brim_cli.core.base import inertia_matrix
 from brim_cli.dynamics import steady_state
-from brim_cli.model_files import build_model, load_model_file
 from brim_cli.model_files.derive import derive
+from brim_cli.pipeline import build_model, load_model_file
 
 from conftest import whipple
 

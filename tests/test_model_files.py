@@ -10,9 +10,9 @@ import pytest
 import sympy as sm
 
 from brim_cli.dynamics import form_eoms, parameter_vector, steady_state
-from brim_cli.model_files import build_model, json_schema_text, load_model_file
 from brim_cli.model_files.check import model_files
 from brim_cli.model_files.derive import derive
+from brim_cli.pipeline import build_model, json_schema_text, load_model_file
 
 from conftest import defined_tutorial_bicycle_rider, tutorial_whipple
 

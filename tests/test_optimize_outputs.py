@@ -66,9 +66,9 @@ def lane_change(tmp_path_factory):
     """The SymBRiM lane change shortened to 1.5 s on 40 nodes (about 5 s with derivation)."""
     import casadi as ca
 
-    from brim_cli.model_files import build_model, load_model_file
     from brim_cli.model_files.derive import derive
     from brim_cli.optimal_control.problem import (Guess, InstanceConstraint,
+    from brim_cli.pipeline import build_model, load_model_file
                                                   OptimalControlProblem, Term)
     from brim_cli.simulation.run import prepare
 

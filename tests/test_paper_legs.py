@@ -15,8 +15,8 @@ from pathlib import Path
 
 import pytest
 
-from brim_cli.model_files import build_model, load_model_file
 from brim_cli.parameters import load_bicycle
+from brim_cli.pipeline import build_model, load_model_file
 
 ROOT = Path(__file__).resolve().parents[1]
 BENCHMARKS = ROOT / "benchmarks"

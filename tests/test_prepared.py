@@ -187,8 +187,8 @@ def test_a_recorded_file_is_not_validated_again_but_a_retyped_value_is(
     assert _eig(capsys, path)[0] == 0
     validated = []
     original = loader.validate
-    monkeypatch.setattr(loader, "validate", lambda loaded: validated.append(1) or
-                        original(loaded))
+    monkeypatch.setattr(loader, "validate", lambda loaded, sections: validated.append(1) or
+                        original(loaded, sections))
     first = _eig(capsys, path)
     assert first[0] == 0 and "from the cache" in first[2] and not validated
     path.write_text(path.read_text().replace("schema_version: 1", "schema_version: '1'"))

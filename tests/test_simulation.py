@@ -13,8 +13,8 @@ import sympy.physics.mechanics as me
 import brim_cli as bc
 from brim_cli.cli.main import main
 from brim_cli.dynamics import linearize, steady_state
-from brim_cli.model_files import build_model, load_model_file
 from brim_cli.model_files.derive import derive
+from brim_cli.pipeline import build_model, load_model_file
 from brim_cli.simulation import InitializationError, Simulator
 from brim_cli.simulation.run import prepare
 

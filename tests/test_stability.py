@@ -12,8 +12,8 @@ from brim_cli.cli.main import main
 from brim_cli.dynamics import parameter_vector, steady_state
 from brim_cli.dynamics.stability import (
     NoForwardSpeedError, eigenvalue_sweep, forward_speed_symbol)
-from brim_cli.model_files import build_model, load_model_file
 from brim_cli.model_files.derive import derive
+from brim_cli.pipeline import build_model, load_model_file
 from brim_cli.simulation import Simulator
 
 from oracles import CANONICAL, CAPSIZE_SPEED, MEIJAARD, WEAVE_SPEED

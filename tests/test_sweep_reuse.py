@@ -84,8 +84,8 @@ def test_sweep_points_equal_lone_simulations_and_do_not_depend_on_order(tmp_path
 
 
 def test_a_worker_makes_one_set_up_per_input_expression(tmp_path):
-    from brim_cli.model_files import build_model, load_model_file
     from brim_cli.model_files.derive import derive
+    from brim_cli.pipeline import build_model, load_model_file
     from brim_cli.simulation.run import prepare
     from brim_cli.sweeps import payload_for, plan_sweep
     from brim_cli.sweeps.work import run_point

@@ -35,10 +35,11 @@ def check(
     are invalid, 2 when no model file is found or a file cannot be read or
     written.
     """
-    from brim_cli.model_files import FileError, build_model, load_model_file
+    from brim_cli.model_files import FileError
     from brim_cli.model_files.check import (
         GoldenFileError, compare, fingerprint, golden_path, model_files, read_golden)
     from brim_cli.model_files.derive import derive
+    from brim_cli.pipeline import build_model, load_model_file
 
     files = model_files(paths or ["models"])
     if not files:

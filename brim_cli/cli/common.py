@@ -192,7 +192,7 @@ def check_input_file(path: str, what: str = "model file") -> None:
 
 def load_and_build(path: str, with_parameters: bool = True):
     """Load and build a model file; problems as `UsageError` (unreadable) or `Findings`."""
-    from brim_cli.model_files.build import build_model
+    from brim_cli.pipeline import build_model
 
     loaded = load_file(path)
     with file_problems(path):
@@ -218,7 +218,7 @@ def read_file(path: str):
 def validate_file(loaded: Any):
     """A `read_file` result validated against the schema; problems as in
     `load_and_build`."""
-    from brim_cli.model_files.loader import validate
+    from brim_cli.pipeline import validate
 
     with file_problems(str(loaded.path)):
         return validate(loaded)

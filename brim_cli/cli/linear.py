@@ -68,13 +68,13 @@ def _file_model(file: str, motion_only: bool = False) -> tuple:
     `UprightMotion` (`brim_cli.model_files.prepared`), and the file, whose data
     the record's key holds, is not validated again; every other file is validated.
     """
-    from brim_cli.model_files.build import build_model
     from brim_cli.model_files.derive import derive
     from brim_cli.model_files.prepared import read_prepared, write_prepared
+    from brim_cli.pipeline import SECTIONS, build_model
 
     if motion_only:
         loaded = read_file(file)
-        prepared = read_prepared(loaded)
+        prepared = read_prepared(loaded, SECTIONS)
         if prepared is not None:
             progress(f"equations of motion from the cache ({prepared.folder})")
             where = f"{prepared.model_type} {prepared.model_name!r} from {file}"

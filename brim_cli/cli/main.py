@@ -34,7 +34,8 @@ def validate(
     Prints every problem as file:line:column: error: key: message. Exit code 0
     when all files are valid, 1 when some are not, 2 for unreadable files.
     """
-    from brim_cli.model_files import FileError, build_model, load_model_file
+    from brim_cli.model_files import FileError
+    from brim_cli.pipeline import build_model, load_model_file
 
     report, invalid, unreadable = [], 0, 0
     for path in files:
@@ -215,10 +216,10 @@ def simulate(
     (the rest is written); 130 interrupted (nothing is written).
     """
     from brim_cli.model_files import FileError
-    from brim_cli.model_files.build import build_model
     from brim_cli.model_files.derive import derive as derive_model
     from brim_cli.model_files.prepared import (
         read_prepared, record_key, simulation_part, write_prepared)
+    from brim_cli.pipeline import SECTIONS, build_model
     from brim_cli.simulation import InitializationError
     from brim_cli.simulation.run import OutputError, prepare, prepare_recorded, write_results
 
@@ -234,7 +235,7 @@ def simulate(
     prepared, remember = None, None
     if not no_cache:  # a file that went through before: no symbolic model (see prepared.py)
         restore = time.perf_counter()
-        prepared = read_prepared(loaded, simulation=True, drawing=not no_animation
+        prepared = read_prepared(loaded, SECTIONS, simulation=True, drawing=not no_animation
                                  and _animation_enabled(loaded.data))
         restore = time.perf_counter() - restore
     if prepared is not None:
@@ -405,7 +406,7 @@ def schema(
     """The JSON Schema of model files."""
     from pathlib import Path
 
-    from brim_cli.model_files import json_schema_text
+    from brim_cli.pipeline import json_schema_text
 
     text = json_schema_text()
     if check is not None:

@@ -67,16 +67,16 @@ def _derived(file: str) -> tuple:
     the same inputs went through before (no symbolic model is built; ``motion`` is the
     recorded `UprightMotion`), else built and derived, with ``remember(motion)`` to
     record the file once its sweep is set up (`brim_cli.model_files.prepared`)."""
-    from brim_cli.model_files.build import build_model
     from brim_cli.model_files.derive import Derived, derive
     from brim_cli.model_files.prepared import (
         RecordedModel, read_prepared, record_key, simulation_part, write_prepared)
+    from brim_cli.pipeline import SECTIONS, build_model
 
     loaded = read_file(file)
     restore = time.perf_counter()
     # the values of every symbol by name (the manifest holds them all): a record with a
     # simulation part, which any brim simulate or brim sweep run of the file writes
-    prepared = read_prepared(loaded, simulation=True)
+    prepared = read_prepared(loaded, SECTIONS, simulation=True)
     if prepared is not None:
         progress(f"equations of motion from the cache ({prepared.folder})")
         recorded = RecordedModel(loaded, prepared)

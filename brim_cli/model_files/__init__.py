@@ -1,7 +1,9 @@
 """Model files: YAML or TOML descriptions of models, validated and built.
 
 `load_model_file` reads and validates a file, `build_model` turns it into a
-defined model with its System and parameter values.
+defined model with its System and parameter values. Both take the feature
+sections of the file (`brim_cli.model_files.sections`); `brim_cli.pipeline`
+calls them with every feature's.
 
 The names are imported when first used, so that a command whose file went
 through before (`brim_cli.model_files.prepared`) loads neither the schema
@@ -15,6 +17,7 @@ _WHERE = {
     "BuiltModel": "build", "build_model": "build",
     "ExpressionError": "expressions", "parse_expression": "expressions",
     "LoadedFile": "loader", "load_model_file": "loader",
+    "Section": "sections", "SectionContext": "sections",
     "SCHEMA_VERSION": "schema", "json_schema": "schema", "json_schema_text": "schema",
     "Diagnostic": "sources", "FileError": "sources", "Location": "sources",
 }

@@ -12,8 +12,8 @@ from __future__ import annotations
 import contextlib
 import io
 import os
-import stat
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -23,10 +23,11 @@ from sympy.physics.mechanics import Force, System, Torque, TorqueActuator, dynam
 
 from brim_cli.bicycle.grounds import GroundBase
 from brim_cli.core import REGISTRY, BrimBase, ModelBase
-from brim_cli import forked, limits
-from brim_cli.model_files.expressions import ExpressionError, evaluate, parse_expression, names_in
+from brim_cli import forked
+from brim_cli.model_files.expressions import ExpressionError, evaluate, parse_expression
 from brim_cli.model_files.loader import LIST_HINT, LoadedFile, suggest
 from brim_cli.model_files.paths import PathError, resolve_path
+from brim_cli.model_files.sections import Section, SectionContext
 from brim_cli.model_files.sources import Diagnostic, FileError, KeyPath, read_document
 from brim_cli.parameters import BicycleParameterError, load_bicycle
 from brim_cli.parameters.values import ParameterValues, gravity_given
@@ -50,8 +51,11 @@ class BuiltModel:
     """Parameter values; ``values.unavailable`` says why a symbol has none."""
     gravity: sm.Symbol | None
     extra_inputs: list[sm.Basic] = field(default_factory=list)
-    vectors: list[dict[str, Any]] = field(default_factory=list)
-    """Animation vectors of the simulation section, resolved: point, vector, name, ..."""
+    sections: tuple[Section, ...] = ()
+    """The feature sections the file was validated and checked with."""
+    section_data: dict[str, Any] = field(default_factory=dict)
+    """What the checks of the file's sections returned, by section key (e.g. the
+    simulation's animation vectors, resolved)."""
     sources: dict[sm.Basic, str] = field(default_factory=dict)
     """Where each value came from, e.g. ``"bicycle Balanceassistv1 (its g)"``."""
     origins: dict[sm.Basic, KeyPath] = field(default_factory=dict)
@@ -450,8 +454,10 @@ def _read_parameter_set(base: Path, name: str, path: KeyPath, out: _Collector
     return numbers
 
 
-def build_model(loaded: LoadedFile, *, with_parameters: bool = True) -> BuiltModel:
-    """Build, define and export the model of a validated file.
+def build_model(loaded: LoadedFile, sections: Sequence[Section], *,
+                with_parameters: bool = True) -> BuiltModel:
+    """Build, define and export the model of a validated file, and check its
+    ``sections`` (`brim_cli.model_files.sections`) against it.
 
     Raises
     ------
@@ -488,14 +494,16 @@ def build_model(loaded: LoadedFile, *, with_parameters: bool = True) -> BuiltMod
     out.check()
     prefetch = _prefetch_parameters(loaded, root) if with_parameters else None
     try:
-        return _build_rest(loaded, root, components, paths, out, prefetch, with_parameters)
+        return _build_rest(loaded, sections, root, components, paths, out, prefetch,
+                           with_parameters)
     finally:
         if prefetch is not None:
             prefetch.stop()
 
 
-def _build_rest(loaded: LoadedFile, root: ModelBase, components: dict, paths: dict,
-                out: _Collector, prefetch: Any, with_parameters: bool) -> BuiltModel:
+def _build_rest(loaded: LoadedFile, sections: Sequence[Section], root: ModelBase,
+                components: dict, paths: dict, out: _Collector, prefetch: Any,
+                with_parameters: bool) -> BuiltModel:
     """`build_model` from the kinematics on (``prefetch``: `_prefetch_parameters`)."""
     try:
         with warnings.catch_warnings():
@@ -515,12 +523,12 @@ def _build_rest(loaded: LoadedFile, root: ModelBase, components: dict, paths: di
     gravity_symbol = _apply_gravity(loaded, root, system, components, out)
     extra = _apply_loads(loaded, root, system, components, out)
     _apply_split(loaded, system, out)
-    vectors = _check_simulation(loaded, root, system, components, extra, out)
-    _check_sweep(loaded, root, system, gravity_symbol, out)
-    _check_optimization(loaded, root, system, extra, out)
+    section_data = _check_sections(sections, SectionContext(
+        loaded, root, system, components, extra, gravity_symbol, _known_symbols(root, extra),
+        out.add))
     out.check()
     built = BuiltModel(loaded, root, system, components, paths, ParameterValues(),
-                       gravity_symbol, extra, vectors)
+                       gravity_symbol, extra, tuple(sections), section_data)
     if gravity_symbol is not None:
         entry = loaded.data.get("gravity") or {}
         if "value" not in entry:
@@ -535,6 +543,18 @@ def _build_rest(loaded: LoadedFile, root: ModelBase, components: dict, paths: di
             _parameter_values(built, out)
         out.check()
     return built
+
+
+def _check_sections(sections: Sequence[Section], context: SectionContext) -> dict[str, Any]:
+    """Every section of the file checked against the model, in the order of
+    ``sections``; what each check returned, by key."""
+    found: dict[str, Any] = {}
+    for section in sections:
+        if section.check is not None and section.key in context.loaded.data:
+            result = section.check(context)
+            if result is not None:
+                found[section.key] = result
+    return found
 
 
 def _prefetch_parameters(loaded: LoadedFile, root: ModelBase) -> Any:
@@ -663,244 +683,6 @@ def _apply_loads(loaded: LoadedFile, root: ModelBase, system: System,
         if None not in (size, axis, target, reaction):
             system.add_actuators(TorqueActuator(size, axis, target, reaction))
     return extra
-
-
-def _check_simulation(loaded: LoadedFile, root: ModelBase, system: System,
-                      components: dict[str, BrimBase], extra: list[sm.Basic],
-                      out: _Collector) -> list[dict[str, Any]]:
-    """Names in the simulation section that the model alone can check; the resolved
-    animation vectors. (Inputs and controllers are checked when simulating, against
-    the inputs of the equations of motion.)"""
-    settings = loaded.data.get("simulation") or {}
-    states = {_name(s) for s in [*system.q, *system.u]}
-    if settings:
-        _check_output_rows(settings, out)
-        _check_controllers(settings, root, system, extra, out)
-    for name in settings.get("initial_conditions") or {}:
-        if name != "forward_speed" and name not in states:
-            out.add(("simulation", "initial_conditions", name),
-                    f"{name!r} is not a coordinate or speed of the model"
-                    f"{suggest(name, sorted(states | {'forward_speed'}))}")
-    roll = next((c.roll_coordinate for c in root._walk() if hasattr(c, "roll_coordinate")),
-                None)
-    given = (settings.get("initial_conditions") or {}).get(_name(roll)) if roll is not None \
-        else None
-    fall = settings.get("fall", {})
-    if isinstance(given, int | float) and fall is not None:
-        from brim_cli.simulation.run import starts_fallen
-
-        fallen = starts_fallen(_name(roll), float(given),
-                               float((fall or {}).get("roll_limit", 1.0)))
-        if fallen:
-            out.add(("simulation", "initial_conditions", _name(roll)), fallen)
-    known = _known_symbols(root, extra)
-    vectors = []
-    for i, entry in enumerate((settings.get("animation") or {}).get("vectors") or []):
-        path = ("simulation", "animation", "vectors", i)
-        resolved = {}
-        for key, want in (("point", "point"), ("direction", "vector")):
-            try:
-                resolved[key] = resolve_path(entry[key], components, want)
-            except PathError as exc:
-                out.add((*path, key), str(exc))
-        try:
-            resolved["magnitude"] = parse_expression(entry.get("magnitude", 1),
-                                                     _symbol_resolver(known, ""))
-        except ExpressionError as exc:
-            out.add((*path, "magnitude"), str(exc))
-        if len(resolved) == 3:
-            vectors.append({"point": resolved["point"],
-                            "vector": resolved["magnitude"] * resolved["direction"],
-                            "name": entry.get("name") or "",
-                            "color": entry.get("color", "tab:red"),
-                            "scale": float(entry.get("scale", 1.0))})
-    return vectors
-
-
-def _check_optimization(loaded: LoadedFile, root: ModelBase, system: System,
-                        extra: list[sm.Basic], out: _Collector) -> None:
-    """Names of the optimization section (the rest is checked by `brim optimize`)."""
-    data = loaded.data.get("optimization")
-    if not data:
-        return
-    from brim_cli.optimal_control.model_file import check_section
-
-    states = [_name(s) for s in [*system.q, *system.u]]
-    known = _known_symbols(root, extra)
-    dynamic = [n for n, s in known.items() if _is_input(s)]
-    constants = [n for n, s in known.items() if not isinstance(
-        s, sm.core.function.AppliedUndef)]
-    check_section(data, states, states + [n for n in dynamic if n not in states], constants,
-                  lambda key, message: out.add(("optimization", *key), message))
-
-
-def _check_output_rows(settings: dict[str, Any], out: _Collector) -> None:
-    duration, step = settings.get("duration"), settings.get("output_step", 0.01)
-    if not (isinstance(duration, int | float) and isinstance(step, int | float)) or \
-            step <= 0 or duration <= 0:
-        return  # the schema has reported it
-    rows = duration / step + 1
-    limit = limits.max_output_rows()
-    if rows > limit:
-        out.add(("simulation", "output_step") if "output_step" in settings else
-                ("simulation", "duration"),
-                f"duration {duration:g} s / output_step {step:g} s gives {rows:.4g} output "
-                f"rows, more than the limit of {limit} (raise output_step, or allow more: "
-                f"brim simulate --max-rows N, or BRIM_MAX_OUTPUT_ROWS=N)")
-
-
-def _controller_reads(entry: dict[str, Any]) -> tuple[KeyPath, set[str]] | None:
-    """The signals a controller reads and the key that names them."""
-    if entry.get("type") == "expression" and isinstance(entry.get("expression"), str):
-        return ("expression",), names_in(entry["expression"]) - {"t"}
-    if entry.get("type") in ("proportional", "pid"):
-        return ("signal",), {v for k, v in entry.items() if k in ("signal", "rate")
-                             and isinstance(v, str)}
-    return None
-
-
-def _check_controllers(settings: dict[str, Any], root: ModelBase, system: System,
-                       extra: list[sm.Basic], out: _Collector) -> None:
-    """Controllers drive inputs of the model and read its signals; their expressions are
-    safe and finite, and no input reads itself."""
-    inputs = settings.get("inputs") or {}
-    base = out.loaded.path.parent
-    known = _known_symbols(root, extra)
-    states = {_name(s) for s in [*system.q, *system.u, *system.u_aux]}
-    model_inputs = {n for n, s in known.items() if _is_input(s)} - states
-    signals = states | model_inputs
-    gravity = out.loaded.data.get("gravity")
-    if isinstance(gravity, dict) or "gravity" not in out.loaded.data:
-        known = {**known, str((gravity or {}).get("symbol", "g")): sm.Symbol("g")}
-    reads: dict[str, set[str]] = {}
-    for name, entry in inputs.items():
-        path = ("simulation", "inputs", name)
-        if not isinstance(entry, dict):
-            continue
-        if name not in model_inputs:
-            out.add(path, f"{name!r} is not an input of the model"
-                    f"{suggest(name, sorted(model_inputs))} (inputs: "
-                    f"{', '.join(sorted(model_inputs)) or 'none'})")
-            continue
-        for key in ("signal", "rate"):
-            if entry.get("type") in ("proportional", "pid") and \
-                    isinstance(entry.get(key), str) and entry[key] not in signals:
-                out.add((*path, key), f"unknown signal {entry[key]!r}"
-                        f"{suggest(entry[key], sorted(signals))} (signals are coordinates, "
-                        "speeds and inputs by name)")
-        if entry.get("type") == "expression":
-            def resolve(n: str) -> sm.Basic:
-                if n != "t" and n not in known and n not in signals:
-                    raise ExpressionError(
-                        f"unknown name {n!r}{suggest(n, sorted(signals | set(known)))} (an "
-                        "expression reads t, coordinates, speeds, inputs and parameters)")
-                return known.get(n) or sm.Symbol(n)
-
-            try:
-                parse_expression(entry.get("expression"), resolve)
-            except ExpressionError as exc:
-                out.add((*path, "expression"), str(exc))
-                continue
-        if entry.get("type") == "time_series" and isinstance(entry.get("file"), str):
-            _check_series_file(base, entry["file"], (*path, "file"), out)
-        found = _controller_reads(entry)
-        if found is None:
-            continue
-        key, names = found
-        if name in names:
-            out.add((*path, *key), f"the controller of {name!r} reads {name!r} itself: an "
-                    "input is computed from coordinates, speeds, time and other inputs, "
-                    "not from itself")
-            continue
-        reads[name] = names & set(inputs)
-    # loops through other inputs: a -> b -> a
-    reported: set[str] = set()
-    for start in reads:
-        chain, current = [start], start
-        while True:
-            following = sorted(reads.get(current, ()))
-            if not following:
-                break
-            current = following[0]
-            if current in chain:
-                loop = chain[chain.index(current):]
-                if not reported & set(loop):
-                    reported |= set(loop)
-                    out.add(("simulation", "inputs", loop[0]),
-                            "the inputs depend on each other in a loop: "
-                            f"{' -> '.join([*loop, current])}")
-                break
-            chain.append(current)
-
-
-def _check_series_file(base: Path, name: str, path: KeyPath, out: _Collector) -> None:
-    """A time series is an ordinary file (reading a FIFO or device would never end)."""
-    try:
-        info = os.stat(base / name)
-    except OSError as exc:
-        out.add(path, f"cannot read time series {name}: {exc.strerror or exc}")
-        return
-    if not stat.S_ISREG(info.st_mode):
-        out.add(path, f"time series {name} is not a regular file (a folder, FIFO, device or "
-                "socket)")
-
-
-def _check_sweep(loaded: LoadedFile, root: ModelBase, system: System,
-                 gravity: sm.Symbol | None, out: _Collector) -> None:
-    """The size of a sweep, its names (against the model's symbols; 'brim sweep' checks
-    them again against the equations' parameters) and its expressions."""
-    sweep = loaded.data.get("sweep")
-    if not isinstance(sweep, dict):
-        return
-    from brim_cli.sweeps.points import check_sweep_names
-
-    parameters = {_name(s) for s in root.get_all_symbols() if not _is_input(s)}
-    if gravity is not None:
-        parameters.add(str(gravity))
-    check_sweep_names(sweep, loaded.data.get("simulation"), sorted(parameters),
-                      [_name(s) for s in [*system.q, *system.u]],
-                      lambda path, message: out.add(("sweep", *path), message))
-    points, largest, largest_count = 1, None, 0
-    for name, axis in (sweep.get("grid") or {}).items():
-        count = int(axis.get("count", 1)) if isinstance(axis, dict) else \
-            len(axis) if isinstance(axis, list) else 1
-        if count > largest_count:
-            largest, largest_count = name, count
-        if isinstance(axis, dict):
-            points *= int(axis.get("count", 1))
-            if axis.get("start", 0) > axis.get("stop", 0):
-                out.add(("sweep", "grid", name, "start"),
-                        f"the range of {name!r} is reversed: start {axis['start']} > stop "
-                        f"{axis['stop']}; write start <= stop")
-        elif isinstance(axis, list):
-            if not axis:
-                out.add(("sweep", "grid", name), "an empty list of values")
-            points *= max(len(axis), 1)
-    random = sweep.get("random")
-    if isinstance(random, dict):
-        points *= int(random.get("count", 1))
-        for name, (low, high) in (random.get("ranges") or {}).items():
-            if low > high:
-                out.add(("sweep", "random", "ranges", name),
-                        f"the range of {name!r} is reversed: [{low}, {high}]; write "
-                        f"[{high}, {low}] (low, high)")
-    limit = limits.max_sweep_points()
-    if points > limit:
-        out.add(("sweep", "grid", largest) if largest is not None else ("sweep", "random"),
-                f"the sweep has {points:.4g} points, more than the limit of {limit} (fewer "
-                "values, or allow more: brim sweep --max-points N, or "
-                "BRIM_MAX_SWEEP_POINTS=N)")
-    speeds = sweep.get("speeds")
-    if isinstance(speeds, str):
-        from brim_cli.dynamics.stability import parse_speeds
-
-        try:
-            parse_speeds(speeds)
-        except (ValueError, OverflowError) as exc:
-            out.add(("sweep", "speeds"), str(exc) if isinstance(exc, ValueError) else
-                    f"{speeds!r} gives too many speeds (at most 100000)")
-    elif isinstance(speeds, list) and not speeds:
-        out.add(("sweep", "speeds"), "an empty list of speeds")
 
 
 def _apply_split(loaded: LoadedFile, system: System, out: _Collector) -> None:

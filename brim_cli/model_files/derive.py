@@ -1,8 +1,8 @@
 """Deriving the equations of motion of a model file, with an on-disk cache.
 
 The cache key is a hash of the validated model (includes resolved; parameter
-values, descriptions, the value of gravity and the simulation and sweep
-sections left out, since they do not change the equations), of the versions of
+values, descriptions, the value of gravity and the feature sections that say they
+do not change the equations left out, `brim_cli.model_files.sections`), of the versions of
 sympy and Python, and of brim_cli's own source code (a hash of its ``.py`` files,
 so a changed component or derivation never reads an entry made by older code). An
 entry holds the numeric equations (generated code and sizes, see
@@ -22,6 +22,7 @@ import platform
 import shutil
 import tempfile
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -32,6 +33,7 @@ import brim_cli
 from brim_cli import forked
 from brim_cli.dynamics import NumericEquationsOfMotion, form_eoms
 from brim_cli.model_files.build import BuiltModel
+from brim_cli.model_files.sections import Section, non_equation_keys
 
 __all__ = ["CACHE_FORMAT", "Derived", "cache_dir", "cache_key", "clear_cache", "derive"]
 
@@ -69,14 +71,16 @@ def _versions() -> dict[str, str]:
 
 
 def cache_key(built: BuiltModel) -> str:
-    """Hash of what determines the equations of motion of a model file."""
-    return derivation_key(built.file.data)
+    """Hash of what determines the equations of motion of a model file (built with
+    its sections)."""
+    return derivation_key(built.file.data, built.sections)
 
 
-def derivation_key(data: dict[str, Any]) -> str:
-    """`cache_key` from a loaded file's data, before (or without) building the model."""
-    data = {k: v for k, v in data.items()
-            if k not in ("parameters", "description", "simulation", "sweep")}
+def derivation_key(data: dict[str, Any], sections: Sequence[Section]) -> str:
+    """`cache_key` from a loaded file's data, before (or without) building the model;
+    the ``sections`` that do not affect the equations are left out."""
+    left_out = {"parameters", "description", *non_equation_keys(sections)}
+    data = {k: v for k, v in data.items() if k not in left_out}
     if isinstance(data.get("gravity"), dict):
         data["gravity"] = {k: v for k, v in data["gravity"].items() if k != "value"}
     text = json.dumps({"model": data, "versions": _versions()}, sort_keys=True,

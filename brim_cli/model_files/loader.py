@@ -8,12 +8,14 @@ mapped back onto the file's keys (the tags of discriminated unions removed).
 from __future__ import annotations
 
 import difflib
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from brim_cli import limits
 from brim_cli.core import REGISTRY
+from brim_cli.model_files.sections import Section
 from brim_cli.model_files.sources import (
     Diagnostic, Document, FileError, KeyPath, Location, format_path, locate, read_document)
 
@@ -165,12 +167,12 @@ def _schema_version() -> int:
     return SCHEMA_VERSION
 
 
-def _entry_fields(data: Any, path: KeyPath) -> list[str] | None:
+def _entry_fields(data: Any, path: KeyPath, sections: Sequence[Section]) -> list[str] | None:
     """Allowed keys of the mapping at ``path`` (component entries and the top level)."""
     from brim_cli.model_files.schema import entry_model, model_file_class
 
     if not path:
-        return list(model_file_class().model_fields)
+        return list(model_file_class(sections).model_fields)
     current = data
     for part in path:
         try:
@@ -193,9 +195,9 @@ def _yaml_reading(text: str, value: Any) -> str:
     return f"YAML reads {text} as a number"
 
 
-def _message(error: dict[str, Any], data: Any, path: KeyPath,
+def _message(error: dict[str, Any], data: Any, path: KeyPath, sections: Sequence[Section],
              texts: dict[KeyPath, str] | None = None) -> str:
-    message = _plain_message(error, data, path)
+    message = _plain_message(error, data, path, sections)
     text = (texts or {}).get(path)
     value = error.get("input")
     if error["type"] in ("float_type", "int_type", "float_parsing", "int_parsing") and \
@@ -228,18 +230,14 @@ def _describe_input(value: Any) -> str:
     return repr(value)[:40]
 
 
-def _plain_message(error: dict[str, Any], data: Any, path: KeyPath) -> str:
+def _plain_message(error: dict[str, Any], data: Any, path: KeyPath,
+                   sections: Sequence[Section]) -> str:
     kind, ctx = error["type"], error.get("ctx") or {}
-    if kind == "union_tag_invalid" and path[:2] == ("simulation", "inputs"):
-        from brim_cli.simulation.controllers import CONTROLLERS
-
-        tag = ctx.get("tag")
-        return (f"unknown controller type {tag!r}{suggest(tag, CONTROLLERS)} (controller "
-                f"types: {', '.join(CONTROLLERS)})")
-    if kind == "union_tag_not_found" and path[:2] == ("simulation", "inputs"):
-        from brim_cli.simulation.controllers import CONTROLLERS
-
-        return f"missing key 'type' (controller types: {', '.join(CONTROLLERS)})"
+    for section in sections:
+        if section.message is not None and path[:1] == (section.key,):
+            message = section.message(kind, ctx, path)
+            if message is not None:
+                return message
     if kind in ("union_tag_invalid", "union_tag_not_found") and path[:1] != ("model",):
         expected = [t.strip(" '") for t in str(ctx.get("expected_tags", "")).split(",")]
         if kind == "union_tag_not_found":
@@ -258,7 +256,7 @@ def _plain_message(error: dict[str, Any], data: Any, path: KeyPath) -> str:
         return f"missing key 'type' {LIST_HINT}"
     if kind == "extra_forbidden":
         key = path[-1] if path else "?"
-        allowed = _entry_fields(data, path[:-1]) or []
+        allowed = _entry_fields(data, path[:-1], sections) or []
         hint = suggest(key, allowed)
         listing = f" (allowed keys: {', '.join(allowed)})" if allowed else ""
         return f"unknown key {key!r}{hint}{listing}"
@@ -292,8 +290,9 @@ _EXPECTED = {"int_type": "an integer", "float_type": "a number", "finite_number"
              "a mapping", "tuple_type": "a list"}
 
 
-def load_model_file(path: str | Path) -> LoadedFile:
-    """Read, resolve includes and validate a model file.
+def load_model_file(path: str | Path, sections: Sequence[Section]) -> LoadedFile:
+    """Read, resolve includes and validate a model file with the feature ``sections``
+    (`brim_cli.model_files.sections`).
 
     Raises
     ------
@@ -302,7 +301,7 @@ def load_model_file(path: str | Path) -> LoadedFile:
     OSError
         If the file itself cannot be read.
     """
-    return validate(read_model_file(path))
+    return validate(read_model_file(path), sections)
 
 
 def read_model_file(path: str | Path) -> LoadedFile:
@@ -335,8 +334,9 @@ def read_model_file(path: str | Path) -> LoadedFile:
     return LoadedFile(path, data, locations, None, included, texts)
 
 
-def validate(loaded: LoadedFile) -> LoadedFile:
-    """``loaded`` validated against the schema (its ``model`` set).
+def validate(loaded: LoadedFile, sections: Sequence[Section]) -> LoadedFile:
+    """``loaded`` validated against the schema with the feature ``sections`` (its
+    ``model`` set). A key of no section is an unknown key.
 
     Raises
     ------
@@ -351,7 +351,7 @@ def validate(loaded: LoadedFile) -> LoadedFile:
         return loaded
     path, data, locations, texts = loaded.path, loaded.data, loaded.locations, loaded.texts
     try:
-        model = model_file_class().model_validate(data)
+        model = model_file_class(sections).model_validate(data)
     except ValidationError as exc:
         diagnostics = []
         seen: set[tuple[KeyPath, str]] = set()
@@ -363,7 +363,7 @@ def validate(loaded: LoadedFile) -> LoadedFile:
             if len(error["loc"]) > len(key_path) and error["type"] in _EXPECTED:
                 expected.setdefault(key_path, []).append(_EXPECTED[error["type"]])
         for error, key_path in zip(shown, paths):
-            message = _message(error, data, key_path, texts)
+            message = _message(error, data, key_path, sections, texts)
             kinds = list(dict.fromkeys(expected.get(key_path, [])))
             if len(kinds) > 1:  # a value that fits none of a union's members
                 value = error.get("input")

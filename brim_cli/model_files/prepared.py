@@ -44,12 +44,14 @@ import hashlib
 import json
 import os
 import stat
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from brim_cli import limits
 from brim_cli.model_files.loader import LoadedFile
+from brim_cli.model_files.sections import Section
 
 __all__ = ["PreparedModel", "RecordedModel", "read_prepared", "simulation_part",
            "write_prepared"]
@@ -97,7 +99,7 @@ class RecordedModel:
         entry = loaded.data.get("gravity", {})
         name = None if entry is None else str((entry or {}).get("symbol", "g"))
         self.gravity = None if name is None else by_name.get(name, sm.Symbol(name))
-        self.vectors: list = []  # drawn by the recorded drawing
+        self.section_data: dict = {}  # no animation vectors: drawn by the recorded drawing
         self.drawing: dict | None = part.get("drawing")
         self._descriptions: dict[str, str] = part["descriptions"]
 
@@ -210,9 +212,10 @@ def _disabled() -> bool:
     return os.environ.get("BRIM_NO_PREPARED", "") not in ("", "0")
 
 
-def read_prepared(loaded: LoadedFile, *, simulation: bool = False,
-                  drawing: bool = False) -> PreparedModel | None:
-    """The recorded outcome for this file's inputs, or None (never an error).
+def read_prepared(loaded: LoadedFile, sections: Sequence[Section], *,
+                  simulation: bool = False, drawing: bool = False) -> PreparedModel | None:
+    """The recorded outcome for this file's inputs, or None (never an error); the file's
+    equations are those of its data with ``sections`` (`derivation_key`).
 
     ``simulation`` asks for a record that a simulate run completed (`simulation_part`),
     ``drawing`` for one with the animation's drawing too; without ``simulation`` the
@@ -222,7 +225,7 @@ def read_prepared(loaded: LoadedFile, *, simulation: bool = False,
         return None
     from brim_cli.model_files.derive import cache_dir, derivation_key, read_numeric
 
-    key = derivation_key(loaded.data)
+    key = derivation_key(loaded.data, sections)
     folder = cache_dir() / key
     try:
         record = json.loads(_path(folder / "prepared", record_key(loaded, key)).read_text(

@@ -15,6 +15,7 @@ import inspect
 import json
 import typing
 from functools import cache
+from collections.abc import Sequence
 from typing import Annotated, Any, Literal, Union
 
 from pydantic import (
@@ -24,9 +25,11 @@ from pydantic import (
 import brim_cli  # noqa: F401  (registers every component)
 from brim_cli.limits import MAX_ITEMS
 from brim_cli.core import REGISTRY, ConnectionBase, LoadGroupBase, ModelBase
+from brim_cli.model_files.sections import Section
 
-__all__ = ["SCHEMA_VERSION", "FiniteFloat", "ModelFile", "entry_model", "json_schema", "json_schema_text",
-           "model_file_class", "option_fields"]
+__all__ = ["SCHEMA_VERSION", "DottedPath", "Expression", "FiniteFloat", "Identifier", "Strict",
+           "entry_model", "json_schema", "json_schema_text", "model_file_class",
+           "option_fields"]
 
 SCHEMA_VERSION = 1
 FiniteFloat = Annotated[float, Field(strict=True, allow_inf_nan=False)]
@@ -227,264 +230,8 @@ ParameterEntry = Annotated[
                                        "'parameter_set' or 'values'")]
 
 
-class SolverSettings(Strict):
-    """How to integrate: ``cvodes`` (the default) or ``idas`` inside CasADi on the compiled
-    equations (no Python in the loop), or scipy's methods with the Python engine."""
-
-    method: Literal["cvodes", "idas", "DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA"] = \
-        "cvodes"
-    rtol: FiniteFloat | None = Field(default=None, gt=0, description="Relative tolerance; "
-                                     "default 1e-10 for cvodes and idas (as accurate as "
-                                     "DOP853 at 1e-8 with projection), 1e-8 for scipy's.")
-    atol: FiniteFloat | None = Field(default=None, gt=0, description="Absolute tolerance; "
-                                     "defaults as rtol.")
-    projection: StrictBool = Field(default=True, description="scipy's methods: project onto "
-                             "the constraints at every output time (keeps the residuals at "
-                             "1e-12). cvodes and idas solve the dependent states of every "
-                             "output from the constraints.")
-    max_step: FiniteFloat | None = Field(default=None, gt=0)
-
-
-class FallSettings(Strict):
-    """Stop when the bicycle falls: its roll angle beyond a limit."""
-
-    roll_limit: FiniteFloat = Field(default=1.0, gt=0, description="Roll angle limit in rad.")
-
-
-class VectorEntry(Strict):
-    """A vector drawn in the animation: ``scale * magnitude * direction`` at ``point``."""
-
-    point: DottedPath
-    direction: DottedPath
-    magnitude: Expression = 1
-    scale: FiniteFloat = 1.0
-    name: StrictStr | None = None
-    color: StrictStr = "tab:red"
-
-
-class AnimationSettings(Strict):
-    """The 3D animation of the simulation."""
-
-    enabled: StrictBool = True
-    fps: FiniteFloat = Field(default=25.0, gt=0, le=100)
-    vectors: list[VectorEntry] = Field(default_factory=list, max_length=MAX_ITEMS)
-
-
 @cache
-def _strict(model: type[BaseModel]) -> type[BaseModel]:
-    """``model`` with strict types and finite numbers (a controller's parameters)."""
-    return type(model.__name__, (model,), {
-        "__module__": model.__module__, "__qualname__": model.__qualname__,
-        "__doc__": model.__doc__,
-        "model_config": ConfigDict(strict=True, allow_inf_nan=False)})
-
-
-def _controller_union() -> Any:
-    from brim_cli.simulation.controllers import CONTROLLERS
-
-    models = [_strict(cls.Parameters) for cls in CONTROLLERS.values()]
-    return Annotated[Union[tuple(models)], Field(discriminator="type")]  # noqa: UP007
-
-
-@cache
-def simulation_class() -> type[BaseModel]:
-    """The ``simulation:`` section."""
-    return create_model(
-        "Simulation", __base__=Strict,
-        __doc__="How to simulate the model with 'brim simulate'.",
-        duration=(FiniteFloat, Field(gt=0, description="Simulated time in s.")),
-        output_step=(FiniteFloat, Field(default=0.01, gt=0,
-                                        description="Time between outputs, s.")),
-        solver=(SolverSettings, Field(default_factory=SolverSettings)),
-        initial_conditions=(dict[str, FiniteFloat], Field(
-            default_factory=dict, max_length=MAX_ITEMS, description="Coordinates and speeds by name (guesses for the "
-            "dependent ones); 'forward_speed' (m/s) sets the upright motion at that speed.")),
-        inputs=(dict[str, _controller_union()], Field(
-            default_factory=dict, max_length=MAX_ITEMS, description="A controller for each input, by input name.")),
-        fall=(FallSettings | None, Field(default_factory=FallSettings)),
-        animation=(AnimationSettings, Field(default_factory=AnimationSettings)),
-    )
-
-
-# The optimization section (brim optimize; see docs/optimal_control.md) ----------------------
-class FreeDuration(Strict):
-    """A duration the optimizer chooses within bounds."""
-
-    min: FiniteFloat = Field(gt=0, description="Shortest duration, s.")
-    max: FiniteFloat = Field(gt=0, description="Longest duration, s.")
-    guess: FiniteFloat | None = Field(default=None, gt=0, description="Duration of the "
-                                      "initial guess; default the middle of the bounds.")
-
-
-class TrackingTerm(Strict):
-    """``weight * integral of (signal - target)^2 dt``."""
-
-    type: Literal["tracking"]
-    name: Identifier | None = None
-    signal: Identifier = Field(description="A state or input name.")
-    target: Expression = Field(description="An expression of t, states, inputs and "
-                               "parameters, e.g. lane_change(bicycle_q1, 7, 11, 1).")
-    weight: FiniteFloat = Field(default=1.0, ge=0)
-
-
-class EffortTerm(Strict):
-    """``weight * integral of the sum of the squared inputs dt``."""
-
-    type: Literal["effort"]
-    name: Identifier | None = None
-    inputs: list[Identifier] | None = Field(default=None, max_length=MAX_ITEMS,
-                                            description="Default: every optimized input.")
-    weight: FiniteFloat = Field(default=1.0, ge=0)
-
-
-class IntegralTerm(Strict):
-    """``weight * integral of integrand dt``."""
-
-    type: Literal["integral"]
-    name: Identifier | None = None
-    integrand: Expression = Field(description="An expression of t, states, inputs and "
-                                  "parameters.")
-    weight: FiniteFloat = Field(default=1.0, ge=0)
-
-
-class InstanceConstraintEntry(Strict):
-    """Values at one node (``node``, ``at`` or ``time``), and/or periodic signals."""
-
-    node: StrictInt | None = Field(default=None, description="0-based node; negative "
-                                   "counts from the end.")
-    at: Literal["start", "end"] | None = None
-    time: FiniteFloat | None = Field(default=None, ge=0, description="s; the nearest node.")
-    values: dict[str, FiniteFloat] = Field(default_factory=dict, max_length=MAX_ITEMS)
-    periodic: list[Identifier] = Field(default_factory=list, max_length=MAX_ITEMS,
-                                       description="Equal at the first and the last node.")
-
-
-class SimulationGuess(Strict):
-    """A simulation of the file's simulation section over the nodes, with overrides."""
-
-    type: Literal["simulation"] = "simulation"
-    initial_conditions: dict[str, FiniteFloat] = Field(default_factory=dict,
-                                                       max_length=MAX_ITEMS)
-    inputs: dict[str, Any] = Field(default_factory=dict, max_length=MAX_ITEMS,
-                                   description="Controllers replacing the file's, by input.")
-
-
-class CsvGuess(Strict):
-    """A CSV with a t column and every state (inputs optional), interpolated."""
-
-    type: Literal["csv"]
-    file: StrictStr = Field(description="Relative to this file.")
-
-
-class ConstantGuess(Strict):
-    """Constant values by name (others zero)."""
-
-    type: Literal["constant"]
-    values: dict[str, FiniteFloat] = Field(default_factory=dict, max_length=MAX_ITEMS)
-
-
-class SolutionGuess(Strict):
-    """An earlier 'brim optimize' output folder (its solution.csv)."""
-
-    type: Literal["solution"]
-    folder: StrictStr = Field(description="Relative to this file.")
-
-
-class OptimizerSettings(Strict):
-    """IPOPT's settings."""
-
-    hessian: Literal["exact", "limited-memory"] = "exact"
-    tolerance: FiniteFloat = Field(default=1e-8, gt=0)
-    max_iterations: StrictInt = Field(default=3000, ge=1, le=1_000_000)
-
-
-@cache
-def optimization_class() -> type[BaseModel]:
-    """The ``optimization:`` section."""
-    controller = _controller_union()
-    simulation_guess = create_model(
-        "SimulationGuessEntry", __base__=SimulationGuess,
-        inputs=(dict[str, controller], Field(default_factory=dict, max_length=MAX_ITEMS)))
-    guess = Annotated[Union[simulation_guess, CsvGuess, ConstantGuess,  # noqa: UP007
-                            SolutionGuess], Field(discriminator="type")]
-    term = Annotated[Union[TrackingTerm, EffortTerm, IntegralTerm],  # noqa: UP007
-                     Field(discriminator="type")]
-    return create_model(
-        "Optimization", __base__=Strict,
-        __doc__="A trajectory optimization for 'brim optimize' (docs/optimal_control.md).",
-        duration=(Annotated[FiniteFloat, Field(gt=0)] | FreeDuration, Field(
-            description="Fixed duration in s (> 0), or {min, max, guess}.")),
-        nodes=(StrictInt, Field(ge=2, le=100_000, description="Number of nodes.")),
-        collocation=(Literal["backward_euler", "trapezoidal", "hermite_simpson"], Field(
-            default="backward_euler", description="backward_euler (first order, as the "
-            "SymBRiM paper), trapezoidal (second order) or hermite_simpson (fourth order, "
-            "with a midpoint per interval); docs/optimal_control.md.")),
-        consistent_start=(StrictBool | None, Field(default=None, description="backward_euler "
-                          "only (default true): the first node satisfies the constraints "
-                          "too; false leaves it free, as opty (and the SymBRiM paper) does. "
-                          "The other collocations impose the constraints at every node.")),
-        inputs=(list[Identifier] | None, Field(default=None, max_length=MAX_ITEMS,
-                description="The inputs the optimizer chooses; default all not in "
-                "fixed_inputs.")),
-        fixed_inputs=(dict[str, controller], Field(default_factory=dict,
-                      max_length=MAX_ITEMS, description="Controllers of the other inputs.")),
-        objective=(list[term], Field(min_length=1, max_length=MAX_ITEMS)),
-        bounds=(dict[str, tuple[FiniteFloat | None, FiniteFloat | None]], Field(
-            default_factory=dict, max_length=MAX_ITEMS,
-            description="State or input name -> [low, high] (null: unbounded).")),
-        constraints=(list[InstanceConstraintEntry], Field(default_factory=list,
-                                                          max_length=MAX_ITEMS)),
-        initial_guess=(guess, Field(default_factory=simulation_guess)),
-        solver=(OptimizerSettings, Field(default_factory=OptimizerSettings)),
-    )
-
-
-class SweepRange(Strict):
-    """Evenly spaced values from ``start`` to ``stop`` (both included)."""
-
-    start: FiniteFloat
-    stop: FiniteFloat
-    count: StrictInt = Field(ge=1, le=100_000)
-
-
-class RandomSamples(Strict):
-    """Seeded samples, uniform in each range; combined with every grid point."""
-
-    count: StrictInt = Field(ge=1, le=100_000)
-    seed: StrictInt = Field(default=0, ge=0)
-    ranges: dict[str, tuple[FiniteFloat, FiniteFloat]] = Field(
-        max_length=MAX_ITEMS,
-        description="Swept name -> [low, high] (low <= high).")
-
-
-class SweepSettings(Strict):
-    """What 'brim sweep' varies and computes (see docs/sweeps.md).
-
-    Swept names are parameters (symbol names), free variables used in ``set``,
-    ``initial_conditions.<name>``, ``inputs.<input>.<parameter>`` or ``duration``
-    (the last three for simulations).
-    """
-
-    compute: Literal["eigenvalues", "simulation"] = Field(
-        description="Per point: eigenvalues and critical speeds, or a simulation with "
-        "summary metrics.")
-    speeds: StrictStr | list[FiniteFloat] | None = Field(
-        default=None, description="For eigenvalues: start:stop:step (m/s) or a list.")
-    grid: dict[str, SweepRange | list[FiniteFloat]] = Field(
-        max_length=MAX_ITEMS,
-        default_factory=dict, description="Swept name -> values; every combination.")
-    random: RandomSamples | None = None
-    set: dict[str, Expression] = Field(
-        max_length=MAX_ITEMS,
-        default_factory=dict, description="Parameter -> expression of the swept names and "
-        "the other parameters, evaluated in order at each point.")
-    save_trajectories: StrictBool = Field(default=False, description="Simulations: write each "
-                                    "point's trajectory CSV too.")
-
-
-@cache
-def model_file_class(for_schema: bool = False) -> type[BaseModel]:
-    """The top-level model of a model file (see `entry_model` for ``for_schema``)."""
+def _model_file_class(sections: tuple[Section, ...], for_schema: bool) -> type[BaseModel]:
     return create_model(
         "ModelFile" if not for_schema else "BrimModelFile", __base__=Strict,
         schema_version=(Literal[SCHEMA_VERSION], Field(
@@ -501,31 +248,26 @@ def model_file_class(for_schema: bool = False) -> type[BaseModel]:
         parameters=(list[ParameterEntry], Field(default_factory=list, max_length=MAX_ITEMS,
                                                 description=(
             "Parameter sources; later entries override earlier ones."))),
-        simulation=(simulation_class() | None, None),
-        sweep=(SweepSettings | None, None),
-        optimization=(optimization_class() | None, None),
+        **{section.key: (section.model() | None, None) for section in sections},
     )
 
 
-class _ModelFileAlias:
-    def __getattr__(self, name: str) -> Any:
-        return getattr(model_file_class(), name)
-
-    def __call__(self, *args: Any, **kwargs: Any) -> Any:
-        return model_file_class()(*args, **kwargs)
-
-
-ModelFile = _ModelFileAlias()
+def model_file_class(sections: Sequence[Section], for_schema: bool = False
+                     ) -> type[BaseModel]:
+    """The top-level model of a model file with the feature ``sections`` (see
+    `entry_model` for ``for_schema``)."""
+    return _model_file_class(tuple(sections), for_schema)
 
 
-def json_schema() -> dict[str, Any]:
-    """The JSON Schema of model files."""
-    schema = model_file_class(for_schema=True).model_json_schema()
+def json_schema(sections: Sequence[Section]) -> dict[str, Any]:
+    """The JSON Schema of model files with the feature ``sections``."""
+    schema = model_file_class(sections, for_schema=True).model_json_schema()
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["title"] = "brim_cli model file"
     return schema
 
 
-def json_schema_text() -> str:
-    """The JSON Schema as committed in ``schemas/brim-model.schema.json``."""
-    return json.dumps(json_schema(), indent=2, sort_keys=True) + "\n"
+def json_schema_text(sections: Sequence[Section]) -> str:
+    """The JSON Schema as committed in ``schemas/brim-model.schema.json`` (with every
+    feature's section)."""
+    return json.dumps(json_schema(sections), indent=2, sort_keys=True) + "\n"

@@ -86,7 +86,7 @@ def problem_from_file(derived: Any) -> FileProblem:
         For a missing section and every problem of it, located in the file.
     """
     from brim_cli.model_files.expressions import ExpressionError
-    from brim_cli.model_files.schema import optimization_class
+    from brim_cli.optimal_control.section_schema import optimization_class
 
     built = derived.built
     loaded = built.file

@@ -52,7 +52,7 @@ class PreparedRun:
     @property
     def solver(self) -> dict[str, Any]:
         """The solver settings of the file, defaults filled in."""
-        from brim_cli.model_files.schema import SolverSettings
+        from brim_cli.simulation.section_schema import SolverSettings
 
         settings = SolverSettings(**(self.settings.get("solver") or {})).model_dump()
         # CasADi's multistep methods control the local error less tightly than DOP853:
@@ -412,7 +412,8 @@ def write_animation(folder: Path, built: Any, numeric: Any, t: np.ndarray, x: np
         plotter = Plotter.from_record(built.drawing, ax)
     else:
         plotter = Plotter(built.root, ax)
-        for vector in built.vectors:  # resolved and checked by build_model
+        # the animation vectors, resolved and checked by the simulation section
+        for vector in built.section_data.get("simulation", []):
             plotter.add_vector(vector["vector"], vector["point"], vector["name"],
                                vector["color"], vector["scale"])
         # Geometry the equations do not need may lack values (the Benchmark bicycle has
