@@ -1,17 +1,17 @@
 """Simulation: the Simulator, named controllers, and the 3D plotter.
 
-The controllers load with the package (the model-file schema reads their
-parameters); the Simulator (scipy's integrators) and the Plotter on first use.
+Every name loads on first use: the model file's simulation section
+(`brim_cli.simulation.section`) is registered by commands that never simulate.
 """
-
-from brim_cli.simulation.controllers import (
-    CONTROLLERS, Controller, ControllerError, SignalContext, bind_inputs, controller_from_dict)
 
 __all__ = ["CONTROLLERS", "Controller", "ControllerError", "InitializationError",
            "Plotter", "SignalContext", "SimulationResult", "Simulator", "bind_inputs",
            "controller_from_dict"]
 
-_LAZY = {"Plotter": "brim_cli.simulation.plotter",
+_LAZY = {**dict.fromkeys(("CONTROLLERS", "Controller", "ControllerError", "SignalContext",
+                          "bind_inputs", "controller_from_dict"),
+                         "brim_cli.simulation.controllers"),
+         "Plotter": "brim_cli.simulation.plotter",
          "InitializationError": "brim_cli.simulation.simulator",
          "SimulationResult": "brim_cli.simulation.simulator",
          "Simulator": "brim_cli.simulation.simulator"}
