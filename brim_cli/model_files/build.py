@@ -3,8 +3,10 @@
 `build_model` runs the same steps as the tutorial does in Python: instantiate
 the components, run the definition phases (applying symbol overrides after
 define_objects), export the System, apply gravity, add the extra loads and
-actuators, set the split and collect parameter values. Every problem becomes a
-located `Diagnostic`; all problems of a stage are reported together.
+actuators, set the split, check every feature section of the file against the
+model (`brim_cli.model_files.sections`) and collect parameter values. Every
+problem becomes a located `Diagnostic`; all problems of a stage are reported
+together (the sections' with the loads', gravity's and the split's).
 """
 
 from __future__ import annotations

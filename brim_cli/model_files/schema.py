@@ -5,7 +5,9 @@ Every registered component gets an entry model: ``type`` (its class name),
 define_objects), ``load_groups`` (the load groups that fit it) and, for models,
 one field per slot whose allowed values are the entries of the registered
 classes that fit the slot (a union discriminated by ``type``). A new component
-therefore needs no schema code. The JSON Schema (`json_schema`) comes from the
+therefore needs no schema code. The file's feature sections (``simulation:``,
+...) come from the features (`brim_cli.model_files.sections`): each function
+of the file's model takes them. The JSON Schema (`json_schema`) comes from the
 same models.
 """
 
