@@ -384,7 +384,7 @@ def schema(
     """The JSON Schema of model files."""
     from pathlib import Path
 
-    from brim_cli.model_files import json_schema_text
+    from brim_cli.pipeline import json_schema_text
 
     text = json_schema_text()
     if check is not None:

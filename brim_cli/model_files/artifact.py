@@ -103,10 +103,11 @@ class ModelArtifact:
         return self._motion
 
     @property
-    def vectors(self) -> list[dict[str, Any]]:
-        """The animation's vectors of the simulation section, resolved (drawn by the
-        recorded drawing when there is no built model)."""
-        return self.built.vectors if self.built is not None else []
+    def section_data(self) -> dict[str, Any]:
+        """What each section's check kept of the built model, by section key (e.g. the
+        simulation section's animation vectors, resolved); empty from a record, whose
+        drawing holds them."""
+        return self.built.section_data if self.built is not None else {}
 
     def require_built(self) -> BuiltModel:
         """The symbolic model; a `RuntimeError` for an artifact read from a record

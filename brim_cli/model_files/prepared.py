@@ -48,12 +48,14 @@ import hashlib
 import json
 import os
 import stat
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 from brim_cli import limits
 from brim_cli.model_files.artifact import ModelArtifact
 from brim_cli.model_files.loader import LoadedFile
+from brim_cli.model_files.sections import Section
 from brim_cli.naming import symbol_name
 from brim_cli.store import DERIVATIONS, PREPARED, default_file_mode, installed, write_text
 
@@ -143,10 +145,11 @@ def _disabled() -> bool:
     return os.environ.get("BRIM_NO_PREPARED", "") not in ("", "0")
 
 
-def read_prepared(loaded: LoadedFile, *, simulation: bool = False,
-                  drawing: bool = False) -> ModelArtifact | None:
+def read_prepared(loaded: LoadedFile, sections: Sequence[Section], *,
+                  simulation: bool = False, drawing: bool = False) -> ModelArtifact | None:
     """The recorded outcome for this file's inputs as a model without a symbolic
-    model, or None (never an error).
+    model, or None (never an error); the file's equations are those of its data with
+    ``sections`` (`derivation_key`).
 
     ``simulation`` asks for a record that a simulate run completed (`_simulation_part`),
     ``drawing`` for one with the animation's drawing too; without ``simulation`` the
@@ -156,7 +159,7 @@ def read_prepared(loaded: LoadedFile, *, simulation: bool = False,
         return None
     from brim_cli.model_files.derive import derivation_key, read_numeric
 
-    key = derivation_key(loaded.data)
+    key = derivation_key(loaded.data, sections)
     folder = DERIVATIONS.path(key=key)
     try:
         record = json.loads(PREPARED.path(derivation=key, key=record_key(loaded, key)

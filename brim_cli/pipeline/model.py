@@ -25,12 +25,12 @@ from pathlib import Path
 from typing import Literal
 
 # modules, not their functions: what a test patches in a module is what runs here
-from brim_cli.model_files import build as building
 from brim_cli.model_files import derive as derivation
 from brim_cli.model_files import loader, prepared
 from brim_cli.model_files.artifact import ModelArtifact
 from brim_cli.model_files.build import BuiltModel
 from brim_cli.model_files.loader import LoadedFile
+from brim_cli.pipeline import sections
 from brim_cli.store import DERIVATIONS
 
 __all__ = ["Need", "build", "derive", "open_model", "remember"]
@@ -44,8 +44,8 @@ _RECORDED: tuple[Need, ...] = ("motion", "simulation", "drawing")
 
 
 def build(file: str | Path | LoadedFile, *, with_parameters: bool = True) -> BuiltModel:
-    """Validate a model file (a path, or a file read but not yet validated) and build
-    its model.
+    """Validate a model file (a path, or a file read but not yet validated) with every
+    section, and build its model with every section checked against it.
 
     Raises
     ------
@@ -55,7 +55,7 @@ def build(file: str | Path | LoadedFile, *, with_parameters: bool = True) -> Bui
         When the file (or one it includes) cannot be read.
     """
     loaded = loader.read_model_file(file) if not isinstance(file, LoadedFile) else file
-    return building.build_model(loader.validate(loaded), with_parameters=with_parameters)
+    return sections.build_model(sections.validate(loaded), with_parameters=with_parameters)
 
 
 def derive(built: BuiltModel, *, use_cache: bool = True,
@@ -93,7 +93,7 @@ def open_model(file: str | Path | LoadedFile, *, need: Need = "symbolic",
     recordable = use_cache and need in _RECORDED
     if recordable:
         start = time.perf_counter()
-        model = prepared.read_prepared(loaded, simulation=need != "motion",
+        model = prepared.read_prepared(loaded, sections.SECTIONS, simulation=need != "motion",
                                        drawing=need == "drawing")
         if model is not None:
             model.timings["restore"] = time.perf_counter() - start
