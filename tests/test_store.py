@@ -209,7 +209,7 @@ def test_the_parameter_store_round_trips_its_record(tmp_path, monkeypatch):
     a, b = sm.symbols("a b")
     values = ParameterValues({a: 2.5})
     values.unavailable = {b: "not measured"}
-    stored = StoredValues(store.PARAMETERS.path(key=KEY), name=str)
+    stored = StoredValues(store.PARAMETERS.path(key=KEY))
     assert stored.read({"a": a, "b": b}) is None
     stored.write(values, 9.8)
     read, data_set = stored.read({"a": a, "b": b})
