@@ -2,10 +2,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
-if TYPE_CHECKING:
-    from brim_cli.core.base import BrimBase
+from typing import Any
 
 __all__ = ["DefinitionError"]
 
@@ -13,8 +10,9 @@ __all__ = ["DefinitionError"]
 class DefinitionError(ValueError):
     """A model cannot be defined as configured; the message lists every problem.
 
-    ``component`` and ``option``, when given, say where the problem is (a model
-    file reports it at that component's option).
+    ``component`` (a `brim_cli.core.base.BrimBase`) and ``option``, when given, say
+    where the problem is (a model file reports it at that component's option). The
+    error knows no component class: every module of core may raise it.
 
     Examples
     --------
@@ -23,7 +21,7 @@ class DefinitionError(ValueError):
     ('The rear wheel has no tire.', 'rear_tire', True)
     """
 
-    def __init__(self, message: str, *, component: BrimBase | None = None,
+    def __init__(self, message: str, *, component: Any = None,
                  option: str | None = None) -> None:
         super().__init__(message)
         self.component = component

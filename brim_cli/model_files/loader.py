@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import difflib
 from collections.abc import Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -17,7 +16,8 @@ from brim_cli import limits
 from brim_cli.core import REGISTRY
 from brim_cli.model_files.sections import Section
 from brim_cli.model_files.sources import (
-    Diagnostic, Document, FileError, KeyPath, Location, format_path, locate, read_document)
+    Diagnostic, Document, FileError, KeyPath, LoadedFile, Location, format_path, locate,
+    read_document)
 
 __all__ = ["LoadedFile", "load_model_file", "read_model_file", "suggest", "validate"]
 
@@ -30,28 +30,6 @@ def suggest(name: str, choices: Any) -> str:
     """``"; did you mean 'x'?"`` for a close match, else ``""``."""
     close = difflib.get_close_matches(str(name), [str(c) for c in choices], n=2, cutoff=0.6)
     return f"; did you mean {' or '.join(map(repr, close))}?" if close else ""
-
-
-@dataclass
-class LoadedFile:
-    """A model file: raw data, where each key is, and the validated model (None when
-    only read, `read_model_file`)."""
-
-    path: Path
-    data: dict[str, Any]
-    locations: dict[KeyPath, Location]
-    model: Any  # the schema's pydantic model of the file
-    included: list[Path]
-    texts: dict[KeyPath, str] = field(default_factory=dict)
-    """Source text of plain YAML scalars that are not strings, by key path."""
-
-    def locate(self, path: KeyPath) -> Location:
-        """Location of a key path (or its longest located prefix)."""
-        return locate(self.locations, path, str(self.path))
-
-    def diagnostic(self, path: KeyPath, message: str) -> Diagnostic:
-        """A diagnostic at a key path of the (merged) file."""
-        return Diagnostic(self.locate(path), format_path(path), message)
 
 
 def _resolve_includes(document: Document, data: Any, path: KeyPath, locations: dict,

@@ -29,7 +29,7 @@ if TYPE_CHECKING:  # pragma: no cover - annotations only
     from sympy.physics.mechanics import System
 
     from brim_cli.core import BrimBase, ModelBase
-    from brim_cli.model_files.loader import LoadedFile
+    from brim_cli.model_files.sources import LoadedFile
     from brim_cli.model_files.sources import KeyPath
 
 __all__ = ["Section", "SectionContext", "non_equation_keys"]

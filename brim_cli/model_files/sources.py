@@ -23,7 +23,7 @@ import yaml
 
 from brim_cli import limits
 
-__all__ = ["Diagnostic", "Document", "FileError", "Location", "NotRegularFileError",
+__all__ = ["Diagnostic", "Document", "FileError", "LoadedFile", "Location", "NotRegularFileError",
            "format_path", "locate", "read_document", "read_text"]
 
 KeyPath = tuple[str | int, ...]
@@ -576,3 +576,25 @@ def read_document(path: str | Path) -> Document:
     except RecursionError:
         raise FileError([Diagnostic(Location(name), "(file)",
                                     "nested too deeply to read")]) from None
+
+
+@dataclass
+class LoadedFile:
+    """A model file: raw data, where each key is, and the validated model (None when
+    only read, `brim_cli.model_files.loader.read_model_file`)."""
+
+    path: Path
+    data: dict[str, Any]
+    locations: dict[KeyPath, Location]
+    model: Any  # the schema's pydantic model of the file
+    included: list[Path]
+    texts: dict[KeyPath, str] = field(default_factory=dict)
+    """Source text of plain YAML scalars that are not strings, by key path."""
+
+    def locate(self, path: KeyPath) -> Location:
+        """Location of a key path (or its longest located prefix)."""
+        return locate(self.locations, path, str(self.path))
+
+    def diagnostic(self, path: KeyPath, message: str) -> Diagnostic:
+        """A diagnostic at a key path of the (merged) file."""
+        return Diagnostic(self.locate(path), format_path(path), message)
