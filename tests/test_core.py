@@ -310,7 +310,7 @@ def test_components_draw_with_the_framework_primitives_without_the_plotter():
         "bike.front_tire = bc.NonHolonomicTire('front_tire')\n"
         "bike.cranks = bc.MasslessCranks('cranks')\n"
         "bike.define_objects()\n"
-        "items = [item for comp in bike._walk() for item in getattr(\n"
+        "items = [item for comp in bike.walk() for item in getattr(\n"
         "    comp, '_plot_items', list)()]\n"
         "print(sorted({type(item).__name__ for item in items}), len(items))\n"
         "assert all(type(item) in (Circle, Line) for item in items)\n"

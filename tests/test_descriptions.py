@@ -87,7 +87,7 @@ MODELS = {
 
 
 def _components(model):
-    return list(model._walk())
+    return list(model.walk())
 
 
 def test_the_models_cover_every_registered_component():

@@ -147,7 +147,7 @@ def test_every_declared_spring_energy_is_the_potential_of_its_spring(model):
 
     model_, system, _ = model
     kdes = {q.diff(_t): rate for q, rate in _kinematic_map(system).items()}
-    springs = [c for c in model_._walk() if c._spring_energies]
+    springs = [c for c in model_.walk() if c._spring_energies]
     assert {type(c).__name__ for c in springs} >= {
         "PinElbowSpringDamper", "TwoPinLegSpringDamper", "SphericalHipSpringDamper",
         "SphericalShoulderSpringDamper", "SideLeanSeatSpringDamper",

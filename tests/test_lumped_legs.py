@@ -147,7 +147,7 @@ def test_lumped_model_places_everything_where_the_full_model_has_it(legs_as_bodi
                                    where(full, point_full, state), atol=1e-12,
                                    err_msg=point_lumped.name)
     # The whole system has the full rider's mass.
-    total = {name: sum(_number(b.mass, given) for c in model._walk() for b in c.bodies)
+    total = {name: sum(_number(b.mass, given) for c in model.walk() for b in c.bodies)
              for name, model, given in (("full", full, state), ("lumped", lumped, values))}
     assert total["lumped"] == pytest.approx(total["full"], rel=1e-13)
 

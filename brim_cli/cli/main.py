@@ -294,7 +294,7 @@ def simulate(
 def _owners(built) -> dict[Any, tuple[str, str]]:
     """Symbol -> (kind, owning component)."""
     owners: dict[Any, tuple[str, str]] = {}
-    for comp in built.root._walk():
+    for comp in built.root.walk():
         for symbol, info in comp.symbol_info.items():
             kind = {"parameter": "constant", "input": "input", "reaction": "reaction"}[info.kind]
             owners.setdefault(symbol, (kind, comp.name))
@@ -319,7 +319,7 @@ def _symbol_rows(built) -> list[dict[str, Any]]:
     rows = []
     symbols = set(built.symbols) | set(built.system.q) | set(built.system.u) | \
         set(built.system.u_aux)
-    for comp in built.root._walk():
+    for comp in built.root.walk():
         symbols |= {s for s, info in comp.symbol_info.items() if info.kind == "reaction"}
     for symbol in sorted(symbols, key=lambda s: (str(s).lower())):
         kind, owner = owners.get(symbol, ("input" if symbol in built.extra_inputs else

@@ -278,8 +278,18 @@ class BrimBase:
                       if str(atom).startswith(prefix)}
         return found
 
-    def _walk(self) -> Iterator[BrimBase]:
-        """This component and every component below it, each once."""
+    def walk(self) -> Iterator[BrimBase]:
+        """This component and every component below it, each once (depth first:
+        submodels, connections and load groups).
+
+        Examples
+        --------
+        >>> import brim_cli as bc
+        >>> bike = bc.WhippleBicycle("bike")
+        >>> bike.rear_wheel = bc.KnifeEdgeWheel("rear_wheel")
+        >>> [type(c).__name__ for c in bike.walk()]
+        ['WhippleBicycleMoore', 'KnifeEdgeWheel']
+        """
         seen: set[int] = set()
         stack: list[BrimBase] = [self]
         while stack:
@@ -298,7 +308,7 @@ class BrimBase:
         """
         found: set[sm.Basic] = set()
         states: set[sm.Basic] = set()
-        for comp in self._walk():
+        for comp in self.walk():
             found |= comp._own_symbols()
             states |= comp._states()
         return found - states
@@ -534,7 +544,7 @@ class ModelBase(BrimBase, abstract=True):
         (`brim_cli.dynamics.stability.UprightMotion`).
         """
         guess: dict[sm.Basic, float] = {}
-        for comp in reversed(list(self._walk())):
+        for comp in reversed(list(self.walk())):
             hook = getattr(comp, "_upright_guess", None)
             if hook is not None:
                 guess.update(hook(speed, values))
@@ -611,7 +621,7 @@ class ModelBase(BrimBase, abstract=True):
                     + "\n  - ".join(problems))
         if phase == "define_objects":
             self._is_root = True
-            for comp in self._walk():
+            for comp in self.walk():
                 if comp is not self and isinstance(comp, ModelBase):
                     comp._is_root = False
         self._run_phase(phase)
@@ -626,7 +636,7 @@ class ModelBase(BrimBase, abstract=True):
         """Symbols that two components both created (equal names are equal symbols)."""
         owner: dict[sm.Basic, BrimBase] = {}
         clashes: list[str] = []
-        for comp in self._walk():
+        for comp in self.walk():
             for sym in sorted(comp._created_symbols(), key=str):
                 first = owner.setdefault(sym, comp)
                 if first is not comp:
@@ -657,7 +667,7 @@ class ModelBase(BrimBase, abstract=True):
     def _root_phase_end(self, phase: str) -> None:
         if phase == "define_objects":
             handler = AuxiliaryDataHandler.from_system(self.system)
-            for comp in self._walk():
+            for comp in self.walk():
                 comp._auxiliary_handler = handler
         elif phase == "define_kinematics":
             handler = self._auxiliary_handler
@@ -723,7 +733,7 @@ class ModelBase(BrimBase, abstract=True):
             _merge_into(merged, system)
             velocity_constraints.extend(system.velocity_constraints)
         merged.velocity_constraints = velocity_constraints
-        merged.spring_energy = sm.Add(*(e for comp in self._walk()
+        merged.spring_energy = sm.Add(*(e for comp in self.walk()
                                         for e in comp._spring_energies))
         apply_dependent_split(merged, *self._dependent_preferences())
         handler = self._auxiliary_handler
@@ -734,7 +744,7 @@ class ModelBase(BrimBase, abstract=True):
     def _dependent_preferences(self) -> tuple[list[sm.Basic], list[sm.Basic]]:
         q_pref: list[tuple[int, sm.Basic]] = []
         u_pref: list[tuple[int, sm.Basic]] = []
-        for comp in self._walk():
+        for comp in self.walk():
             q, u = comp._dependent_preference()
             q_pref.extend(q)
             u_pref.extend(u)

@@ -49,7 +49,7 @@ def forward_speed_symbol(model: Any) -> sm.Basic:
     NoForwardSpeedError
         When no component of the model moves forward.
     """
-    for comp in model._walk():
+    for comp in model.walk():
         symbol = getattr(comp, "forward_speed", None)
         if symbol is not None:
             return symbol
@@ -90,10 +90,10 @@ class UprightMotion:
             forward: int | None = numeric.state.index(forward_speed_symbol(model))
         except NoForwardSpeedError:
             forward = None
-        roll_symbol = next((c.roll_coordinate for c in model._walk()
+        roll_symbol = next((c.roll_coordinate for c in model.walk()
                             if hasattr(c, "roll_coordinate")), None)
         roll = numeric.state.index(roll_symbol) if roll_symbol in numeric.state else None
-        pair = next((c.ground_velocity for c in model._walk()
+        pair = next((c.ground_velocity for c in model.walk()
                      if hasattr(c, "ground_velocity")), None)
         velocity = (numeric.state.index(pair[0]), numeric.state.index(pair[1])) \
             if pair is not None else None

@@ -175,7 +175,7 @@ def _symbol_resolver(known: dict[str, sm.Basic], allow_new: str) -> Any:
 
 def _known_symbols(root: ModelBase, extra: list[sm.Basic] = ()) -> dict[str, sm.Basic]:
     known: dict[str, sm.Basic] = {}
-    for comp in root._walk():
+    for comp in root.walk():
         for sym in [*comp.q, *comp.u, *comp.symbol_info]:
             known[symbol_name(sym)] = sym
     for sym in [*root.get_all_symbols(), *extra]:
@@ -313,7 +313,7 @@ def _read_parameter_entries(built: BuiltModel, out: _Collector, *,
                     built.origins[symbol] = key_path
                 except (ExpressionError, TypeError) as exc:
                     out.add(key_path, str(exc))
-    for comp in root._walk():
+    for comp in root.walk():
         for symbol, info in comp.symbol_info.items():
             value = values.get(symbol)
             if info.positive and value is not None and not value > 0:
@@ -579,7 +579,7 @@ def _apply_gravity(loaded: LoadedFile, root: ModelBase, system: System,
             out.add(("gravity", "direction"), str(exc))
             return symbol
     else:
-        grounds = [c for c in root._walk() if isinstance(c, GroundBase)]
+        grounds = [c for c in root.walk() if isinstance(c, GroundBase)]
         if len(grounds) != 1:
             out.add(("gravity",), "the model has no ground (or several): give "
                     "gravity.direction, a dotted path to the downward unit vector, or "

@@ -94,7 +94,7 @@ def derive(built: BuiltModel, *, use_cache: bool = True, progress: Any = None
     say("forming the equations of motion")
     eoms = form_eoms(built.system)
     timings["form"] = time.perf_counter() - start
-    components = [c.name for c in built.root._walk()]
+    components = [c.name for c in built.root.walk()]
     # The exported forms (symbolic.json, equations.tex: a second of printing for the
     # bicycle-rider) are written by a forked copy while this process generates the code.
     job = forked.start(lambda: symbolic_exports(eoms, components=components))

@@ -189,7 +189,7 @@ class ComponentPlotter(Plotter):
         from types import SimpleNamespace
 
         system = SimpleNamespace(frame=inertial_frame, fixed_point=zero_point)
-        super().__init__(SimpleNamespace(system=system, _walk=lambda: ()), ax)
+        super().__init__(SimpleNamespace(system=system, walk=lambda: ()), ax)
         self.model = None
         self.inertial_frame, self.zero_point = inertial_frame, zero_point
         self._children: list[PlotComponent] = []

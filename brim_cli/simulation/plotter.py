@@ -71,7 +71,7 @@ class Plotter:
         self.frame: ReferenceFrame = system.frame
         self.origin: Point = system.fixed_point
         self.items: list[Line | Circle] = []
-        for comp in model._walk():
+        for comp in model.walk():
             hook = getattr(comp, "_plot_items", None)
             if hook is not None:
                 self.items.extend(hook())
