@@ -32,7 +32,6 @@ from typing import Annotated, Any
 
 import typer
 
-from brim_cli.store import default_file_mode, write_with
 
 __all__ = ["Findings", "SimulationStopped", "StagedOutputs", "UsageError", "app",
            "check_input_file", "check_output_folder", "file_problems", "finite",
@@ -373,6 +372,8 @@ class StagedOutputs:
         except OSError as exc:
             raise UsageError(f"cannot create the output folder {self.target}: "
                              f"{exc.strerror or exc} ({self.option})") from None
+        from brim_cli.store import default_file_mode, write_with  # not at start-up (hashlib)
+
         mode = default_file_mode()
         names = [n for n in (self._names if names is None else names)
                  if (self.scratch / n).exists()]
