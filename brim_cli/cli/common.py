@@ -33,7 +33,8 @@ from typing import Annotated, Any
 import typer
 
 
-__all__ = ["Findings", "SimulationStopped", "StagedOutputs", "UsageError", "app",
+__all__ = ["Findings", "MetadataJson", "NoAnimation", "NoCache", "NoPlots",
+           "SimulationStopped", "StagedOutputs", "UsageError", "app",
            "check_input_file", "check_output_folder", "file_problems", "finite",
            "handle_errors", "load_and_build", "open_model", "parse_speeds", "progress",
            "read_file", "write_outputs"]
@@ -43,6 +44,12 @@ app = typer.Typer(
     no_args_is_help=True, add_completion=False, pretty_exceptions_show_locals=False)
 
 STATE = {"debug": False}
+
+# Options that several commands share, declared once (their --help is the same everywhere).
+NoCache = Annotated[bool, typer.Option("--no-cache", help="Derive the equations again.")]
+NoAnimation = Annotated[bool, typer.Option("--no-animation", help="Skip the 3D animation.")]
+NoPlots = Annotated[bool, typer.Option("--no-plots", help="Skip the PNG plots.")]
+MetadataJson = Annotated[bool, typer.Option("--json", help="Print the metadata as JSON.")]
 
 
 @app.callback()

@@ -17,9 +17,9 @@ import typer
 
 from brim_cli import limits
 from brim_cli.cli.common import (  # noqa: F401  (parse_speeds re-exported)
-    Findings, SimulationStopped, StagedOutputs, UsageError, app, check_input_file,
-    check_output_folder, finite, handle_errors, load_and_build, open_model, parse_speeds,
-    progress, read_file, write_outputs)
+    Findings, MetadataJson, NoAnimation, NoCache, NoPlots, SimulationStopped, StagedOutputs,
+    UsageError, app, check_input_file, check_output_folder, finite, handle_errors,
+    load_and_build, open_model, parse_speeds, progress, read_file, write_outputs)
 
 __all__ = ["app", "main", "run"]
 
@@ -196,13 +196,10 @@ def simulate(
     max_rows: Annotated[int | None, typer.Option(
         "--max-rows", help="Refuse runs with more output times than this (default "
         "$BRIM_MAX_OUTPUT_ROWS, else 1000000).")] = None,
-    no_cache: Annotated[bool, typer.Option("--no-cache", help="Derive the equations again.")]
-    = False,
-    no_animation: Annotated[bool, typer.Option("--no-animation", help="Skip the 3D "
-                                               "animation.")] = False,
-    no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the PNG plots.")] = False,
-    as_json: Annotated[bool, typer.Option("--json", help="Print the metadata as JSON.")]
-    = False,
+    no_cache: NoCache = False,
+    no_animation: NoAnimation = False,
+    no_plots: NoPlots = False,
+    as_json: MetadataJson = False,
 ) -> None:
     """Simulate a model file: trajectory.csv, metadata.json, plots and an animation.
 

@@ -11,8 +11,8 @@ import numpy as np
 import typer
 
 from brim_cli.cli.common import (
-    Findings, SimulationStopped, StagedOutputs, app, check_input_file,
-    check_output_folder, handle_errors, open_model, progress)
+    Findings, MetadataJson, NoAnimation, NoCache, NoPlots, SimulationStopped, StagedOutputs, app,
+    check_input_file, check_output_folder, handle_errors, open_model, progress)
 
 __all__ = ["optimize"]
 
@@ -88,13 +88,10 @@ def optimize(
     output: Annotated[str, typer.Option("--output", "-o", help="Folder for the results.")],
     replay: Annotated[bool, typer.Option("--replay", help="Simulate the optimal inputs "
                                          "forward and report the departure.")] = False,
-    no_cache: Annotated[bool, typer.Option("--no-cache", help="Derive the equations again.")]
-    = False,
-    no_animation: Annotated[bool, typer.Option("--no-animation", help="Skip the 3D "
-                                               "animation.")] = False,
-    no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the PNG plots.")] = False,
-    as_json: Annotated[bool, typer.Option("--json", help="Print the metadata as JSON.")]
-    = False,
+    no_cache: NoCache = False,
+    no_animation: NoAnimation = False,
+    no_plots: NoPlots = False,
+    as_json: MetadataJson = False,
 ) -> None:
     """Solve a model file's optimal control problem with IPOPT (direct collocation).
 
