@@ -15,8 +15,7 @@ Examples
 >>> import tempfile
 >>> from pathlib import Path
 >>> import sympy as sm
->>> from brim_cli.naming import symbol_name
-from brim_cli.parameters.values import ParameterValues
+>>> from brim_cli.parameters.values import ParameterValues
 >>> a, g = sm.symbols("a g")
 >>> stored = StoredValues(Path(tempfile.mkdtemp()) / "k.json")
 >>> stored.write(ParameterValues({a: 1.5}), 9.81)
