@@ -32,7 +32,6 @@ from typing import Annotated, Any
 
 import typer
 
-
 __all__ = ["Findings", "MetadataJson", "NoAnimation", "NoCache", "NoPlots",
            "SimulationStopped", "StagedOutputs", "UsageError", "app",
            "check_input_file", "check_output_folder", "file_problems", "finite",
@@ -213,8 +212,9 @@ def open_model(file: Any, need: str = "symbolic", *, use_cache: bool = True):
     a `read_file` result), with progress on stderr; problems as in `load_and_build`."""
     from brim_cli.pipeline import open_model as open_
 
+    if isinstance(file, str):
+        check_input_file(file)  # a read_file result was checked when it was read
     path = file if isinstance(file, str) else str(file.path)
-    check_input_file(path)
     with file_problems(path):
         return open_(file, need=need, use_cache=use_cache, progress=progress)
 
