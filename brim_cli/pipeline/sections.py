@@ -74,7 +74,8 @@ def build_model(loaded: LoadedFile, with_parameters: bool = True) -> BuiltModel:
 
 
 def derivation_key(data: dict[str, Any]) -> str:
-    """The key of the equations of a file's data (no section changes them)."""
+    """The key of the equations of a file's data, without the sections that do not
+    affect them (all three today)."""
     from brim_cli.model_files import derive
 
     return derive.derivation_key(data, SECTIONS)
