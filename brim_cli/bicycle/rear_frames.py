@@ -84,6 +84,10 @@ class RigidRearFrame(RearFrameBase):
                          **options: Any) -> ParameterValues:
         """Mass, inertia and attachment offsets of the rear frame.
 
+        The bottom bracket comes from the raw measurements; without them (or
+        without ``hbb`` and ``lcs``) ``l_bbx`` and ``l_bbz`` get no value, and
+        the returned `ParameterValues` says why.
+
         Parameters
         ----------
         bicycle_parameters : bicycleparameters.Bicycle
@@ -92,10 +96,6 @@ class RigidRearFrame(RearFrameBase):
             Lump a rider that was added to the bicycle into the rear frame (as
             bicycleparameters does). Default False: the rear frame is the
             bicycle alone, for models that have the rider as bodies of their own.
-
-        The bottom bracket comes from the raw measurements; without them (or
-        without ``hbb`` and ``lcs``) ``l_bbx`` and ``l_bbz`` get no value, and
-        the returned `ParameterValues` says why.
         """
         moore = moore_parameters(bicycle_parameters, include_rider=include_rider)
         values = self._inertia_values(moore)

@@ -127,6 +127,9 @@ class NotSymbolic(ValueError):
 class SymbolicSignals:
     """The signals of a simulation as CasADi expressions of ``t`` and the state ``x``.
 
+    Controllers with internal states (PID) add them with `new_state`; the
+    integrator integrates ``states`` with ``rates`` beside the model.
+
     Parameters
     ----------
     state_names : list of str
@@ -136,9 +139,6 @@ class SymbolicSignals:
         ``symbolic`` attribute when it has a symbolic form).
     t, x : casadi.MX
         The symbols of time and state.
-
-    Controllers with internal states (PID) add them with `new_state`; the
-    integrator integrates ``states`` with ``rates`` beside the model.
     """
 
     def __init__(self, state_names: list[str], functions: Mapping[str, Callable],
