@@ -138,6 +138,28 @@ class BrimBase:
     def __str__(self) -> str:
         return self._name
 
+    def to_html(self, values: dict | None = None, max_rows: int | None = None) -> str:
+        """HTML of the component: its tree of submodels, connections and load groups,
+        and a table of its symbols with their descriptions (and values, where
+        ``values`` holds them or the component fixed them); see `brim_cli.core.display`.
+
+        Examples
+        --------
+        >>> import brim_cli as bc
+        >>> wheel = bc.KnifeEdgeWheel("rear_wheel")
+        >>> wheel.define_all()
+        >>> "rear_wheel_r" in wheel.to_html({wheel.radius: 0.3})
+        True
+        """
+        from brim_cli.core import display
+
+        return display.component_html(self, values,
+                                      display.MAX_ROWS if max_rows is None else max_rows)
+
+    def _repr_html_(self) -> str:
+        """What Jupyter shows of a component (`to_html` without values)."""
+        return self.to_html()
+
     def _add_prefix(self, names: str) -> str:
         """Prefix sympy ``symbols`` names (ranges allowed) with the component name."""
         syms = sm.symbols(names, seq=True)

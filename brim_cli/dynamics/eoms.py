@@ -154,6 +154,19 @@ class EquationsOfMotion:
         """Numeric functions of the equations, see `NumericEquationsOfMotion`."""
         return NumericEquationsOfMotion(self, parameters, inputs)
 
+    def to_latex(self, max_lines: int | None = None, max_operations: int | None = None
+                 ) -> str:
+        """The equations as LaTeX, long ones left out with a note (`brim_cli.dynamics.latex`)."""
+        from brim_cli.dynamics import latex
+
+        return latex.eoms_latex(self, latex.MAX_LINES if max_lines is None else max_lines,
+                                latex.MAX_OPERATIONS if max_operations is None
+                                else max_operations)
+
+    def _repr_latex_(self) -> str:
+        """What Jupyter shows of the equations (`to_latex`)."""
+        return self.to_latex()
+
 
 def _kinematic_map(system: System) -> dict[sm.Basic, sm.Expr]:
     qdots = [q.diff(_t) for q in system.q]

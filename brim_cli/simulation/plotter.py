@@ -27,7 +27,7 @@ from brim_cli.dynamics.codegen import NumericFunction
 
 # Line and Circle are the components' drawing primitives (brim_cli.core.drawing); they are
 # importable from here too, where the plotter that draws them is.
-__all__ = ["Circle", "Line", "Plotter", "write_gif"]
+__all__ = ["Circle", "InlineAnimation", "Line", "Plotter", "write_gif"]
 
 # The generated code's functions on whole arrays: one call evaluates all frames.
 _ARRAY_NAMESPACE: dict[str, Any] = {
@@ -374,6 +374,37 @@ class Plotter:
             canvas.draw()
             yield np.asarray(canvas.buffer_rgba())[..., :3].copy()
 
+    def animation_html(self, times: Sequence[float], states: np.ndarray, inputs: np.ndarray,
+                       p: Sequence[float], *, fps: float | None = None,
+                       follow: float | None = None, dpi: float = 70) -> InlineAnimation:
+        """The animation for a notebook: an `InlineAnimation`, which Jupyter shows inline.
+
+        The frames are drawn by `render_frames` (so ``states`` and ``inputs`` have one
+        column per time in ``times``) and encoded by `write_gif` into an ``<img>`` with
+        the GIF as base64 data. A GIF rather than matplotlib's ``to_jshtml``: it needs
+        no display and no JavaScript (it shows in a notebook that is not trusted, on
+        GitHub and in a static site), each frame is drawn once, and it is several times
+        smaller than ``to_jshtml``'s PNG per frame. ``fps`` defaults to the frame rate of
+        ``times``.
+
+        Examples
+        --------
+        In a notebook, after ``plotter.lambdify_system(...)``::
+
+            frames = np.arange(0, 2.5, 1 / 15)
+            states = np.array([np.interp(frames, sim.t, row) for row in sim.x])
+            plotter.animation_html(frames, states, np.zeros((n_inputs, len(frames))), p)
+        """
+        import io
+
+        times = np.asarray(times, dtype=float)
+        if fps is None:
+            fps = 1 / float(np.mean(np.diff(times))) if len(times) > 1 else 1.0
+        frames = list(self.render_frames(times, states, inputs, p, follow=follow, dpi=dpi))
+        buffer = io.BytesIO()
+        write_gif(buffer, frames, fps)
+        return InlineAnimation(buffer.getvalue())
+
     def ground_grid(self, x_range: tuple[float, float], y_range: tuple[float, float],
                     step: float = 0.5) -> None:
         """A wireframe of the ground plane z = 0 (the ground frame's x-y plane)."""
@@ -399,8 +430,35 @@ class Plotter:
         return np.column_stack([low, high])
 
 
+@dataclass
+class InlineAnimation:
+    """A GIF that Jupyter shows inline (`Plotter.animation_html`); `save` writes it."""
+
+    gif: bytes
+
+    @property
+    def html(self) -> str:
+        """An ``<img>`` with the GIF as base64 data."""
+        import base64
+
+        data = base64.b64encode(self.gif).decode("ascii")
+        return f'<img src="data:image/gif;base64,{data}" alt="animation"/>'
+
+    def _repr_html_(self) -> str:
+        return self.html
+
+    def save(self, path: Any) -> None:
+        """Write the GIF to ``path``."""
+        from pathlib import Path
+
+        Path(path).write_bytes(self.gif)
+
+
 def write_gif(path: Any, frames: Sequence[np.ndarray], fps: float, colors: int = 256) -> None:
     """Write RGB frames as a looping GIF with one palette shared by all frames.
+
+    ``path`` is a file name or a binary file object (`Plotter.animation_html`
+    writes into memory).
 
     The drawings have few colours (lines, grid, text and their anti-aliased
     edges), so one palette made from up to eight frames spread over the
@@ -420,5 +478,5 @@ def write_gif(path: Any, frames: Sequence[np.ndarray], fps: float, colors: int =
                                                dither=Image.Dither.NONE)
     images = [Image.fromarray(f).quantize(palette=palette, dither=Image.Dither.NONE)
               for f in frames]
-    images[0].save(path, save_all=True, append_images=images[1:],
+    images[0].save(path, format="GIF", save_all=True, append_images=images[1:],
                    duration=int(1000 / fps), loop=0)
