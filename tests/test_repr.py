@@ -143,3 +143,13 @@ def test_display_modules_import_nothing_heavy():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_the_plain_reprs_stay_short(disc_eoms):
+    from brim_cli.simulation.plotter import InlineAnimation
+
+    _, eoms = disc_eoms
+    text = repr(eoms)
+    assert text.startswith("EquationsOfMotion(") and len(text) < 300
+    assert f"{len(eoms.q)} coordinates" in text and f"{len(eoms.bodies)} bodies" in text
+    assert repr(InlineAnimation(b"GIF89a" + bytes(1000))) == "InlineAnimation(<GIF of 1006 bytes>)"

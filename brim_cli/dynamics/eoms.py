@@ -167,6 +167,15 @@ class EquationsOfMotion:
         """What Jupyter shows of the equations (`to_latex`)."""
         return self.to_latex()
 
+    def __repr__(self) -> str:
+        # The generated dataclass repr prints every expression (tens of kilobytes for a
+        # bicycle, the text a notebook keeps beside the LaTeX).
+        return (f"EquationsOfMotion({len(self.q)} coordinates ({len(self.q_dep)} dependent), "
+                f"{len(self.u)} speeds ({len(self.u_dep)} dependent), {len(self.u_aux)} "
+                f"auxiliary speeds, {len(self.bodies)} bodies, {len(self.loads)} loads, "
+                f"{len(self.holonomic)} holonomic and {self.velocity_jacobian.shape[0]} "
+                "velocity constraints)")
+
 
 def _kinematic_map(system: System) -> dict[sm.Basic, sm.Expr]:
     qdots = [q.diff(_t) for q in system.q]

@@ -447,6 +447,9 @@ class InlineAnimation:
     def _repr_html_(self) -> str:
         return self.html
 
+    def __repr__(self) -> str:
+        return f"InlineAnimation(<GIF of {len(self.gif)} bytes>)"
+
     def save(self, path: Any) -> None:
         """Write the GIF to ``path``."""
         from pathlib import Path
