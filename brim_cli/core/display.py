@@ -101,10 +101,10 @@ def component_html(component: Any, values: dict | None = None,
                    max_rows: int = MAX_ROWS) -> str:
     """HTML of a component: its tree and a table of its symbols (see module doc)."""
     esc = html.escape
+    kind = _KIND_LABELS.get(component.kind, component.kind)
+    phases = ", ".join(_phases(component)) or "none"
     parts = [_STYLE, '<div class="brim-model">',
-             f"<p><b>{esc(_label(component))}</b> "
-             f"({esc(_KIND_LABELS.get(component.kind, component.kind))}; phases done: "
-             f"{esc(', '.join(_phases(component)) or 'none')})</p>",
+             f"<p><b>{esc(_label(component))}</b> ({esc(kind)}; phases done: {esc(phases)})</p>",
              f"<ul>{_tree_html(component)}</ul>"]
     rows = symbol_rows(component, values)
     if not rows:
