@@ -153,3 +153,11 @@ def test_the_plain_reprs_stay_short(disc_eoms):
     assert text.startswith("EquationsOfMotion(") and len(text) < 300
     assert f"{len(eoms.q)} coordinates" in text and f"{len(eoms.bodies)} bodies" in text
     assert repr(InlineAnimation(b"GIF89a" + bytes(1000))) == "InlineAnimation(<GIF of 1006 bytes>)"
+
+
+def test_compiled_equations_show_their_symbolic_ones(disc_eoms):
+    _, eoms = disc_eoms
+    numeric = eoms.compile()
+    assert numeric._repr_latex_() == eoms.to_latex()
+    restored = type(numeric).from_dict(numeric.to_dict())
+    assert restored.eoms is None and restored._repr_latex_() is None

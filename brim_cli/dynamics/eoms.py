@@ -626,6 +626,10 @@ class NumericEquationsOfMotion(SpecSizes):
         self.compile_time = time.perf_counter() - start
 
     # Saving and restoring ----------------------------------------------------------------
+    def _repr_latex_(self) -> str | None:
+        """The symbolic equations' LaTeX (none when restored from the cache without them)."""
+        return None if self.eoms is None else self.eoms.to_latex()
+
     def to_dict(self) -> dict[str, Any]:
         """Everything needed to restore the numeric equations, as JSON-able data."""
         names = {key: [_symbol_record(s) for s in getattr(self, key)] for key in (
