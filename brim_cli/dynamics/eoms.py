@@ -154,6 +154,28 @@ class EquationsOfMotion:
         """Numeric functions of the equations, see `NumericEquationsOfMotion`."""
         return NumericEquationsOfMotion(self, parameters, inputs)
 
+    def to_latex(self, max_lines: int | None = None, max_operations: int | None = None
+                 ) -> str:
+        """The equations as LaTeX, long ones left out with a note (`brim_cli.dynamics.latex`)."""
+        from brim_cli.dynamics import latex
+
+        return latex.eoms_latex(self, latex.MAX_LINES if max_lines is None else max_lines,
+                                latex.MAX_OPERATIONS if max_operations is None
+                                else max_operations)
+
+    def _repr_latex_(self) -> str:
+        """What Jupyter shows of the equations (`to_latex`)."""
+        return self.to_latex()
+
+    def __repr__(self) -> str:
+        # The generated dataclass repr prints every expression (tens of kilobytes for a
+        # bicycle, the text a notebook keeps beside the LaTeX).
+        return (f"EquationsOfMotion({len(self.q)} coordinates ({len(self.q_dep)} dependent), "
+                f"{len(self.u)} speeds ({len(self.u_dep)} dependent), {len(self.u_aux)} "
+                f"auxiliary speeds, {len(self.bodies)} bodies, {len(self.loads)} loads, "
+                f"{len(self.holonomic)} holonomic and {self.velocity_jacobian.shape[0]} "
+                "velocity constraints)")
+
 
 def _kinematic_map(system: System) -> dict[sm.Basic, sm.Expr]:
     qdots = [q.diff(_t) for q in system.q]
@@ -604,6 +626,10 @@ class NumericEquationsOfMotion(SpecSizes):
         self.compile_time = time.perf_counter() - start
 
     # Saving and restoring ----------------------------------------------------------------
+    def _repr_latex_(self) -> str | None:
+        """The symbolic equations' LaTeX (none when restored from the cache without them)."""
+        return None if self.eoms is None else self.eoms.to_latex()
+
     def to_dict(self) -> dict[str, Any]:
         """Everything needed to restore the numeric equations, as JSON-able data."""
         names = {key: [_symbol_record(s) for s in getattr(self, key)] for key in (
