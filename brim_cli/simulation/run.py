@@ -4,7 +4,8 @@
 `brim_cli.model_files.artifact.ModelArtifact`, built or read from its prepared
 record: initial conditions by name, controllers, the fall event);
 `write_results` makes
-``trajectory.csv``, ``metadata.json``, PNG plots and the animation in a scratch
+``trajectory.csv``, ``trajectory.nc``, ``trajectory.mat``, ``metadata.json``, PNG
+plots and the animation in a scratch
 folder, which ``brim simulate`` moves into place only when all are made.
 """
 
@@ -32,9 +33,10 @@ from brim_cli.simulation.controllers import (
     ControllerError, SignalContext, bind_inputs, controller_from_dict)
 from brim_cli.simulation.figures import margins_in_inches
 from brim_cli.simulation.simulator import InitializationError, SimulationResult, Simulator
-from brim_cli.simulation.tables import csv_text, trajectory_table
+from brim_cli.simulation.labelled import LabelledTable, labelled_table
+from brim_cli.simulation.tables import csv_text
 
-__all__ = ["PreparedRun", "prepare", "write_animation", "write_results"]
+__all__ = ["PreparedRun", "prepare", "write_animation", "write_exports", "write_results"]
 
 
 @dataclass
@@ -101,11 +103,16 @@ class PreparedRun:
             kind = solver["method"]
         else:
             kind = "projection" if solver["projection"] else "solve_ivp"
-        return self.simulator.solve(
+        result = self.simulator.solve(
             times[[0, -1]], t_eval=times,  # two output times are not a (start, stop) span
             solver=kind,
             method=solver["method"], rtol=solver["rtol"], atol=solver["atol"],
             max_step=solver["max_step"] or np.inf, progress=progress)
+        if self.model is not None and result.labels is not None:  # a sweep point has none
+            result.labels.describe = self.model.describe
+            result.labels.attrs.update(model=self.model.model_name,
+                                       model_file=str(self.model.file.path))
+        return result
 
 
 def prepare(model: ModelArtifact) -> PreparedRun:
@@ -229,35 +236,6 @@ def simulator_for(numeric: Any, motion: Any, values: dict[sm.Basic, float],
         except (ArithmeticError, ValueError):
             pass  # reported by the solver, with the time
     return simulator
-
-
-ENERGY_COLUMNS = {
-    "kinetic_energy": "Kinetic energy u^T M u / 2 of every body.",
-    "potential_energy": "Potential energy: gravity's (zero with every coordinate at zero) "
-                        "plus every spring's k x^2 / 2, so that kinetic plus potential is "
-                        "constant for a model without damping, inputs or friction.",
-}
-
-
-def column_descriptions(run: PreparedRun, columns: list[str]) -> list[dict[str, Any]]:
-    """What each column of trajectory.csv holds: name, unit and description."""
-    from brim_cli.simulation.units import signal_units
-
-    numeric = run.simulator.numeric
-    units = signal_units(numeric, run.simulator._p)
-    by_name = {symbol_name(s): s for s in [*numeric.state, *numeric.inputs, *numeric.reactions]}
-    out = []
-    for name in columns:
-        if name == "t":
-            out.append({"name": name, "unit": "s", "description": "Time."})
-        elif name in ENERGY_COLUMNS:
-            out.append({"name": name, "unit": "J", "description": ENERGY_COLUMNS[name]})
-        else:
-            symbol = by_name.get(name)
-            out.append({"name": name, "unit": units.get(name),
-                        "description": run.model.describe(symbol) if symbol is not None
-                        else ""})
-    return out
 
 
 def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun) -> list[str]:
@@ -427,6 +405,16 @@ def _plots_in_background(folder: Path, columns: list[str], table: np.ndarray,
     return forked.start(lambda: _plots(folder, columns, table, run))
 
 
+def write_exports(folder: Path, labelled: LabelledTable) -> list[str]:
+    """``trajectory.nc`` (NetCDF-3 with CF attributes, read by ``xarray.open_dataset``)
+    and ``trajectory.mat`` (MATLAB) of a labelled table in ``folder``; returns the
+    file names."""
+    files = {"trajectory.nc": labelled.netcdf_bytes(), "trajectory.mat": labelled.mat_bytes()}
+    for name, data in files.items():
+        (folder / name).write_bytes(data)
+    return list(files)
+
+
 class OutputError(RuntimeError):
     """Some outputs (plots, animation) could not be made; ``written`` are the others."""
 
@@ -458,12 +446,19 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
     scratch.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     notes: list[str] = []
-    columns, table = trajectory_table(run.simulator, result)
+    model = run.model
+    labelled = labelled_table(run.simulator, result, model.describe, {
+        "title": f"Simulation of {model.model_name}", "model": model.model_name,
+        "model_file": str(model.file.path), "model_hash": model.key})
+    columns, table = labelled.columns, labelled.table
     files = {"trajectory.csv": csv_text(columns, table)}
     for name, text in files.items():
         (scratch / name).write_text(text, encoding="utf-8")
     made = list(files)
     failures: list[str] = []
+    # trajectory.nc and trajectory.mat need scipy.io (0.3 s to import): beside the
+    # drawings in a forked copy, where there is one.
+    exports = forked.start(lambda: write_exports(scratch, labelled))
 
     def optional(what: str, make: Callable[[], list[str]]) -> list[str]:
         # Pictures are worth less than the simulation: a failure to draw keeps the rest.
@@ -489,11 +484,13 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
             made += optional("plots", background.join)
         if animate:
             made += drawn
+        made += optional("labelled exports", lambda: write_exports(scratch, labelled)
+                         if exports is None else exports.join())
     finally:
-        if background is not None:
-            background.stop()
+        for job in (background, exports):
+            if job is not None:
+                job.stop()
     notes += failures
-    model = run.model
     metadata = {
         "model_file": str(model.file.path), "model": model.model_name,
         "model_hash": model.key,
@@ -520,7 +517,7 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
         "derived_from_cache": model.from_cache,
         "files": [*made, "metadata.json"],
         "notes": notes,
-        "columns": column_descriptions(run, columns),
+        "columns": labelled.column_records(),
     }
     (scratch / "metadata.json").write_text(json.dumps(metadata, indent=2) + "\n",
                                            encoding="utf-8")

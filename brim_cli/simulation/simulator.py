@@ -23,6 +23,7 @@ integration error, which is what has drifted.
 
 from __future__ import annotations
 
+import copy
 import time
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
@@ -34,7 +35,7 @@ from brim_cli import interrupts
 from brim_cli.dynamics import (
     NumericEquationsOfMotion, SteadyStateError, form_eoms, parameter_vector, steady_state)
 from brim_cli.naming import symbol_name
-from brim_cli.simulation.results import SimulationResult
+from brim_cli.simulation.results import ResultLabels, SimulationResult
 
 __all__ = ["InitializationError", "SimulationResult", "Simulator"]
 
@@ -262,9 +263,13 @@ class Simulator:
             self.initialize()
         grid = _output_grid(t_span, t_eval)
         if solver in ("cvodes", "idas", "dae"):
-            return self._solve_compiled(grid, "idas" if solver == "dae" else solver, rtol,
-                                        atol, max_step, progress, require_compiled)
-        return self._solve_scipy(grid, solver, method, rtol, atol, max_step, progress)
+            result = self._solve_compiled(grid, "idas" if solver == "dae" else solver, rtol,
+                                          atol, max_step, progress, require_compiled)
+        else:
+            result = self._solve_scipy(grid, solver, method, rtol, atol, max_step, progress)
+        # a copy as the simulator is now names the result (SimulationResult.to_xarray)
+        result.labels = ResultLabels(copy.copy(self))
+        return result
 
     def _solve_scipy(self, grid: np.ndarray, solver: str, method: str, rtol: float,
                      atol: float, max_step: float, progress: Callable[[float], None] | None
