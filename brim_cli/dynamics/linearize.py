@@ -17,11 +17,13 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import sympy as sm
 
 from brim_cli.dynamics.eoms import NumericEquationsOfMotion
+from brim_cli.naming import symbol_name
 
 __all__ = ["LinearizedModel", "SteadyStateError", "critical_speed", "linearize",
            "parameter_vector", "steady_state"]
@@ -148,6 +150,53 @@ class LinearizedModel:
         """Eigenvalues of ``A``; without the zeros of ignorable states by default."""
         matrix = self.reduced()[0] if drop_ignorable else self.A
         return np.linalg.eigvals(matrix)
+
+    @property
+    def state_names(self) -> list[str]:
+        """The names of the states (the rows of ``A``), as model files write them."""
+        return [symbol_name(s) for s in self.states]
+
+    @property
+    def input_names(self) -> list[str]:
+        """The names of the inputs (the columns of ``B``)."""
+        return [symbol_name(r) for r in self.inputs]
+
+    def to_state_space(self) -> Any:
+        """``x' = A x + B r`` as a ``scipy.signal.StateSpace`` with ``y = x``
+        (``C = I``, ``D = 0``), in the order of `state_names` and `input_names`.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> lin = LinearizedModel(np.array([[0.0, 1.0], [-4.0, 0.0]]),
+        ...                       np.array([[0.0], [1.0]]), [], [], {})
+        >>> np.sort(np.linalg.eigvals(lin.to_state_space().A).imag).round(6).tolist()
+        [-2.0, 2.0]
+        """
+        from scipy.signal import StateSpace
+
+        n, m = self.B.shape
+        return StateSpace(self.A, self.B, np.eye(n), np.zeros((n, m)))
+
+    def to_control(self) -> Any:
+        """``x' = A x + B r`` as a python-control ``StateSpace`` with ``y = x``,
+        its states, inputs and outputs named.
+
+        Raises
+        ------
+        ImportError
+            When python-control is not installed (``pip install control``).
+        """
+        try:
+            import control
+        except ImportError:
+            raise ImportError("LinearizedModel.to_control needs python-control: pip "
+                              "install control") from None
+        n, m = self.B.shape
+        states = self.state_names or [f"x{i}" for i in range(n)]
+        inputs = self.input_names or [f"r{i}" for i in range(m)]
+        return control.ss(self.A, self.B, np.eye(n), np.zeros((n, m)), states=states,
+                          inputs=inputs, outputs=states)
 
 
 def find_ignorable(matrix: np.ndarray, tolerance: float = 1e-10) -> list[int]:
