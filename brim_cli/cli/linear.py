@@ -155,6 +155,40 @@ def _figure_png(draw: Any) -> bytes:
     return buffer.getvalue()
 
 
+def _mat_bytes(data: dict[str, Any]) -> bytes:
+    """A MATLAB .mat file (version 5) holding ``data``."""
+    from scipy.io import savemat
+
+    buffer = io.BytesIO()
+    savemat(buffer, data, long_field_names=True, do_compression=True, oned_as="column")
+    return buffer.getvalue()
+
+
+def _eigenvalues_mat(sweep: Any, where: str) -> bytes:
+    """The sweep for MATLAB: ``speeds`` (n x 1), ``eigenvalues`` (n x m, complex, NaN
+    where a speed has fewer), ``modes`` (n x m cell of names), ``states``,
+    ``stable``, ``weave_speed`` and ``capsize_speed`` (NaN: none found)."""
+    import numpy as np
+
+    from brim_cli.naming import symbol_name
+
+    width = max((len(e) for e in sweep.eigenvalues), default=0)
+    values = np.full((len(sweep.speeds), width), np.nan, dtype=complex)
+    modes = np.empty((len(sweep.speeds), width), dtype=object)
+    modes[:] = ""
+    for i, (row, names) in enumerate(zip(sweep.eigenvalues, sweep.modes)):
+        values[i, :len(row)] = row
+        modes[i, :len(names)] = names
+    nan = float("nan")
+    return _mat_bytes({
+        "model": where, "speeds": np.asarray(sweep.speeds, dtype=float),
+        "eigenvalues": values, "modes": modes,
+        "states": np.array([symbol_name(s) for s in sweep.states], dtype=object),
+        "stable": sweep.stable(),
+        "weave_speed": nan if sweep.weave_speed is None else float(sweep.weave_speed),
+        "capsize_speed": nan if sweep.capsize_speed is None else float(sweep.capsize_speed)})
+
+
 @app.command("eig")
 @handle_errors
 def eig(
@@ -168,8 +202,9 @@ def eig(
     data: Annotated[str | None, typer.Option(
         help="A BicycleParameters data folder instead of the bundled data.")] = None,
     output: Annotated[str | None, typer.Option(
-        "--output", "-o", help="Folder for <name>_eigenvalues.csv and the plot "
-        "<name>_eigenvalues.png.")] = None,
+        "--output", "-o", help="Folder for <name>_eigenvalues.csv (one row per speed), "
+        "<name>_eigenvalues_tidy.csv (one row per eigenvalue), <name>_eigenvalues.mat "
+        "and the plot <name>_eigenvalues.png.")] = None,
     max_speeds: Annotated[int | None, typer.Option(
         "--max-speeds", help="Refuse --speeds that give more speeds than this (default "
         "$BRIM_MAX_SPEEDS, else 100000).")] = None,
@@ -224,6 +259,8 @@ def eig(
         stem = Path(file).stem if file else bicycle + (f"_{rider}" if rider else "")
         written = write_outputs(output, {
             f"{stem}_eigenvalues.csv": sweep.csv_text(),
+            f"{stem}_eigenvalues_tidy.csv": sweep.tidy_csv_text(),
+            f"{stem}_eigenvalues.mat": _eigenvalues_mat(sweep, where),
             f"{stem}_eigenvalues.png": _figure_png(lambda ax: sweep.plot(ax, where))})
         for path in written:
             progress(f"wrote {path}")
@@ -260,6 +297,9 @@ def linearize(
     given_inputs: Annotated[list[str] | None, typer.Option(
         "--input", help="NAME=VALUE: hold an input at a value (default 0); repeatable.")]
     = None,
+    output: Annotated[str | None, typer.Option(
+        "--output", "-o", help="Folder for <name>_linearized.mat (A, B, the state and "
+        "input names, the canonical M, C1, K0, K2 where there are).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
     as_csv: Annotated[bool, typer.Option("--csv", help="Print [A | B] as CSV only.")] = False,
 ) -> None:
@@ -279,6 +319,9 @@ def linearize(
     if as_json and as_csv:
         raise UsageError("choose one of --json and --csv")
     finite(speed, "--speed", unit="m/s")
+    if output is not None:
+        check_input_file(file)
+        check_output_folder(output, inputs=(file,))
     model, numeric, values, gravity, where, _ = _linear_model(file)
     inputs = _inputs(numeric, given_inputs)
     try:
@@ -297,6 +340,18 @@ def linearize(
             why_not = str(exc)
     states = [symbol_name(s) for s in lin.states]
     inputs = [symbol_name(r) for r in lin.inputs]
+    if output is not None:
+        data = {"model": where, "speed": float(speed), "A": lin.A, "B": lin.B,
+                "states": np.array(states, dtype=object),
+                "inputs": np.array(inputs, dtype=object),
+                "ignorable": np.array([symbol_name(s) for s in lin.ignorable], dtype=object),
+                "eigenvalues": np.asarray(eigenvalues, dtype=complex),
+                "operating_point": {symbol_name(k): float(v)
+                                    for k, v in lin.operating_point.items()},
+                **(canonical or {})}
+        for path in write_outputs(output, {f"{Path(file).stem}_linearized.mat":
+                                           _mat_bytes(data)}):
+            progress(f"wrote {path}")
     if as_csv:
         buffer = io.StringIO()
         writer = csv.writer(buffer, lineterminator="\n")

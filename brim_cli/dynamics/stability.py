@@ -226,6 +226,23 @@ class EigenvalueSweep:
             writer.writerow(row)
         return buffer.getvalue()
 
+    def tidy_csv_text(self) -> str:
+        """One row per eigenvalue: ``speed, mode, real, imaginary, kind``.
+
+        ``mode`` counts the eigenvalues at a speed from 1 (the columns ``re_<mode>``
+        of `csv_text`), ``kind`` is the mode's name ("weave", "capsize",
+        "castor") where it is named, else empty. The long form that pandas,
+        xarray or R read without reshaping.
+        """
+        buffer = io.StringIO()
+        writer = csv.writer(buffer, lineterminator="\n")
+        writer.writerow(["speed", "mode", "real", "imaginary", "kind"])
+        for speed, values, names in zip(self.speeds, self.eigenvalues, self.modes):
+            for i, (value, name) in enumerate(zip(values, names)):
+                writer.writerow([repr(float(speed)), i + 1, repr(float(value.real)),
+                                 repr(float(value.imag)), name])
+        return buffer.getvalue()
+
     def to_json(self) -> dict[str, Any]:
         """Plain data: speeds, eigenvalues as [re, im] pairs, modes, critical speeds."""
         return {
