@@ -9,7 +9,9 @@ Results live in the output folder:
   details or error), written atomically as soon as the point is done, so an
   interrupted sweep loses nothing finished and a rerun skips those points;
 * ``trajectories/<id>.csv`` when asked;
-* ``summary.csv``: one row per point in point order, remade at the end of each run.
+* ``summary.csv``: one row per point in point order, remade at the end of each run;
+* ``sweep.nc``: the same and the eigenvalues or kept trajectories as one NetCDF
+  dataset along ``point`` (`brim_cli.sweeps.dataset`), remade with it.
 """
 
 from __future__ import annotations
@@ -23,7 +25,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from brim_cli.store import default_file_mode, write_text
+from brim_cli.store import default_file_mode, write_bytes, write_text
+from brim_cli.sweeps.dataset import column_units, sweep_dataset_bytes
 from brim_cli.sweeps.points import SweepPlan
 from brim_cli.sweeps.work import SweepPayload, init_local_worker, run_local_point, run_point
 
@@ -42,6 +45,7 @@ def manifest_for(derived: Any, plan: SweepPlan) -> dict[str, Any]:
     data = derived.file.data
     return {"format": 1, "model_file": derived.file.path.name,
             "units": _units(derived, plan.variables),
+            "column_units": column_units(derived),
             "model_hash": derived.key,
             "parameter_values": {str(k): float(v) for k, v in sorted(
                 derived.values.items(), key=lambda item: str(item[0]))},
@@ -76,7 +80,8 @@ def _same_sweep(existing: Any, manifest: dict[str, Any]) -> bool:
     # The units are labels of the pictures, not part of what the results are.
     if not isinstance(existing, dict):
         return False
-    strip = lambda m: {k: v for k, v in m.items() if k != "units"}  # noqa: E731
+    strip = lambda m: {k: v for k, v in m.items()  # noqa: E731
+                       if k not in ("units", "column_units")}
     return strip(existing) == strip(manifest)
 
 
@@ -288,7 +293,8 @@ def run_sweep(plan: SweepPlan, payload: SweepPayload, folder: str | Path,
 
 
 def summary_csv(plan: SweepPlan, folder: Path) -> Path:
-    """Remake ``summary.csv`` from the point files: one row per point, in order."""
+    """Remake ``summary.csv`` (one row per point, in order) and ``sweep.nc`` from the
+    point files."""
     results = read_results(folder)
     metrics = METRICS[plan.compute]
     buffer = io.StringIO()
@@ -311,4 +317,7 @@ def summary_csv(plan: SweepPlan, folder: Path) -> Path:
                          record.get("error", ""), f"{record.get('wall_time_s', 0):.4f}"])
     path = folder / "summary.csv"
     _write_text(path, buffer.getvalue())
+    # the same results as one dataset (sweep.nc), for xarray
+    write_bytes(folder / "sweep.nc", sweep_dataset_bytes(plan, folder, results, metrics),
+                mode=_FILE_MODE, parents=False)
     return path
