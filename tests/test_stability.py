@@ -83,6 +83,8 @@ def test_eig_writes_the_table_and_the_plot(tmp_path, capsys):
     stdout = capsys.readouterr().out
     assert "weave speed: 4.29238253" in stdout and "stable: 4.2924 to 6.0243 m/s" in stdout
     assert {p.name for p in out.iterdir()} == {"benchmark_whipple_eigenvalues.csv",
+                                               "benchmark_whipple_eigenvalues_tidy.csv",
+                                               "benchmark_whipple_eigenvalues.mat",
                                                "benchmark_whipple_eigenvalues.png"}
     rows = (out / "benchmark_whipple_eigenvalues.csv").read_text().splitlines()
     assert rows[0].startswith("speed,stable,re_1,im_1,mode_1") and len(rows) == 22
