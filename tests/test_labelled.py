@@ -8,6 +8,7 @@ trajectory.csv, the wide eigenvalue table and Meijaard et al.'s benchmark (oracl
 from __future__ import annotations
 
 import csv
+import io
 import json
 import pickle
 import subprocess
@@ -46,7 +47,7 @@ def simulated(tmp_path_factory):
             "print(sorted(m for m in ('xarray', 'pandas') if m in sys.modules))\n"
             "sys.exit(code)\n")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          timeout=900, cwd=ROOT)
+                          timeout=900, cwd=ROOT, check=False)
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip().splitlines()[-1] == "[]"
     return out
@@ -167,7 +168,7 @@ def test_netcdf_writer_types_are_read_back_by_xarray():
          "n": (("point",), np.array([1, 2, 3]), {}),
          "status": (("point",), np.array(["done", "failed", "pending"], dtype=object), {})},
         {"title": "roll φ of the bicycle", "count": 3, "ok": True, "empty": "", "none": None})
-    ds = xr.open_dataset(__import__("io").BytesIO(data), engine="scipy")
+    ds = xr.open_dataset(io.BytesIO(data), engine="scipy")
     assert list(ds["status"].values) == ["done", "failed", "pending"]
     assert ds["n"].values.tolist() == [1, 2, 3]
     assert np.isnan(ds["x"].values[1]) and ds["x"].attrs["units"] == "m"
@@ -180,7 +181,7 @@ def test_a_table_without_a_unit_has_no_units_attribute():
                           ["Time.", "A gain."], ["time", "input"])
     ds = table.to_xarray()
     assert "units" not in ds["k"].attrs and ds["k"].attrs["long_name"] == "A gain"
-    back = xr.open_dataset(__import__("io").BytesIO(table.netcdf_bytes()), engine="scipy")
+    back = xr.open_dataset(io.BytesIO(table.netcdf_bytes()), engine="scipy")
     assert "units" not in back["k"].attrs and back["time"].attrs["units"] == "s"
 
 

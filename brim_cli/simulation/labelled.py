@@ -32,8 +32,8 @@ import numpy as np
 
 from brim_cli.naming import symbol_name
 
-__all__ = ["CONVENTIONS", "ENERGY_LONG_NAMES", "LabelledTable", "LabelledImportError",
-           "labelled_table", "netcdf_bytes", "require"]
+__all__ = ["CONVENTIONS", "ENERGY_DESCRIPTIONS", "ENERGY_LONG_NAMES", "LabelledImportError",
+           "LabelledTable", "labelled_table", "netcdf_bytes", "require"]
 
 CONVENTIONS = "CF-1.10"
 
@@ -48,14 +48,18 @@ class LabelledImportError(ImportError):
 
 
 def require(package: str) -> Any:
-    """Import ``package`` (xarray or pandas), or raise `LabelledImportError` saying
+    """Import ``package`` ("xarray" or "pandas"), or raise `LabelledImportError` saying
     how to install it."""
-    import importlib
-
     try:
-        return importlib.import_module(package)
+        if package == "xarray":
+            import xarray as module
+        elif package == "pandas":
+            import pandas as module
+        else:
+            raise ValueError(f"not a package of the labelled extra: {package!r}")
     except ImportError:
         raise LabelledImportError(f"labelled results need {package}: {INSTALL}") from None
+    return module
 
 
 @dataclass
@@ -208,7 +212,7 @@ def labelled_table(simulator: Any, result: Any,
 
     columns, table = trajectory_table(simulator, result)
     numeric = simulator.numeric
-    units = signal_units(numeric, simulator._p)  # noqa: SLF001 - this package's simulator
+    units = signal_units(numeric, simulator._p)  # this package's simulator, as tables.py
     kinds_by_name = {"t": "time", "kinetic_energy": "energy", "potential_energy": "energy",
                      **{symbol_name(s): "coordinate" for s in numeric.q},
                      **{symbol_name(s): "speed" for s in numeric.u},

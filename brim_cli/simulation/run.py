@@ -32,8 +32,8 @@ from brim_cli.naming import symbol_name
 from brim_cli.simulation.controllers import (
     ControllerError, SignalContext, bind_inputs, controller_from_dict)
 from brim_cli.simulation.figures import margins_in_inches
-from brim_cli.simulation.simulator import InitializationError, SimulationResult, Simulator
 from brim_cli.simulation.labelled import LabelledTable, labelled_table
+from brim_cli.simulation.simulator import InitializationError, SimulationResult, Simulator
 from brim_cli.simulation.tables import csv_text
 
 __all__ = ["PreparedRun", "prepare", "write_animation", "write_exports", "write_results"]
