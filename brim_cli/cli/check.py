@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import json
-import sys
 import time
 from typing import Annotated
 
 import typer
 
-from brim_cli.cli.common import UsageError, app, check_input_file, write_outputs
+from brim_cli.cli.common import (
+    NoCache, UsageError, app, check_input_file, progress, write_outputs)
 from brim_cli.cli.common import handle_errors as _handle_errors
 
 __all__ = ["check"]
@@ -22,6 +22,7 @@ def check(
         help="Model files or folders of them (default: models).")] = None,
     update: Annotated[bool, typer.Option(
         "--update", help="Write (or refresh) the golden files instead of comparing.")] = False,
+    no_cache: NoCache = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
 ) -> None:
     """Compare model files with their golden files (<file>.check.json beside each).
@@ -51,7 +52,7 @@ def check(
         entry: dict = {"file": str(path), "golden": str(golden)}
         check_input_file(str(path))
         try:
-            derived = open_model(path)
+            derived = open_model(path, use_cache=not no_cache)
         except FileError as exc:
             failed += 1
             entry.update(status="invalid", diagnostics=[d.to_json() for d in exc.diagnostics])
@@ -126,7 +127,7 @@ def check(
     if as_json:
         print(json.dumps(report, indent=1, default=str))
     elif not update:
-        print(f"{len(files) - failed} of {len(files)} model file(s) match their golden files",
-              file=sys.stderr)
+        progress(f"{len(files) - failed} of {len(files)} model file(s) match their golden "
+                 "files")
     if failed:
         raise typer.Exit(1)

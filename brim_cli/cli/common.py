@@ -4,6 +4,12 @@ The command modules (`main`, `check`, `linear`, `sweep`) import from here and
 register on `app`; nothing here imports a command module, so there is no import
 circle.
 
+Global options (the app's callback, before the command): ``--version``,
+``--quiet`` (no progress or informational lines on stderr; errors still),
+``--verbose`` (more detail: timings, cache hits and misses, the stores read) and
+``--debug``. Every command says what it does through `progress` and `detail`, so
+one switch works for all of them.
+
 Exit codes: 0 success, 1 findings (an invalid model, a regression mismatch, a
 fallen bicycle), 2 usage, configuration or I/O error, or a run that cannot start
 or whose solver fails, 130 interrupted (Ctrl-C), 141 the reader of stdout went
@@ -27,6 +33,7 @@ import shutil
 import stat
 import sys
 import tempfile
+import time
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -34,27 +41,54 @@ import typer
 
 __all__ = ["Findings", "MetadataJson", "NoAnimation", "NoCache", "NoPlots",
            "SimulationStopped", "StagedOutputs", "UsageError", "app",
-           "check_input_file", "check_output_folder", "file_problems", "finite",
+           "check_input_file", "check_output_folder", "detail", "file_problems", "finite",
            "handle_errors", "load_and_build", "open_model", "parse_speeds", "progress",
-           "read_file", "write_outputs"]
+           "progress_bars", "read_file", "throwaway_cache", "write_outputs"]
 
 app = typer.Typer(
     name="brim", help="Symbolic bicycle-rider models: equations of motion, stability.",
-    no_args_is_help=True, add_completion=False, pretty_exceptions_show_locals=False)
+    no_args_is_help=True, pretty_exceptions_show_locals=False)
 
-STATE = {"debug": False}
+STATE = {"debug": False, "quiet": False, "verbose": False}
 
 # Options that several commands share, declared once (their --help is the same everywhere).
-NoCache = Annotated[bool, typer.Option("--no-cache", help="Derive the equations again.")]
+NoCache = Annotated[bool, typer.Option(
+    "--no-cache", help="Derive the equations again; read and write nothing of the cache.")]
 NoAnimation = Annotated[bool, typer.Option("--no-animation", help="Skip the 3D animation.")]
 NoPlots = Annotated[bool, typer.Option("--no-plots", help="Skip the PNG plots.")]
 MetadataJson = Annotated[bool, typer.Option("--json", help="Print the metadata as JSON.")]
 
 
+def _version(value: bool) -> None:
+    if value:
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:
+            number = version("brim_cli")
+        except PackageNotFoundError:  # pragma: no cover - run from a tree not installed
+            number = "unknown (brim_cli is not installed)"
+        print(f"brim {number}")
+        raise typer.Exit(0)
+
+
 @app.callback()
-def _options(debug: Annotated[bool, typer.Option(
-        "--debug", help="Show tracebacks of errors.")] = False) -> None:
-    STATE["debug"] = debug
+def _options(
+    version: Annotated[bool, typer.Option(
+        "--version", "-V", callback=_version, is_eager=True,
+        help="Print the version of brim and exit.")] = False,
+    quiet: Annotated[bool, typer.Option(
+        "--quiet", "-q", help="No progress or informational lines on stderr (errors are "
+        "still printed).")] = False,
+    verbose: Annotated[bool, typer.Option(
+        "--verbose", "-v", help="More detail on stderr: timings, cache hits and misses, "
+        "the stores read.")] = False,
+    debug: Annotated[bool, typer.Option(
+        "--debug", help="Show tracebacks of errors.")] = False,
+) -> None:
+    if quiet and verbose:
+        raise typer.BadParameter("give --quiet or --verbose, not both",
+                                 param_hint="'--quiet' / '--verbose'")
+    STATE.update(debug=debug, quiet=quiet, verbose=verbose)
 
 
 class UsageError(Exception):
@@ -97,9 +131,15 @@ def handle_errors(command: Any) -> Any:
         from brim_cli import limits
 
         name = command.__name__.replace("_", "-")
+        start = time.perf_counter()
         try:
-            with limits.raised():  # a command's --max-* options last that command only
-                return command(*args, **kwargs)
+            # a command's --max-* options last that command only; --no-cache (a
+            # command's no_cache option) runs it with a cache that is thrown away
+            with limits.raised(), (throwaway_cache() if kwargs.get("no_cache")
+                                   else contextlib.nullcontext()):
+                result = command(*args, **kwargs)
+            detail(f"brim {name}: done in {time.perf_counter() - start:.2f} s")
+            return result
         except UsageError as exc:
             if STATE["debug"]:
                 raise
@@ -143,11 +183,55 @@ def handle_errors(command: Any) -> Any:
 
 
 def progress(message: str) -> None:
-    """A progress line on stderr."""
+    """A progress or informational line on stderr (none with ``--quiet``).
+
+    Errors are not progress: they go through `handle_errors` and are always
+    printed.
+    """
+    if STATE["quiet"]:
+        return
     try:
         print(message, file=sys.stderr, flush=True)
-    except BrokenPipeError:  # pragma: no cover - stderr closed; progress is not essential
+    except (BrokenPipeError, ValueError):  # stderr closed; progress is not essential
         pass
+
+
+def detail(message: str) -> None:
+    """A line of detail on stderr, shown only with ``--verbose`` (timings, cache hits
+    and misses, the stores read)."""
+    if STATE["verbose"]:
+        progress(message)
+
+
+def progress_bars() -> bool:
+    """Whether to draw rich progress bars (not with ``--quiet``); pass ``disable=not
+    progress_bars()`` to `rich.progress.Progress`."""
+    return not STATE["quiet"]
+
+
+@contextlib.contextmanager
+def throwaway_cache():
+    """Run with a fresh, empty cache folder that is removed afterwards (``--no-cache``).
+
+    Every store (derivations, prepared records, parameter values, CasADi functions,
+    native libraries) then reads nothing of the user's cache and writes nothing into
+    it, also in worker processes, which inherit ``$BRIM_CACHE_DIR``.
+    """
+    previous = {name: os.environ.get(name) for name in ("BRIM_CACHE_DIR",
+                                                        "BRIM_NO_PREPARED")}
+    folder = tempfile.mkdtemp(prefix="brim-no-cache-")
+    os.environ["BRIM_CACHE_DIR"] = folder
+    os.environ["BRIM_NO_PREPARED"] = "1"
+    detail(f"--no-cache: a throwaway cache in {folder}")
+    try:
+        yield Path(folder)
+    finally:
+        for name, value in previous.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
+        shutil.rmtree(folder, ignore_errors=True)
 
 
 # Numbers from the command line ---------------------------------------------------------
@@ -216,7 +300,7 @@ def open_model(file: Any, need: str = "symbolic", *, use_cache: bool = True):
         check_input_file(file)  # a read_file result was checked when it was read
     path = file if isinstance(file, str) else str(file.path)
     with file_problems(path):
-        return open_(file, need=need, use_cache=use_cache, progress=progress)
+        return open_(file, need=need, use_cache=use_cache, progress=progress, detail=detail)
 
 
 def read_file(path: str):

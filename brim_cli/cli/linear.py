@@ -20,7 +20,7 @@ import typer
 
 from brim_cli import limits
 from brim_cli.cli.common import (
-    Findings, UsageError, app, check_input_file, check_output_folder, finite, handle_errors,
+    Findings, NoCache, UsageError, app, check_input_file, check_output_folder, finite, handle_errors,
     open_model, parse_speeds, progress, write_outputs)
 
 __all__ = ["eig", "linearize"]
@@ -59,7 +59,8 @@ def _bundled_whipple(bicycle: str, rider: str | None, data: str | None) -> tuple
 
 
 def _linear_model(file: str | None, bicycle: str = "Benchmark", rider: str | None = None,
-                  data: str | None = None, need: str = "symbolic") -> tuple:
+                  data: str | None = None, need: str = "symbolic", *,
+                  use_cache: bool = True) -> tuple:
     """``(model, numeric, values, gravity symbol, description, artifact)``; the model
     must move.
 
@@ -74,7 +75,7 @@ def _linear_model(file: str | None, bicycle: str = "Benchmark", rider: str | Non
 
     artifact = None
     if file is not None:
-        artifact = open_model(file, need)
+        artifact = open_model(file, need, use_cache=use_cache)
         numeric, values, gravity = artifact.numeric, artifact.values, artifact.gravity
         missing = sorted(str(s) for s in numeric.parameters if s not in values)
         if missing:
@@ -176,6 +177,7 @@ def eig(
     given_inputs: Annotated[list[str] | None, typer.Option(
         "--input", help="NAME=VALUE: hold an input at a value (default 0); repeatable.")]
     = None,
+    no_cache: NoCache = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
     as_csv: Annotated[bool, typer.Option("--csv", help="Print CSV only.")] = False,
 ) -> None:
@@ -206,7 +208,8 @@ def eig(
     if output is not None:
         check_output_folder(output, inputs=tuple(p for p in (file, data) if p))
     model, numeric, values, _, where, artifact = _linear_model(file, bicycle, rider, data,
-                                                               need="motion")
+                                                               need="motion",
+                                                               use_cache=not no_cache)
     inputs = _inputs(numeric, given_inputs)
     start = time.perf_counter()
     try:
@@ -260,6 +263,7 @@ def linearize(
     given_inputs: Annotated[list[str] | None, typer.Option(
         "--input", help="NAME=VALUE: hold an input at a value (default 0); repeatable.")]
     = None,
+    no_cache: NoCache = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
     as_csv: Annotated[bool, typer.Option("--csv", help="Print [A | B] as CSV only.")] = False,
 ) -> None:
@@ -279,7 +283,7 @@ def linearize(
     if as_json and as_csv:
         raise UsageError("choose one of --json and --csv")
     finite(speed, "--speed", unit="m/s")
-    model, numeric, values, gravity, where, _ = _linear_model(file)
+    model, numeric, values, gravity, where, _ = _linear_model(file, use_cache=not no_cache)
     inputs = _inputs(numeric, given_inputs)
     try:
         with np.errstate(all="ignore"):

@@ -19,7 +19,8 @@ from brim_cli import limits
 from brim_cli.cli.common import (  # noqa: F401  (parse_speeds re-exported)
     Findings, MetadataJson, NoAnimation, NoCache, NoPlots, SimulationStopped, StagedOutputs,
     UsageError, app, check_input_file, check_output_folder, finite, handle_errors,
-    load_and_build, open_model, parse_speeds, progress, read_file, write_outputs)
+    load_and_build, open_model, parse_speeds, progress, progress_bars, read_file,
+    write_outputs)
 
 __all__ = ["app", "main", "run"]
 
@@ -250,7 +251,8 @@ def simulate(
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     with Progress(TextColumn("simulated"), BarColumn(), TextColumn("{task.fields[t]:7.3f} s"),
-                  TimeElapsedColumn(), console=Console(stderr=True), transient=True) as bar:
+                  TimeElapsedColumn(), console=Console(stderr=True), transient=True,
+                  disable=not progress_bars()) as bar:
         task = bar.add_task("t", total=end, t=0.0)
         result = run.solve(duration, progress=lambda t: bar.update(task, completed=t, t=t))
     settings["duration"] = end

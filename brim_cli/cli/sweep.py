@@ -13,7 +13,7 @@ import typer
 from brim_cli import limits
 from brim_cli.cli.common import (
     Findings, UsageError, app, check_input_file, check_output_folder, handle_errors,
-    open_model, progress, write_outputs)
+    NoCache, open_model, progress, progress_bars, write_outputs)
 
 __all__ = ["plot_sweep", "sweep"]
 
@@ -80,6 +80,7 @@ def sweep(
     retry_failed: Annotated[bool, typer.Option(
         "--retry-failed", help="Compute the points that failed before again.")] = False,
     no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the pictures.")] = False,
+    no_cache: NoCache = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print the counts as JSON.")]
     = False,
 ) -> None:
@@ -124,7 +125,7 @@ def sweep(
     start = time.perf_counter()
     # the values of every symbol by name: a record with a simulation part, which any
     # brim simulate or brim sweep run of the file writes (see brim_cli.pipeline)
-    model = open_model(file, "simulation")
+    model = open_model(file, "simulation", use_cache=not no_cache)
     try:
         plan = plan_sweep(model)
         payload = payload_for(model, plan)
@@ -147,7 +148,8 @@ def sweep(
         TimeElapsedColumn
 
     with Progress(TextColumn("points"), BarColumn(), MofNCompleteColumn(),
-                  TimeElapsedColumn(), console=Console(stderr=True), transient=True) as bar:
+                  TimeElapsedColumn(), console=Console(stderr=True), transient=True,
+                  disable=not progress_bars()) as bar:
         task = bar.add_task("points", total=len(plan.points))
 
         def advance(record: dict, done: int, total: int) -> None:

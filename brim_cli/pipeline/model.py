@@ -31,7 +31,7 @@ from brim_cli.model_files.artifact import ModelArtifact
 from brim_cli.model_files.build import BuiltModel
 from brim_cli.model_files.loader import LoadedFile
 from brim_cli.pipeline import sections
-from brim_cli.store import DERIVATIONS
+from brim_cli.store import DERIVATIONS, PREPARED
 
 __all__ = ["Need", "build", "derive", "open_model", "remember"]
 
@@ -65,8 +65,8 @@ def derive(built: BuiltModel, *, use_cache: bool = True,
 
 
 def open_model(file: str | Path | LoadedFile, *, need: Need = "symbolic",
-               use_cache: bool = True, progress: Callable[[str], None] | None = None
-               ) -> ModelArtifact:
+               use_cache: bool = True, progress: Callable[[str], None] | None = None,
+               detail: Callable[[str], None] | None = None) -> ModelArtifact:
     """A model file's model: from its prepared record where ``need`` allows and one is
     there, else built and derived.
 
@@ -80,6 +80,9 @@ def open_model(file: str | Path | LoadedFile, *, need: Need = "symbolic",
         False: no record is read or written, and the equations are derived again.
     progress : callable, optional
         Called with short messages about the phases.
+    detail : callable, optional
+        Called with more detail: which record or cache entry was read or missed, and
+        how long each phase took (``brim --verbose``).
 
     Raises
     ------
@@ -89,7 +92,10 @@ def open_model(file: str | Path | LoadedFile, *, need: Need = "symbolic",
         When the file cannot be read.
     """
     say = progress or (lambda message: None)
+    tell = detail or (lambda message: None)
+    start = time.perf_counter()
     loaded = loader.read_model_file(file) if not isinstance(file, LoadedFile) else file
+    tell(f"read {loaded.path} ({time.perf_counter() - start:.3f} s)")
     recordable = use_cache and need in _RECORDED
     if recordable:
         start = time.perf_counter()
@@ -97,9 +103,21 @@ def open_model(file: str | Path | LoadedFile, *, need: Need = "symbolic",
                                        drawing=need == "drawing")
         if model is not None:
             model.timings["restore"] = time.perf_counter() - start
+            tell(f"prepared record: hit, store {PREPARED.name} in {PREPARED.folder()} "
+                 f"({model.timings['restore']:.3f} s)")
             say(f"equations of motion from the cache ({DERIVATIONS.path(key=model.key)})")
             return model
-    model = derive(build(loaded), use_cache=use_cache, progress=progress)
+        tell(f"prepared record: miss (store {PREPARED.name} in {PREPARED.folder()}); "
+             "building the model")
+    elif not use_cache:
+        tell("cache not used (--no-cache): building and deriving the model")
+    start = time.perf_counter()
+    built = build(loaded)
+    tell(f"validated and built the model ({time.perf_counter() - start:.2f} s)")
+    start = time.perf_counter()
+    model = derive(built, use_cache=use_cache, progress=progress)
+    tell(f"derivations: {'hit' if model.from_cache else 'miss'}, store {DERIVATIONS.name} "
+         f"entry {DERIVATIONS.path(key=model.key)} ({time.perf_counter() - start:.2f} s)")
     if recordable:
         # taken now: a run may change the file's data afterwards (--duration)
         model.record_key = prepared.record_key(model.file, model.key)
