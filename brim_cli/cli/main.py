@@ -28,6 +28,7 @@ __all__ = ["app", "main", "run"]
 @handle_errors
 def validate(
     files: Annotated[list[str], typer.Argument(help="Model files (.yaml, .yml, .toml).")],
+    no_cache: NoCache = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
 ) -> None:
     """Check model files: schema, names, paths, symbols, parameter sets.
@@ -68,7 +69,7 @@ def validate(
         print(json.dumps(report, indent=2))
     else:
         valid = len(files) - invalid - unreadable
-        print(f"{valid} of {len(files)} model file(s) valid", file=sys.stderr)
+        progress(f"{valid} of {len(files)} model file(s) valid")
     if unreadable:
         raise typer.Exit(2)
     if invalid:
@@ -209,9 +210,10 @@ def simulate(
     there untouched. Exit codes: 0 complete; 1 stopped by an event (the
     bicycle fell: the trajectory up to then is written, marked incomplete) or
     an invalid file; 2 the run cannot start (nothing is written) or the solver
-    failed (the trajectory it reached is written, marked ``"status": "failed"``
-    in metadata.json; nothing when it failed at the start); 3 complete, but the plots or the animation could not be made
-    (the rest is written); 130 interrupted (nothing is written).
+    failed (the trajectory it reached is written, marked "status": "failed" in
+    metadata.json; nothing when it failed at the start); 3 complete, but the
+    plots or the animation could not be made (the rest is written); 130
+    interrupted (nothing is written).
     """
     from brim_cli.model_files import FileError
     from brim_cli.pipeline import remember
@@ -337,6 +339,7 @@ def _symbol_rows(built) -> list[dict[str, Any]]:
 @handle_errors
 def describe_symbols(
     file: Annotated[str, typer.Argument(help="Model file.")],
+    no_cache: NoCache = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
     as_csv: Annotated[bool, typer.Option("--csv", help="Print CSV only.")] = False,
 ) -> None:

@@ -17,6 +17,7 @@ from typing import Any
 
 from brim_cli.core.base import BrimBase, ConnectionBase, LoadGroupBase, ModelBase
 from brim_cli.core.registry import REGISTRY
+from brim_cli.naming import symbol_name
 
 __all__ = ["describe_component", "example_component"]
 
@@ -120,9 +121,11 @@ def describe_component(cls: type) -> list[dict[str, Any]]:
                          "description": instance._state_descriptions.get(state, "")})
     for body in instance.bodies:
         for symbol, text in instance.descriptions.items():
-            if symbol in body.mass.free_symbols or str(symbol).startswith(instance.name):
-                if not any(r["name"] == str(symbol) for r in rows):
-                    rows.append({"key": str(symbol)[len(instance.name) + 1:],
-                                 "name": str(symbol), "kind": "parameter",
+            # a coordinate or speed (q(t)) is listed above by its name, without "(t)"
+            name = symbol_name(symbol)
+            if symbol in body.mass.free_symbols or name.startswith(instance.name):
+                if not any(r["name"] == name for r in rows):
+                    rows.append({"key": name[len(instance.name) + 1:],
+                                 "name": name, "kind": "parameter",
                                  "description": text})
     return rows
