@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -66,3 +67,80 @@ def test_list_components_json(capsys):
     assert slots["rear_tire"]["types"] == ["TireBase"] and slots["rear_tire"]["required"]
     assert slots["cranks"]["required"] is False
     assert entries["NonHolonomicTire"]["kind"] == "connection"
+
+
+# brim validate: every problem of every phase that can still run -------------------------
+MODELS = Path(__file__).resolve().parents[1] / "models"
+BAD = Path(__file__).resolve().parents[1] / "tests" / "bad_models"
+
+
+def _validate(path, capsys) -> tuple[int, list[str]]:
+    code = main(["validate", str(path)])
+    return code, capsys.readouterr().out.splitlines()
+
+
+def _located(lines: list[str], path, line: int, column: int, key: str) -> str:
+    found = [x for x in lines if x.startswith(f"{path}:{line}:{column}: error: {key}: ")]
+    assert len(found) == 1, lines
+    return found[0]
+
+
+def test_validate_reports_a_type_typo_and_a_misspelt_initial_condition(tmp_path, capsys):
+    """A schema problem (the type) and a problem found on the built model (the initial
+    condition, which needs the model's coordinates) in one run, both located."""
+    text = (BAD / "unknown_initial_condition.yaml").read_text().replace(
+        "type: NonHolonomicTire, name: rear_tire", "type: NonHolonomicTyre, name: rear_tire")
+    path = tmp_path / "two_phases.yaml"
+    path.write_text(text)
+    code, lines = _validate(path, capsys)
+    assert code == 1 and len(lines) == 2, lines
+    typo = _located(lines, path, 12, 15, "model.rear_tire.type")
+    assert "did you mean 'NonHolonomicTire'" in typo and "read it as 'NonHolonomicTire'" in typo
+    later = _located(lines, path, 20, 5, "simulation.initial_conditions.bicycle_u44")
+    assert "did you mean 'bicycle_u4'" in later
+    # the commands still stop at the first phase: nothing is built from a guess
+    assert main(["derive", str(path)]) == 1
+    assert len(capsys.readouterr().out.splitlines()) == 1
+
+
+def test_validate_reports_a_section_schema_problem_and_a_model_problem(tmp_path, capsys):
+    text = (MODELS / "benchmark_whipple.yaml").read_text()
+    assert "name: rear_wheel}" in text
+    text = text.replace("name: rear_wheel}", "name: rear_wheel, symbols: {radius: 0.3}}")
+    assert "duration: 5.0" in text
+    text = text.replace("duration: 5.0", "duration: long")
+    path = tmp_path / "two_phases.yaml"
+    path.write_text(text)
+    code, lines = _validate(path, capsys)
+    assert code == 1 and len(lines) == 2, lines
+    assert any(": error: simulation.duration: expected a number" in x for x in lines), lines
+    override = [x for x in lines if "model.rear_wheel.symbols.radius" in x]
+    assert len(override) == 1 and "has no symbol 'radius'" in override[0], lines
+    assert override[0].startswith(f"{path}:") and override[0].split(":")[1].isdigit()
+
+
+def test_validate_does_not_report_consequences_of_a_dropped_section(tmp_path, capsys):
+    """A sweep reads the simulation section: with that section broken, the sweep is not
+    checked (it would report the missing section); a misspelt type that has no single
+    close match stops at the schema, as before."""
+    text = (MODELS / "benchmark_speed_sweep.yaml").read_text()
+    assert "duration: 8.0" in text and "compute: simulation" in text
+    path = tmp_path / "sweep.yaml"
+    path.write_text(text.replace("duration: 8.0", "duration: [8.0]"))
+    code, lines = _validate(path, capsys)
+    assert code == 1 and len(lines) == 1 and "simulation.duration" in lines[0], lines
+    unknown = tmp_path / "unknown.yaml"
+    unknown.write_text((BAD / "unknown_initial_condition.yaml").read_text().replace(
+        "type: NonHolonomicTire, name: rear_tire", "type: Banana, name: rear_tire"))
+    code, lines = _validate(unknown, capsys)
+    assert code == 1 and len(lines) == 1 and "unknown type 'Banana'" in lines[0], lines
+
+
+def test_validate_json_holds_every_phase(tmp_path, capsys):
+    text = (BAD / "unknown_initial_condition.yaml").read_text().replace(
+        "type: NonHolonomicTire, name: rear_tire", "type: NonHolonomicTyre, name: rear_tire")
+    path = tmp_path / "two_phases.yaml"
+    path.write_text(text)
+    assert main(["validate", "--json", str(path)]) == 1
+    report = json.loads(capsys.readouterr().out)
+    assert [(d["line"], d["column"]) for d in report[0]["diagnostics"]] == [(12, 15), (20, 5)]

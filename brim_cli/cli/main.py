@@ -33,11 +33,12 @@ def validate(
 ) -> None:
     """Check model files: schema, names, paths, symbols, parameter sets.
 
-    Prints every problem as file:line:column: error: key: message. Exit code 0
-    when all files are valid, 1 when some are not, 2 for unreadable files.
+    Prints every problem as file:line:column: error: key: message, of every
+    phase that can still run: a problem of the schema in one section does not
+    hide a misspelt name in another. Exit code 0 when all files are valid, 1
+    when some are not, 2 for unreadable files.
     """
-    from brim_cli.model_files import FileError
-    from brim_cli.pipeline import build
+    from brim_cli.pipeline import diagnose
 
     report, invalid, unreadable = [], 0, 0
     for path in files:
@@ -50,20 +51,20 @@ def validate(
                 print(f"brim validate: error: {exc}", file=sys.stderr)
             continue
         try:
-            build(path)
-            report.append({"file": path, "valid": True, "diagnostics": []})
+            problems = diagnose(path)
         except OSError as exc:
             unreadable += 1
             message = f"{path}: cannot read: {exc.strerror or exc}"
             report.append({"file": path, "valid": False, "error": message, "diagnostics": []})
             if not as_json:
                 print(f"brim validate: error: {message}", file=sys.stderr)
-        except FileError as exc:
+            continue
+        report.append({"file": path, "valid": not problems,
+                       "diagnostics": [d.to_json() for d in problems]})
+        if problems:
             invalid += 1
-            report.append({"file": path, "valid": False,
-                           "diagnostics": [d.to_json() for d in exc.diagnostics]})
             if not as_json:
-                for diagnostic in exc.diagnostics:
+                for diagnostic in problems:
                     print(diagnostic)
     if as_json:
         print(json.dumps(report, indent=2))
