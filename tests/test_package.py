@@ -1,4 +1,5 @@
-"""Public names: the tutorial's imports work from brim_cli and from the subpackages."""
+"""Public names (the tutorial's imports work from brim_cli and from the subpackages) and
+packaging (every import declared, every dependency bounded and pinned for CI)."""
 
 from __future__ import annotations
 
@@ -35,3 +36,78 @@ def test_all_lists_only_existing_names():
         module = importlib.import_module(pkg)
         for name in module.__all__:
             assert hasattr(module, name), (pkg, name)
+
+
+# Packaging: every import is declared, every dependency bounded ----------------------------
+def _project() -> dict:
+    import tomllib
+    from pathlib import Path
+
+    with open(Path(__file__).resolve().parents[1] / "pyproject.toml", "rb") as file:
+        return tomllib.load(file)["project"]
+
+
+def _name(requirement: str) -> str:
+    import re
+
+    name = re.match(r"[A-Za-z0-9][A-Za-z0-9._-]*", requirement).group(0)
+    return re.sub(r"[-_.]+", "-", name).lower()
+
+
+def _third_party_imports() -> dict[str, list[str]]:
+    """Top-level module -> the files of brim_cli that import it (in functions too)."""
+    import ast
+    import sys
+    from pathlib import Path
+
+    root = Path(brim_cli.__file__).parent
+    found: dict[str, list[str]] = {}
+    for path in sorted(root.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Import):
+                names = [alias.name for alias in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                names = [node.module]
+            else:
+                continue
+            for name in names:
+                top = name.partition(".")[0]
+                if top not in sys.stdlib_module_names and top not in ("brim_cli",
+                                                                       "__future__"):
+                    found.setdefault(top, []).append(str(path.relative_to(root.parent)))
+    return found
+
+
+def test_every_third_party_import_is_declared():
+    from importlib.metadata import packages_distributions
+
+    project = _project()
+    declared = {_name(r) for r in project["dependencies"]}
+    extras = {_name(r) for group in project["optional-dependencies"].values() for r in group}
+    providers = packages_distributions()
+    imports = _third_party_imports()
+    assert {"sympy", "rich", "PIL", "yeadon", "typer"} <= set(imports)  # the walk works
+    undeclared = {}
+    for module, files in imports.items():
+        distributions = {_name(d) for d in providers.get(module, [module])}
+        if not distributions & (declared | extras):
+            undeclared[module] = (sorted(distributions), files[:3])
+    assert not undeclared, f"imported but not in pyproject.toml: {undeclared}"
+
+
+def test_every_dependency_has_lower_and_upper_bounds():
+    for requirement in _project()["dependencies"]:
+        assert ">=" in requirement and "<" in requirement.replace("<=", ""), requirement
+
+
+def test_constraints_pin_every_declared_dependency():
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "constraints.txt").read_text()
+    pins = {_name(line.split("==")[0]): line.split("==")[1] for line in text.splitlines()
+            if line.strip() and not line.startswith("#")}
+    project = _project()
+    for requirement in [*project["dependencies"],
+                        *(r for group in project["optional-dependencies"].values()
+                          for r in group)]:
+        assert _name(requirement) in pins, requirement
