@@ -144,3 +144,18 @@ def test_validate_json_holds_every_phase(tmp_path, capsys):
     assert main(["validate", "--json", str(path)]) == 1
     report = json.loads(capsys.readouterr().out)
     assert [(d["line"], d["column"]) for d in report[0]["diagnostics"]] == [(12, 15), (20, 5)]
+
+
+def test_validate_checks_the_parameter_sets_after_a_section_problem(tmp_path, capsys):
+    """The build checks the parameter sets after the sections; validate still reports
+    an unknown bicycle when the simulation section names an unknown speed."""
+    text = (BAD / "unknown_initial_condition.yaml").read_text()
+    assert "parameters:" not in text
+    path = tmp_path / "params.yaml"
+    path.write_text(text.replace("simulation:", "parameters:\n  - bicycle: Benchmrk\n"
+                                 "simulation:"))
+    code, lines = _validate(path, capsys)
+    assert code == 1 and len(lines) == 2, lines
+    _located(lines, path, 22, 5, "simulation.initial_conditions.bicycle_u44")
+    bicycle = _located(lines, path, 17, 5, "parameters[0].bicycle")
+    assert "unknown bicycle 'Benchmrk'; did you mean 'Benchmark'" in bicycle

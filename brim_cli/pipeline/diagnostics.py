@@ -18,7 +18,9 @@ that are mere consequences of an earlier one:
   that match (the problem says so), and the later problems inside that component
   are not reported (they would be about a component the file does not name);
 * any other schema problem (in the model, the loads, gravity, the split) stops
-  there, as before: what comes later depends on it.
+  there, as before: what comes later depends on it;
+* the build checks the parameter sets after the sections: when only sections have
+  problems, the model is built again without them to check the parameter sets.
 
 Examples
 --------
@@ -92,12 +94,33 @@ def diagnose(path: str | Path) -> list[Diagnostic]:
 
 def _build_problems(validated: LoadedFile, *, with_parameters: bool,
                     skip: Any) -> list[Diagnostic]:
+    """The problems of building ``validated``, except those under a path in ``skip``.
+
+    The build checks the parameter sets last, after the sections: when every problem
+    is in a section, the model is built once more without those sections, so that the
+    problems of the parameter sets are reported too."""
+    def keep(found: list[Diagnostic]) -> list[Diagnostic]:
+        return [d for d in found if not any(key_path(d.key)[:len(p)] == p for p in skip)]
+
     try:
         sections.build_model(validated, with_parameters=with_parameters)
     except FileError as exc:
-        return [d for d in exc.diagnostics
-                if not any(key_path(d.key)[:len(p)] == p for p in skip)]
-    return []
+        found = list(exc.diagnostics)
+    else:
+        return []
+    keys = {section.key for section in sections.SECTIONS}
+    tops = {key_path(d.key)[:1] for d in found}
+    if not with_parameters or not validated.data.get("parameters") or \
+            not all(top and top[0] in keys for top in tops):
+        return keep(found)
+    data = {k: v for k, v in validated.data.items() if k not in keys}
+    try:
+        sections.build_model(sections.validate(LoadedFile(
+            validated.path, data, validated.locations, None, validated.included,
+            validated.texts)), with_parameters=True)
+    except FileError as exc:
+        found += [d for d in exc.diagnostics if d not in found]
+    return keep(found)
 
 
 def _recover(loaded: LoadedFile, schema: list[Diagnostic]
