@@ -54,6 +54,20 @@ def test_completion_is_offered(capsys):
         assert command in out
 
 
+def test_the_shell_completes_commands_and_options():
+    # what the script that --install-completion installs asks the brim command
+    def complete(words: str) -> list[str]:
+        result = brim(_BRIM_COMPLETE="complete_bash", COMP_WORDS=words,
+                      COMP_CWORD=str(len(words.split()) - 1))
+        assert result.returncode == 0, result.stderr
+        return result.stdout.split()
+
+    assert complete("brim si") == ["simulate"]
+    assert "--no-cache" in complete("brim eig --no-")
+    script = brim("--show-completion", "bash")
+    assert script.returncode == 0 and "_BRIM_COMPLETE" in script.stdout
+
+
 def _commands(group=None, prefix=()):
     import typer.main
 
@@ -132,6 +146,10 @@ def test_a_no_cache_run_writes_nothing_into_the_cache(tmp_path):
     again = brim("-v", "linearize", BENCHMARK, "--speed", "5", cache=cache)
     assert again.returncode == 0, again.stderr
     assert "derivations: hit" in again.stderr
+    loud = brim("eig", BENCHMARK, "--speeds", "5", cache=cache)
+    quiet = brim("-q", "eig", BENCHMARK, "--speeds", "5", cache=cache)
+    assert "inputs held at 0" in loud.stderr and quiet.stderr == ""
+    assert quiet.stdout == loud.stdout and quiet.returncode == 0
     before = sorted(cache.rglob("*"))
     assert brim("linearize", BENCHMARK, "--speed", "4", "--no-cache",
                 cache=cache).returncode == 0
