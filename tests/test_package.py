@@ -111,3 +111,9 @@ def test_constraints_pin_every_declared_dependency():
                         *(r for group in project["optional-dependencies"].values()
                           for r in group)]:
         assert _name(requirement) in pins, requirement
+        # packaging comes with pytest
+        from packaging.requirements import Requirement
+
+        pinned = pins[_name(requirement)]
+        assert Requirement(requirement).specifier.contains(pinned, prereleases=True), \
+            f"constraints.txt pins {pinned}, outside {requirement}"
