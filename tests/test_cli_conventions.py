@@ -25,7 +25,7 @@ def brim(*args: str, cache: Path | None = None, **env: str) -> subprocess.Comple
     if cache is not None:
         environment["BRIM_CACHE_DIR"] = str(cache)
     return subprocess.run([sys.executable, "-m", "brim_cli", *args], capture_output=True,
-                          text=True, timeout=600, env=environment)
+                          text=True, timeout=600, env=environment, check=False)
 
 
 @pytest.fixture(autouse=True)

@@ -8,8 +8,7 @@ from typing import Annotated
 
 import typer
 
-from brim_cli.cli.common import (
-    NoCache, UsageError, app, check_input_file, progress, write_outputs)
+from brim_cli.cli.common import NoCache, UsageError, app, check_input_file, progress, write_outputs
 from brim_cli.cli.common import handle_errors as _handle_errors
 
 __all__ = ["check"]
