@@ -19,7 +19,8 @@ from brim_cli import limits
 from brim_cli.cli.common import (  # noqa: F401  (parse_speeds re-exported)
     Findings, MetadataJson, NoAnimation, NoCache, NoPlots, SimulationStopped, StagedOutputs,
     UsageError, app, check_input_file, check_output_folder, finite, handle_errors,
-    load_and_build, open_model, parse_speeds, progress, read_file, write_outputs)
+    load_and_build, open_model, parse_speeds, progress, progress_bars, read_file,
+    write_outputs)
 
 __all__ = ["app", "main", "run"]
 
@@ -27,15 +28,17 @@ __all__ = ["app", "main", "run"]
 @handle_errors
 def validate(
     files: Annotated[list[str], typer.Argument(help="Model files (.yaml, .yml, .toml).")],
+    no_cache: NoCache = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
 ) -> None:
     """Check model files: schema, names, paths, symbols, parameter sets.
 
-    Prints every problem as file:line:column: error: key: message. Exit code 0
-    when all files are valid, 1 when some are not, 2 for unreadable files.
+    Prints every problem as file:line:column: error: key: message, of every
+    phase that can still run: a problem of the schema in one section does not
+    hide a misspelt name in another. Exit code 0 when all files are valid, 1
+    when some are not, 2 for unreadable files.
     """
-    from brim_cli.model_files import FileError
-    from brim_cli.pipeline import build
+    from brim_cli.pipeline import diagnose
 
     report, invalid, unreadable = [], 0, 0
     for path in files:
@@ -48,26 +51,26 @@ def validate(
                 print(f"brim validate: error: {exc}", file=sys.stderr)
             continue
         try:
-            build(path)
-            report.append({"file": path, "valid": True, "diagnostics": []})
+            problems = diagnose(path)
         except OSError as exc:
             unreadable += 1
             message = f"{path}: cannot read: {exc.strerror or exc}"
             report.append({"file": path, "valid": False, "error": message, "diagnostics": []})
             if not as_json:
                 print(f"brim validate: error: {message}", file=sys.stderr)
-        except FileError as exc:
+            continue
+        report.append({"file": path, "valid": not problems,
+                       "diagnostics": [d.to_json() for d in problems]})
+        if problems:
             invalid += 1
-            report.append({"file": path, "valid": False,
-                           "diagnostics": [d.to_json() for d in exc.diagnostics]})
             if not as_json:
-                for diagnostic in exc.diagnostics:
+                for diagnostic in problems:
                     print(diagnostic)
     if as_json:
         print(json.dumps(report, indent=2))
     else:
         valid = len(files) - invalid - unreadable
-        print(f"{valid} of {len(files)} model file(s) valid", file=sys.stderr)
+        progress(f"{valid} of {len(files)} model file(s) valid")
     if unreadable:
         raise typer.Exit(2)
     if invalid:
@@ -208,9 +211,10 @@ def simulate(
     there untouched. Exit codes: 0 complete; 1 stopped by an event (the
     bicycle fell: the trajectory up to then is written, marked incomplete) or
     an invalid file; 2 the run cannot start (nothing is written) or the solver
-    failed (the trajectory it reached is written, marked ``"status": "failed"``
-    in metadata.json; nothing when it failed at the start); 3 complete, but the plots or the animation could not be made
-    (the rest is written); 130 interrupted (nothing is written).
+    failed (the trajectory it reached is written, marked "status": "failed" in
+    metadata.json; nothing when it failed at the start); 3 complete, but the
+    plots or the animation could not be made (the rest is written); 130
+    interrupted (nothing is written).
     """
     from brim_cli.model_files import FileError
     from brim_cli.pipeline import remember
@@ -250,7 +254,8 @@ def simulate(
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     with Progress(TextColumn("simulated"), BarColumn(), TextColumn("{task.fields[t]:7.3f} s"),
-                  TimeElapsedColumn(), console=Console(stderr=True), transient=True) as bar:
+                  TimeElapsedColumn(), console=Console(stderr=True), transient=True,
+                  disable=not progress_bars()) as bar:
         task = bar.add_task("t", total=end, t=0.0)
         result = run.solve(duration, progress=lambda t: bar.update(task, completed=t, t=t))
     settings["duration"] = end
@@ -335,6 +340,7 @@ def _symbol_rows(built) -> list[dict[str, Any]]:
 @handle_errors
 def describe_symbols(
     file: Annotated[str, typer.Argument(help="Model file.")],
+    no_cache: NoCache = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
     as_csv: Annotated[bool, typer.Option("--csv", help="Print CSV only.")] = False,
 ) -> None:
