@@ -113,7 +113,7 @@ class WhippleBicycleMoore(WhippleBicycle):
                             f"{_Q_DESCRIPTIONS[i][1:-1]}).")
         if self.cranks is not None:
             self._add_symbol("gear_ratio", "Ratio between the angle of the rear wheel and "
-                             "the angle of the cranks.")
+                             "the angle of the cranks.", unit="1")
         self._roll_frame = sm.physics.mechanics.ReferenceFrame(f"{self.name}_roll_frame")
         self._system = System(self.ground.frame, self.ground.origin)
 
@@ -230,7 +230,7 @@ class StationaryBicycle(BicycleBase):
                                  start=1):
             self._add_speed(f"u{i}", f"Generalized speed: the time derivative of the {what}.")
         self._add_symbol("gear_ratio", "Ratio between the angle of the rear wheel and the "
-                         "angle of the cranks.")
+                         "angle of the cranks.", unit="1")
         self._system = System(self.rear_frame.system.frame, self.rear_frame.system.fixed_point)
 
     def _define_kinematics(self) -> None:

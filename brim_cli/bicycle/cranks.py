@@ -63,8 +63,9 @@ class MasslessCranks(CranksBase):
     def _define_objects(self) -> None:
         super()._define_objects()
         self._add_symbol("radius", "Crank length: distance from the crank centre to a "
-                         "pedal along the crank.")
-        self._add_symbol("offset", "Axial distance from the crank centre to a pedal point.")
+                         "pedal along the crank.", unit="m")
+        self._add_symbol("offset", "Axial distance from the crank centre to a pedal point.",
+                         unit="m")
 
     @property
     def rotation_axis(self) -> Vector:

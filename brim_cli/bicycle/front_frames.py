@@ -82,18 +82,18 @@ class _MooreGeometry:
     def _add_moore_symbols(self, wheel_note: str = "") -> None:
         frame = self._body.frame
         self._add_symbol("d2", "Distance between the wheels along the steer axis"
-                         f"{wheel_note}.")
+                         f"{wheel_note}.", unit="m")
         self._add_symbol("d3", "Perpendicular distance from the steer axis to the front "
-                         "wheel center (fork offset).")
+                         "wheel center (fork offset).", unit="m")
         self._add_symbol("l3", f"Distance along {frame}.x from the front wheel center to "
-                         "the front frame mass center.")
+                         "the front frame mass center.", unit="m")
         self._add_symbol("l4", f"Distance along {frame}.z from the front wheel center to "
-                         f"the front frame mass center{wheel_note}.")
+                         f"the front frame mass center{wheel_note}.", unit="m")
         self._add_symbol("d6", "Perpendicular distance from the steer axis to the hand "
-                         "grips; the grips are in front of the steer axis if positive.")
-        self._add_symbol("d7", "Half of the distance between the hand grips.")
+                         "grips; the grips are in front of the steer axis if positive.", unit="m")
+        self._add_symbol("d7", "Half of the distance between the hand grips.", unit="m")
         self._add_symbol("d8", "Distance of the hand grips from the steer point along the "
-                         "steer axis; below the steer point if positive.")
+                         "steer axis; below the steer point if positive.", unit="m")
 
     def _set_grips(self) -> None:
         frame, s = self._body.frame, self.symbols
@@ -159,8 +159,8 @@ class SuspensionRigidFrontFrame(_RigidBodyFrontFrame, FrontFrameBase):
         super()._define_objects()
         self._add_coordinate("q", "Compression of the front suspension.")
         self._add_speed("u", "Compression rate of the front suspension.")
-        self._add_symbol("k", "Spring stiffness of the front suspension.")
-        self._add_symbol("c", "Damping coefficient of the front suspension.")
+        self._add_symbol("k", "Spring stiffness of the front suspension.", unit="N/m")
+        self._add_symbol("c", "Damping coefficient of the front suspension.", unit="N s/m")
 
     def _define_kinematics(self) -> None:
         super()._define_kinematics()
@@ -187,7 +187,7 @@ class SuspensionRigidFrontFrameMoore(_MooreGeometry, SuspensionRigidFrontFrame):
         frame = self._body.frame
         self._add_moore_symbols(wheel_note=" at zero compression")
         self._add_symbol("d9", "Perpendicular distance from the steer axis to the "
-                         "suspension.")
+                         "suspension.", unit="m")
         self._wheel_hub = Hub.from_name(f"{self.name}_wheel", "y")
         self._steer_hub = Hub(frame, Point(f"{self.name}_steer_hub_point"), "z")
         self._stanchions = Point(f"{self.name}_suspension_stanchions")

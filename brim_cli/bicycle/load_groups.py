@@ -27,7 +27,7 @@ class SteerTorque(LoadGroupBase):
     def _define_objects(self) -> None:
         super()._define_objects()
         self._add_symbol("T", f"Steer torque of {self.parent_name} on the front frame, "
-                         "about the steer axis.", kind="input")
+                         "about the steer axis.", kind="input", unit="N m")
 
     def _define_loads(self) -> None:
         super()._define_loads()
@@ -51,7 +51,7 @@ class RearWheelDriveTorque(LoadGroupBase):
     def _define_objects(self) -> None:
         super()._define_objects()
         self._add_symbol("T", f"Drive torque on the rear wheel of {self.parent_name}, "
-                         "positive forward.", kind="input")
+                         "positive forward.", kind="input", unit="N m")
 
     def _define_loads(self) -> None:
         super()._define_loads()
@@ -74,7 +74,7 @@ class LateralSaddleForce(LoadGroupBase):
     def _define_objects(self) -> None:
         super()._define_objects()
         self._add_symbol("F", f"Lateral force at the saddle of {self.parent_name}, "
-                         "positive to the right.", kind="input")
+                         "positive to the right.", kind="input", unit="N")
 
     def _define_loads(self) -> None:
         super()._define_loads()

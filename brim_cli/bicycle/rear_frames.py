@@ -59,9 +59,9 @@ class RigidRearFrame(RearFrameBase):
         self._bottom_bracket = Point(f"{self.name}_bottom_bracket")
         self._system = System.from_newtonian(body)
         self._add_symbol("l_bbx", f"Distance between the rear hub and the bottom bracket "
-                         f"along {body.frame}.x.")
+                         f"along {body.frame}.x.", unit="m")
         self._add_symbol("l_bbz", f"Distance between the rear hub and the bottom bracket "
-                         f"along {body.frame}.z.")
+                         f"along {body.frame}.z.", unit="m")
 
     @property
     def body(self) -> RigidBody:
@@ -119,15 +119,15 @@ class RigidRearFrameMoore(RigidRearFrame):
         super()._define_objects()
         frame = self._body.frame
         self._add_symbol("d1", "Perpendicular distance from the steer axis to the rear "
-                         "wheel center (rear offset).")
+                         "wheel center (rear offset).", unit="m")
         self._add_symbol("l1", f"Distance along {frame}.x from the rear wheel center to "
-                         "the rear frame mass center.")
+                         "the rear frame mass center.", unit="m")
         self._add_symbol("l2", f"Distance along {frame}.z from the rear wheel center to "
-                         "the rear frame mass center.")
+                         "the rear frame mass center.", unit="m")
         self._add_symbol("d4", f"Distance along {frame}.x from the rear wheel center to "
-                         "the saddle point.")
+                         "the saddle point.", unit="m")
         self._add_symbol("d5", f"Distance along {frame}.z from the rear wheel center to "
-                         "the saddle point.")
+                         "the saddle point.", unit="m")
         self._wheel_hub = Hub(frame, Point(f"{self.name}_wheel_hub_point"), "y")
         self._steer_hub = Hub(frame, Point(f"{self.name}_steer_hub_point"), "z")
 

@@ -227,17 +227,18 @@ class InContactTire(TireBase):
         super()._define_objects()
         wheel = f"'{self.wheel.name}'"
         if not self.no_longitudinal_slip:
-            self._add_symbol("Fx", f"Longitudinal tyre force on wheel {wheel}.", kind="input")
+            self._add_symbol("Fx", f"Longitudinal tyre force on wheel {wheel}.", kind="input",
+                             unit="N")
         if not self.no_lateral_slip:
-            self._add_symbol("Fy", f"Lateral tyre force on wheel {wheel}.", kind="input")
+            self._add_symbol("Fy", f"Lateral tyre force on wheel {wheel}.", kind="input", unit="N")
             self._add_symbol("Mz", f"Self-aligning moment of the tyre of wheel {wheel}.",
-                             kind="input")
+                             kind="input", unit="N m")
         if not (self.no_lateral_slip and self.no_longitudinal_slip):
             self._add_symbol("Mx", f"Rolling resistance moment of the tyre of wheel {wheel}.",
-                             kind="input")
+                             kind="input", unit="N m")
         if self.compute_normal_force:
             self._add_symbol("Fz", f"Normal force of the ground on wheel {wheel} (positive "
-                             "pushing up).", kind="reaction")
+                             "pushing up).", kind="reaction", unit="N")
             self._add_auxiliary_speed(
                 "uaux_z", f"Auxiliary generalized speed to determine the normal force on "
                 f"wheel {wheel}.")

@@ -67,7 +67,7 @@ class KnifeEdgeWheel(WheelBase):
 
     def _define_objects(self) -> None:
         super()._define_objects()
-        self._add_symbol("r", "Radius of the wheel.", positive=True)
+        self._add_symbol("r", "Radius of the wheel.", positive=True, unit="m")
 
     @property
     def radius(self) -> Any:
@@ -97,9 +97,9 @@ class ToroidalWheel(WheelBase):
     def _define_objects(self) -> None:
         super()._define_objects()
         self._add_symbol("r", "Radius from the wheel centre to the centre of the crown's "
-                         "cross section (major radius of the torus).", positive=True)
+                         "cross section (major radius of the torus).", positive=True, unit="m")
         self._add_symbol("tr", "Transverse radius of curvature of the crown (minor radius "
-                         "of the torus).")
+                         "of the torus).", unit="m")
 
     @property
     def radius(self) -> Any:

@@ -93,9 +93,9 @@ class FixedSeat(SeatBase):
 
     def _define_objects(self) -> None:
         super()._define_objects()
-        self._add_symbol("yaw", "Yaw angle of the pelvis w.r.t. the rear frame.")
-        self._add_symbol("pitch", "Pitch angle of the pelvis w.r.t. the rear frame.")
-        self._add_symbol("roll", "Roll angle of the pelvis w.r.t. the rear frame.")
+        self._add_symbol("yaw", "Yaw angle of the pelvis w.r.t. the rear frame.", unit="rad")
+        self._add_symbol("pitch", "Pitch angle of the pelvis w.r.t. the rear frame.", unit="rad")
+        self._add_symbol("roll", "Roll angle of the pelvis w.r.t. the rear frame.", unit="rad")
         self._rear_interframe = ReferenceFrame(f"{self.name}_rear_interframe")
 
     @property
@@ -141,7 +141,7 @@ class SideLeanSeat(SeatBase):
         self._add_coordinate("q", "Lean angle of the pelvis about the lean axis.")
         self._add_speed("u", "Lean angular velocity of the pelvis.")
         self._add_symbol("alpha", "Angle of the rider lean axis (pitched from the saddle's x "
-                         "axis).")
+                         "axis).", unit="rad")
         self._lean_frame = ReferenceFrame(f"{self.name}_lean_frame")
 
     def __init__(self, name: str) -> None:
@@ -275,8 +275,9 @@ class _SpringDampers:
 
     def _define_objects(self) -> None:
         super()._define_objects()
-        self._add_symbol("k", f"Stiffness of the {self._what} spring-dampers.")
-        self._add_symbol("c", f"Damping coefficient of the {self._what} spring-dampers.")
+        self._add_symbol("k", f"Stiffness of the {self._what} spring-dampers.", unit="N/m")
+        self._add_symbol("c", f"Damping coefficient of the {self._what} spring-dampers.",
+                         unit="N s/m")
 
     def _define_loads(self) -> None:
         super()._define_loads()

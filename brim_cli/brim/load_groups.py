@@ -18,7 +18,7 @@ class SideLeanSeatTorque(LoadGroupBase):
     def _define_objects(self) -> None:
         super()._define_objects()
         self._add_symbol("T", f"Lean torque of the pelvis at seat {self.parent_name}.",
-                         kind="input")
+                         kind="input", unit="N m")
 
     def _define_loads(self) -> None:
         super()._define_loads()
@@ -36,9 +36,12 @@ class SideLeanSeatSpringDamper(LoadGroupBase):
     def _define_objects(self) -> None:
         super()._define_objects()
         name = self.parent_name
-        self._add_symbol("k", f"Stiffness of the lean of seat {name}.", kind="input")
-        self._add_symbol("c", f"Damping coefficient of the lean of seat {name}.", kind="input")
-        self._add_symbol("q_ref", f"Reference lean angle of seat {name}.", kind="input")
+        self._add_symbol("k", f"Stiffness of the lean of seat {name}.", kind="input",
+                         unit="N m/rad")
+        self._add_symbol("c", f"Damping coefficient of the lean of seat {name}.", kind="input",
+                         unit="N m s/rad")
+        self._add_symbol("q_ref", f"Reference lean angle of seat {name}.", kind="input",
+                         unit="rad")
 
     def _define_loads(self) -> None:
         super()._define_loads()

@@ -37,6 +37,7 @@ from brim_cli.core.errors import DefinitionError
 from brim_cli.core.registry import REGISTRY
 from brim_cli.core.slots import ConnectionSlot, ModelSlot, Slot
 from brim_cli.core.symbols import is_named, symbols_of
+from brim_cli.core.units import check_unit
 from brim_cli.inertia import inertia_entries, inertia_matrix  # noqa: F401
 
 # Importable from here as they always were: the components read a body's inertia here.
@@ -55,12 +56,15 @@ class SymbolInfo:
     ``kind`` is ``"parameter"`` (a constant), ``"input"`` (a specified function
     of time) or ``"reaction"`` (a force the equations of motion determine).
     ``positive`` says that only a value above zero makes sense (a wheel radius);
-    model files check it where the value is given.
+    model files check it where the value is given. ``unit`` is one of
+    `brim_cli.core.units.UNITS` (``"1"`` for a pure number), None when the
+    component does not say.
     """
 
     description: str
     kind: str = "parameter"
     positive: bool = False
+    unit: str | None = None
 
 
 class BrimBase:
@@ -167,22 +171,28 @@ class BrimBase:
 
     # Declaring symbols, coordinates and bodies ------------------------------------
     def _add_symbol(self, key: str, description: str, *, kind: str = "parameter",
-                    positive: bool = False) -> Any:
+                    positive: bool = False, unit: str | None = None) -> Any:
         """Create ``symbols[key]`` named ``<name>_<key>`` with its description.
 
         A value the user already put in ``symbols[key]`` is kept. ``positive``: only
-        values above zero make sense (see `SymbolInfo`).
+        values above zero make sense (see `SymbolInfo`). ``unit``: one of
+        `brim_cli.core.units.UNITS`, ``"1"`` for a pure number.
         """
         if kind not in ("parameter", "input", "reaction"):
             raise ValueError(f"Unknown symbol kind {kind!r}.")
         if not description:
             raise ValueError(f"Symbol {key!r} of {self!r} needs a description.")
+        if unit is not None:
+            try:
+                check_unit(unit)
+            except ValueError as exc:
+                raise ValueError(f"Symbol {key!r} of {self!r}: {exc}.") from None
         if key not in self.symbols:
             name = f"{self._name}_{key}"
             self.symbols[key] = (sm.Symbol(name) if kind == "parameter"
                                  else dynamicsymbols(name))
             self._created.append(self.symbols[key])
-        self._symbol_info[key] = SymbolInfo(description, kind, positive)
+        self._symbol_info[key] = SymbolInfo(description, kind, positive, unit)
         return self.symbols[key]
 
     def _describe_state(self, symbol: sm.Basic, description: str) -> sm.Basic:
@@ -238,6 +248,16 @@ class BrimBase:
             result.update(_body_descriptions(body, label))
         return result
 
+    @property
+    def units(self) -> dict[sm.Basic, str]:
+        """Unit of every own symbol that declares one, and of its bodies' masses
+        (kg) and inertias (kg m^2)."""
+        result = {sym: info.unit for sym, info in self.symbol_info.items()
+                  if info.unit is not None}
+        for body, _ in self._bodies:
+            result.update(_body_units(body))
+        return result
+
     def _children(self) -> list[BrimBase]:
         return list(self._load_groups)
 
@@ -269,6 +289,27 @@ class BrimBase:
             description = child.get_description(obj)
             if description is not None:
                 return description
+        return None
+
+    def get_unit(self, obj: Any) -> str | None:
+        """Unit of a symbol of this component or below (`brim_cli.core.units.UNITS`;
+        ``"1"`` for a pure number), None when no component declares one.
+
+        Examples
+        --------
+        >>> import brim_cli as bc
+        >>> wheel = bc.KnifeEdgeWheel("rear_wheel")
+        >>> wheel.define_all()
+        >>> wheel.get_unit(wheel.radius)
+        'm'
+        """
+        unit = self.units.get(obj)
+        if unit is not None:
+            return unit
+        for child in self._children():
+            unit = child.get_unit(obj)
+            if unit is not None:
+                return unit
         return None
 
     def _own_symbols(self) -> set[sm.Basic]:
@@ -467,6 +508,17 @@ def _body_descriptions(body: RigidBody | Particle, label: str) -> dict[sm.Basic,
             parts.append("product of inertia " + " and ".join(products))
         result[sym] = (f"Central {' and '.join(parts)} of the {label} (body "
                        f"'{body.name}'), in its frame {body.frame}.")
+    return result
+
+
+def _body_units(body: RigidBody | Particle) -> dict[sm.Basic, str]:
+    result: dict[sm.Basic, str] = {}
+    if isinstance(body.mass, sm.Symbol):
+        result[body.mass] = "kg"
+    if isinstance(body, RigidBody):
+        for value in inertia_entries(body).values():
+            if isinstance(value, sm.Symbol):
+                result[value] = "kg m^2"
     return result
 
 

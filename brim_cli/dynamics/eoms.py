@@ -558,12 +558,20 @@ class NumericEquationsOfMotion(SpecSizes):
         contain every symbol the equations need.
     inputs : list of dynamic symbols, optional
         Order of the input values; default ``eoms.inputs``.
+
+    Attributes
+    ----------
+    units : dict of str to str
+        Units that the model declares for its symbols, by name (parameters,
+        inputs, reactions); empty unless whoever made the equations filled it
+        (a model file's derivation does). Saved and restored with the rest.
     """
 
     def __init__(self, eoms: EquationsOfMotion | None, parameters: list[sm.Basic] | None = None,
                  inputs: list[sm.Basic] | None = None, *, _restore: dict | None = None) -> None:
         start = time.perf_counter()
         self.eoms = eoms
+        self.units: dict[str, str] = {}
         if _restore is not None:
             self._from_record(_restore)
             self.compile_time = time.perf_counter() - start
@@ -634,7 +642,8 @@ class NumericEquationsOfMotion(SpecSizes):
         """Everything needed to restore the numeric equations, as JSON-able data."""
         names = {key: [_symbol_record(s) for s in getattr(self, key)] for key in (
             "q", "u", "u_aux", "q_dep", "u_dep", "parameters", "inputs", "reactions")}
-        return {"spec": self.spec, "symbols": names, "operations": self.operations}
+        return {"spec": self.spec, "symbols": names, "operations": self.operations,
+                "units": dict(self.units)}
 
     @classmethod
     def from_dict(cls, record: dict[str, Any]) -> NumericEquationsOfMotion:
@@ -646,6 +655,7 @@ class NumericEquationsOfMotion(SpecSizes):
             setattr(self, key, [_symbol_from(v) for v in values])
         self.spec = record["spec"]
         self._operations = record.get("operations")
+        self.units = {str(k): str(v) for k, v in (record.get("units") or {}).items()}
         self._functions = {}
         self.engine = Engine(self.spec)
 

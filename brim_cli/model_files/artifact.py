@@ -126,6 +126,16 @@ class ModelArtifact:
 
         return self.descriptions.get(symbol_name(symbol), "")
 
+    def unit(self, symbol: sm.Basic) -> str | None:
+        """Unit of a symbol of the model (`brim_cli.core.units.UNITS`), None when the
+        model declares none: every symbol of a built model; the parameters, inputs and
+        reactions of the equations (``numeric.units``) from a record."""
+        if self.built is not None:
+            return self.built.unit(symbol)
+        from brim_cli.naming import symbol_name
+
+        return self.numeric.units.get(symbol_name(symbol))
+
     def parameter_vector(self) -> list[float]:
         """Parameter values in the numeric order (missing ones raise)."""
         from brim_cli.dynamics import parameter_vector

@@ -36,7 +36,7 @@ from brim_cli.parameters.stored import StoredValues
 from brim_cli.parameters.values import ParameterValues, gravity_given
 from brim_cli.store import PARAMETERS, versions
 
-__all__ = ["BuiltModel", "build_model"]
+__all__ = ["BuiltModel", "build_model", "load_input_units"]
 
 _t = dynamicsymbols._t
 DEFAULT_GRAVITY = 9.81
@@ -64,6 +64,9 @@ class BuiltModel:
     """Where each value came from, e.g. ``"bicycle Balanceassistv1 (its g)"``."""
     origins: dict[sm.Basic, KeyPath] = field(default_factory=dict)
     """The key of the file that gave each value (for diagnostics)."""
+    load_units: dict[sm.Basic, str] = field(default_factory=dict)
+    """Units of the inputs of the file's loads and actuators: the magnitude of a
+    ``force`` load is N, of a ``torque`` load or an actuator N m (`load_input_units`)."""
 
     @property
     def symbols(self) -> set[sm.Basic]:
@@ -85,6 +88,25 @@ class BuiltModel:
         if symbol in self.extra_inputs:
             return "Input of a load given in the model file."
         return self.root.get_description(symbol) or ""
+
+    def unit(self, symbol: sm.Basic) -> str | None:
+        """Unit of a symbol of the model (`brim_cli.core.units.UNITS`), None when
+        nothing declares one: gravity is m/s^2, a load's input has its load's
+        unit, every other symbol the unit its component declares.
+
+        Coordinates and speeds declare none; `brim_cli.simulation.units`
+        tells them from the equations.
+        """
+        if symbol == self.gravity:
+            return "m/s^2"
+        if symbol in self.load_units:
+            return self.load_units[symbol]
+        return self.root.get_unit(symbol)
+
+    def units_by_name(self, symbols: Sequence[sm.Basic]) -> dict[str, str]:
+        """`unit` of each of ``symbols`` that has one, by `symbol_name`."""
+        found = {symbol_name(s): self.unit(s) for s in symbols}
+        return {name: unit for name, unit in found.items() if unit is not None}
 
 
 def _is_input(symbol: sm.Basic) -> bool:
@@ -475,7 +497,7 @@ def _build_rest(loaded: LoadedFile, sections: Sequence[Section], root: ModelBase
                 "BicycleRider or a RollingDisc; 'brim list-components' lists them)")
         out.check()
     gravity_symbol = _apply_gravity(loaded, root, system, components, out)
-    extra = _apply_loads(loaded, root, system, components, out)
+    extra, load_units = _apply_loads(loaded, root, system, components, out)
     _apply_split(loaded, system, out)
     section_data = _check_sections(sections, SectionContext(
         loaded, root, system, components, extra, gravity_symbol, _known_symbols(root, extra),
@@ -483,6 +505,7 @@ def _build_rest(loaded: LoadedFile, sections: Sequence[Section], root: ModelBase
     out.check()
     built = BuiltModel(loaded, root, system, components, paths, ParameterValues(),
                        gravity_symbol, extra, tuple(sections), section_data)
+    built.load_units = load_units
     if gravity_symbol is not None:
         entry = loaded.data.get("gravity") or {}
         if "value" not in entry:
@@ -590,12 +613,46 @@ def _apply_gravity(loaded: LoadedFile, root: ModelBase, system: System,
     return symbol
 
 
+def load_input_units(magnitudes: Sequence[tuple[sm.Expr, str]],
+                     inputs: Sequence[sm.Basic]) -> dict[sm.Basic, str]:
+    """Units of ``inputs`` from the loads whose magnitudes they are.
+
+    ``magnitudes`` holds each load's magnitude with the load's unit (N for a
+    force, N m for a torque). An input is a magnitude times a pure number
+    (``disturbance``, ``-2*u(t)``) in every load it appears in, with the same
+    unit in each: it gets that unit. An input that is only part of a magnitude
+    (``k*x(t)``, ``a(t) + b(t)``) or that is a force in one load and a torque
+    in another gets none.
+
+    Examples
+    --------
+    >>> from sympy.physics.mechanics import dynamicsymbols
+    >>> f, x = dynamicsymbols("f x")
+    >>> load_input_units([(2 * f, "N"), (3 * x + 1, "N m")], [f, x])
+    {f(t): 'N'}
+    """
+    units: dict[sm.Basic, str] = {}
+    bad: set[sm.Basic] = set()
+    for expr, unit in magnitudes:
+        for symbol in expr.atoms(sm.core.function.AppliedUndef):
+            if symbol not in inputs:
+                continue
+            ratio = sm.simplify(expr / symbol)
+            if not ratio.is_number or ratio == 0 or units.get(symbol, unit) != unit:
+                bad.add(symbol)
+            else:
+                units[symbol] = unit
+    return {symbol: unit for symbol, unit in units.items() if symbol not in bad}
+
+
 def _apply_loads(loaded: LoadedFile, root: ModelBase, system: System,
-                 components: dict[str, BrimBase], out: _Collector) -> list[sm.Basic]:
+                 components: dict[str, BrimBase], out: _Collector
+                 ) -> tuple[list[sm.Basic], dict[sm.Basic, str]]:
     known = _known_symbols(root)
     before = set(known)
     resolve = _symbol_resolver(known, "input")
     extra: list[sm.Basic] = []
+    magnitudes: list[tuple[sm.Expr, str]] = []
 
     def magnitude(path: KeyPath, text: Any) -> Any:
         try:
@@ -618,6 +675,8 @@ def _apply_loads(loaded: LoadedFile, root: ModelBase, system: System,
     for i, entry in enumerate(loaded.data.get("loads") or []):
         path = ("loads", i)
         size = magnitude((*path, "magnitude"), entry["magnitude"])
+        if size is not None:
+            magnitudes.append((size, "N" if entry["type"] == "force" else "N m"))
         if entry["type"] == "force":
             point = where((*path, "point"), entry["point"], "point")
             direction = where((*path, "direction"), entry["direction"], "vector")
@@ -631,12 +690,14 @@ def _apply_loads(loaded: LoadedFile, root: ModelBase, system: System,
     for i, entry in enumerate(loaded.data.get("actuators") or []):
         path = ("actuators", i)
         size = magnitude((*path, "magnitude"), entry["magnitude"])
+        if size is not None:
+            magnitudes.append((size, "N m"))
         axis = where((*path, "axis"), entry["axis"], "vector")
         target = where((*path, "target"), entry["target"], "frame")
         reaction = where((*path, "reaction"), entry["reaction"], "frame")
         if None not in (size, axis, target, reaction):
             system.add_actuators(TorqueActuator(size, axis, target, reaction))
-    return extra
+    return extra, load_input_units(magnitudes, extra)
 
 
 def _apply_split(loaded: LoadedFile, system: System, out: _Collector) -> None:

@@ -69,6 +69,12 @@ def read_numeric(folder: Path) -> dict | None:
         return None
 
 
+def _declared_units(built: BuiltModel, numeric: NumericEquationsOfMotion) -> dict[str, str]:
+    """The units the model declares for the symbols of its equations, by name: kept in
+    the cache entry, so a run from a prepared record labels its signals the same."""
+    return built.units_by_name([*numeric.parameters, *numeric.inputs, *numeric.reactions])
+
+
 def derive(built: BuiltModel, *, use_cache: bool = True, progress: Any = None
            ) -> ModelArtifact:
     """The numeric equations of a built model, from the cache when possible.
@@ -86,6 +92,7 @@ def derive(built: BuiltModel, *, use_cache: bool = True, progress: Any = None
             record, exports = cached
             start = time.perf_counter()
             numeric = NumericEquationsOfMotion.from_dict(record)
+            numeric.units = _declared_units(built, numeric)
             say(f"equations of motion from the cache ({folder})")
             return ModelArtifact.of_built(built, numeric, key, True,
                                           {"restore": time.perf_counter() - start}, exports)
@@ -102,6 +109,7 @@ def derive(built: BuiltModel, *, use_cache: bool = True, progress: Any = None
         start = time.perf_counter()
         say("generating the numeric code")
         numeric = eoms.compile()
+        numeric.units = _declared_units(built, numeric)
         timings["numeric"] = time.perf_counter() - start
         exports = forked.result(job)
     finally:

@@ -40,7 +40,8 @@ class FixedSacrum(SacrumBase):
 
     def _define_objects(self) -> None:
         super()._define_objects()
-        self._add_symbol("d_p_t", "Distance from the torso center of mass to the pelvis.")
+        self._add_symbol("d_p_t", "Distance from the torso center of mass to the pelvis.",
+                         unit="m")
         self._system = System.from_newtonian(self.pelvis.body)
 
     @property

@@ -25,11 +25,11 @@ __all__ = [
 
 def _spring_damper(group: LoadGroupBase, suffix: str, what: str) -> None:
     group._add_symbol(f"k{suffix}", f"Stiffness of the {what} of {group.parent_name}.",
-                      kind="input")
+                      kind="input", unit="N m/rad")
     group._add_symbol(f"c{suffix}", f"Damping coefficient of the {what} of "
-                      f"{group.parent_name}.", kind="input")
+                      f"{group.parent_name}.", kind="input", unit="N m s/rad")
     group._add_symbol(f"q_ref{suffix}", f"Reference angle of the {what} of "
-                      f"{group.parent_name}.", kind="input")
+                      f"{group.parent_name}.", kind="input", unit="rad")
 
 
 def _spring_damper_torque(group: LoadGroupBase, suffix: str, q, u):
@@ -46,7 +46,7 @@ class PinElbowTorque(LoadGroupBase):
 
     def _define_objects(self) -> None:
         super()._define_objects()
-        self._add_symbol("T", f"Elbow torque of {self.parent_name}", kind="input")
+        self._add_symbol("T", f"Elbow torque of {self.parent_name}", kind="input", unit="N m")
 
     def _define_loads(self) -> None:
         super()._define_loads()
@@ -79,8 +79,9 @@ class TwoPinLegTorque(LoadGroupBase):
 
     def _define_objects(self) -> None:
         super()._define_objects()
-        self._add_symbol("T_knee", f"Knee torque of {self.parent_name}", kind="input")
-        self._add_symbol("T_ankle", f"Ankle torque of {self.parent_name}", kind="input")
+        self._add_symbol("T_knee", f"Knee torque of {self.parent_name}", kind="input", unit="N m")
+        self._add_symbol("T_ankle", f"Ankle torque of {self.parent_name}", kind="input",
+                         unit="N m")
 
     def _define_loads(self) -> None:
         super()._define_loads()
@@ -157,7 +158,7 @@ class _SphericalTorque(_SphericalLoads, abstract=True):
         super()._define_objects()
         for dof in ("flexion", "adduction", "rotation"):
             self._add_symbol(f"T_{dof}", f"{dof.capitalize()} torque of {self.parent_name}",
-                             kind="input")
+                             kind="input", unit="N m")
 
     def _torques(self):
         return [self.symbols[f"T_{dof}"] for dof in ("flexion", "adduction", "rotation")]

@@ -37,7 +37,7 @@ class RiderLean(NewtonianBodyMixin, ModelBase):
     def _define_objects(self) -> None:
         super()._define_objects()
         self._add_symbol("d_lp", "Distance of the lean point from the rider's center of "
-                         "mass along the rider's z axis.")
+                         "mass along the rider's z axis.", unit="m")
         self._lean_point = Point(f"{self.name}_lean_point")
         self._lean_axis = self.x
 
@@ -74,9 +74,9 @@ class RiderLeanConnection(ConnectionBase):
         super()._define_objects()
         self._system = System(self.rear_frame.system.frame, self.rear_frame.system.fixed_point)
         self._add_symbol("d_lp_x", "Distance of the lean point from the saddle along the "
-                         "saddle's x axis.")
+                         "saddle's x axis.", unit="m")
         self._add_symbol("d_lp_z", "Distance of the lean point from the saddle along the "
-                         "saddle's z axis.")
+                         "saddle's z axis.", unit="m")
         self._add_coordinate("q_lean", "Rider lean angle in the roll direction of the rear "
                              "frame.")
         self._add_speed("u_lean", "Rider lean angular velocity.")

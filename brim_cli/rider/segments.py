@@ -81,7 +81,7 @@ class PelvisBase(NewtonianBodyMixin, ModelBase, abstract=True):
             for axis in "xyz":
                 self._add_symbol(f"com_offset_{axis}", f"Distance along the {axis} axis from "
                                  "the pelvis segment's mass centre to the mass centre of the "
-                                 "pelvis with the lumped legs.")
+                                 "pelvis with the lumped legs.", unit="m")
         else:
             self._segment_mass_center = self._body.masscenter
 
@@ -148,13 +148,13 @@ class PlanarPelvis(PelvisBase):
 
     def _define_objects(self) -> None:
         super()._define_objects()
-        self._add_symbol("hip_width", "Distance between the left and right hip points.")
+        self._add_symbol("hip_width", "Distance between the left and right hip points.", unit="m")
         if self.lumped_legs:
             self._add_symbol("com_height", "Distance along the z axis between the pelvis "
-                             "segment's center of mass and the hip joints.")
+                             "segment's center of mass and the hip joints.", unit="m")
         else:
             self._add_symbol("com_height", "Distance along the z axis between the center of "
-                             "mass and the hip joints.")
+                             "mass and the hip joints.", unit="m")
 
     def _define_kinematics(self) -> None:
         super()._define_kinematics()
@@ -218,9 +218,9 @@ class PlanarTorso(TorsoBase):
     def _define_objects(self) -> None:
         super()._define_objects()
         self._add_symbol("shoulder_width", "Distance between the left and right shoulder "
-                         "joints.")
+                         "joints.", unit="m")
         self._add_symbol("shoulder_height", "Distance along the z axis from the center of "
-                         "mass to the shoulder joints.")
+                         "mass to the shoulder joints.", unit="m")
 
     def _define_kinematics(self) -> None:
         super()._define_kinematics()
@@ -305,12 +305,12 @@ class _PinElbowStickArm:
                                          f"forearm and hand of {self.name}")
         self._add_coordinate("q_elbow_flexion", "Flexion angle of the elbow.")
         self._add_speed("u_elbow_flexion", "Flexion angular velocity of the elbow.")
-        self._add_symbol("l_upper_arm", "Distance from the shoulder to the elbow.")
+        self._add_symbol("l_upper_arm", "Distance from the shoulder to the elbow.", unit="m")
         self._add_symbol("l_upper_arm_com", "Distance from the shoulder to the upper arm's "
-                         "center of mass.")
-        self._add_symbol("l_forearm", "Distance from the elbow to the hand.")
+                         "center of mass.", unit="m")
+        self._add_symbol("l_forearm", "Distance from the elbow to the hand.", unit="m")
         self._add_symbol("l_forearm_com", "Distance from the elbow to the forearm's center "
-                         "of mass.")
+                         "of mass.", unit="m")
         self._system = System.from_newtonian(self._shoulder_body)
 
     def _dependent_preference(self) -> tuple[list, list]:
@@ -451,7 +451,7 @@ class _TwoPinStickLeg:
                                      "the foot)."),
                           ("l_foot_com", "Distance from the ankle to the foot's center of "
                                          "mass.")):
-            self._add_symbol(key, text)
+            self._add_symbol(key, text, unit="m")
         self._system = System.from_newtonian(self._hip_body)
 
     def _dependent_preference(self) -> tuple[list, list]:

@@ -1,6 +1,9 @@
-"""Units of a model's signals, from what each signal does in the equations.
+"""Units of a model's signals: declared by the model, else from the equations.
 
-No table of names: the numeric equations say what a signal is.
+A unit the model declares for a symbol (``numeric.units``: a component's input
+such as a steer torque, an input of a model file's ``force`` or ``torque`` load,
+a contact force; see `brim_cli.core.units`) wins. The others come from what each
+signal does in the numeric equations, with no table of names:
 
 * A **speed** is an angular rate (rad/s) when some body's angular velocity
   depends on it (its partial angular velocity is not zero), else a rate of
@@ -14,7 +17,7 @@ No table of names: the numeric equations say what a signal is.
 * A computed **reaction** (a contact normal force) is a force (N); energies are J.
 
 Anything else is ``None``: the label then says that its unit is not known
-instead of guessing.
+instead of guessing. A pure number is ``"1"``.
 """
 
 from __future__ import annotations
@@ -41,7 +44,8 @@ def signal_units(numeric: Any, p: Any) -> dict[str, str | None]:
 
     ``p`` is the parameter vector (``brim_cli.dynamics.parameter_vector``).
     Evaluating the equations at random states that do not satisfy the
-    constraints is enough: only which terms are zero is used.
+    constraints is enough: only which terms are zero is used. A unit the model
+    declares (``numeric.units``) wins over the one the equations suggest.
     """
     engine = numeric.engine
     units: dict[str, str | None] = {"t": "s", "kinetic_energy": "J", "potential_energy": "J"}
@@ -78,6 +82,11 @@ def signal_units(numeric: Any, p: Any) -> dict[str, str | None]:
             units.setdefault(symbol_name(symbol), None)
     for reaction in numeric.reactions:
         units[symbol_name(reaction)] = "N"
+    declared = getattr(numeric, "units", None) or {}
+    for symbol in [*numeric.q, *numeric.u, *numeric.inputs, *numeric.reactions]:
+        name = symbol_name(symbol)
+        if declared.get(name):
+            units[name] = declared[name]
     return units
 
 
