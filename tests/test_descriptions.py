@@ -1,4 +1,5 @@
-"""Every symbol, coordinate and speed of every component has a description."""
+"""Every symbol, coordinate and speed of every component has a description, and every
+symbol (parameter, input, reaction, mass, inertia) a unit."""
 
 from __future__ import annotations
 
@@ -119,6 +120,33 @@ def test_everything_is_described(name):
     # The symbols to give values to include masses and inertias (the reference forgets them).
     masses = {s for s in model.get_all_symbols() if str(s).endswith("_mass")}
     assert masses
+
+
+@pytest.mark.parametrize("name", sorted(MODELS))
+def test_every_symbol_has_a_unit(name):
+    from brim_cli.core.units import UNITS
+
+    model = MODELS[name]()
+    model.define_all()
+    needed = set(model.get_all_symbols())
+    for comp in _components(model):
+        needed |= set(comp.symbol_info)  # reactions too
+    units = {str(s): model.get_unit(s) for s in needed}
+    assert not [s for s, unit in units.items() if unit is None], f"no unit: {units}"
+    assert set(units.values()) <= set(UNITS)
+
+
+def test_units_follow_what_a_symbol_is():
+    bike = whipple(front_frame=bc.SuspensionRigidFrontFrame)
+    bike.define_all()
+    assert bike.get_unit(bike.rear_wheel.radius) == "m"
+    assert bike.get_unit(sm.Symbol("rear_wheel_mass")) == "kg"
+    assert bike.get_unit(sm.Symbol("rear_wheel_ixx")) == "kg m^2"
+    assert bike.get_unit(bike.front_frame.symbols["k"]) == "N/m"  # a linear spring
+    model = _full_rider_with_spring_dampers()
+    model.define_all()
+    lean = next(c for c in model.walk() if c.name == "lean_sd")
+    assert model.get_unit(lean.symbols["k"]) == "N m/rad"  # a torsional one
 
 
 def test_wheel_inertia_descriptions_say_which_axes():

@@ -311,8 +311,30 @@ def _owners(built) -> dict[Any, tuple[str, str]]:
     return owners
 
 
+def _state_units(built) -> dict[str, str | None]:
+    """Units of the coordinates and speeds, from the equations when they are in the
+    cache (`brim_cli.simulation.units`); none otherwise (the model declares none)."""
+    from brim_cli.dynamics import NumericEquationsOfMotion, parameter_vector
+    from brim_cli.model_files.derive import cache_key, read_numeric
+    from brim_cli.simulation.units import signal_units
+    from brim_cli.store import DERIVATIONS
+
+    record = read_numeric(DERIVATIONS.path(key=cache_key(built)))
+    if record is None:
+        return {}
+    try:
+        numeric = NumericEquationsOfMotion.from_dict(record)
+        values = {s: built.values.get(s, 0.1) for s in numeric.parameters}
+        return signal_units(numeric, parameter_vector(numeric, values))
+    except Exception:  # noqa: BLE001 - a label: without it the table still prints
+        return {}
+
+
 def _symbol_rows(built) -> list[dict[str, Any]]:
+    from brim_cli.naming import symbol_name
+
     owners = _owners(built)
+    states = _state_units(built)
     rows = []
     symbols = set(built.symbols) | set(built.system.q) | set(built.system.u) | \
         set(built.system.u_aux)
@@ -323,7 +345,8 @@ def _symbol_rows(built) -> list[dict[str, Any]]:
                                           "constant", "(model file)"))
         value = built.values.get(symbol)
         missing = kind == "constant" and value is None
-        rows.append({"symbol": str(symbol), "kind": kind, "component": owner,
+        unit = built.unit(symbol) or states.get(symbol_name(symbol))
+        rows.append({"symbol": str(symbol), "kind": kind, "component": owner, "unit": unit,
                      "description": built.describe(symbol),
                      "value": value, "source": built.sources.get(symbol) if not missing
                      else None, "missing": missing,
@@ -338,7 +361,11 @@ def describe_symbols(
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
     as_csv: Annotated[bool, typer.Option("--csv", help="Print CSV only.")] = False,
 ) -> None:
-    """Every symbol of a model: kind, component, description and value."""
+    """Every symbol of a model: kind, component, unit, description and value.
+
+    A unit is SI ("1" for a pure number); "?" when it is not known: coordinates and
+    speeds have theirs once the equations were derived (brim derive, simulate).
+    """
     if as_json and as_csv:
         raise UsageError("choose one of --json and --csv")
     built = load_and_build(file)
@@ -360,14 +387,16 @@ def describe_symbols(
         return
     width = max((len(r["symbol"]) for r in rows), default=6)
     from_width = max((len(r["source"] or "") for r in rows), default=0) or 1
+    unit_width = max((len(r["unit"] or "?") for r in rows), default=4)
     print(f"{'symbol':{width}s}  {'kind':15s}  {'component':18s}  {'value':>14s}  "
-          f"{'from':{from_width}s}  description")
+          f"{'unit':{unit_width}s}  {'from':{from_width}s}  description")
     for r in rows:
         value = "MISSING" if r["missing"] else ("" if r["value"] is None
                                                 else f"{r['value']:.8g}")
         why = f" [no value: {r['why_missing']}]" if r["why_missing"] else ""
         print(f"{r['symbol']:{width}s}  {r['kind']:15s}  {r['component']:18s}  {value:>14s}  "
-              f"{r['source'] or '':{from_width}s}  {r['description']}{why}")
+              f"{r['unit'] or '?':{unit_width}s}  {r['source'] or '':{from_width}s}  "
+              f"{r['description']}{why}")
 
 
 @app.command("schema")

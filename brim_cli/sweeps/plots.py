@@ -7,8 +7,9 @@
 * simulations over two or more: the largest roll angle over the first two.
 
 Every axis carries its unit: metrics have theirs, swept names the one ``sweep.json``
-records (`brim_cli.simulation.units`: coordinates, speeds, durations); a parameter's
-axis says that its unit is not known (parameters carry no units).
+records (`brim_cli.sweeps.runner.manifest_for`: a parameter's declared unit, a
+coordinate's or speed's from the equations, durations, a name of the ``set``
+expressions the unit of what it shifts); an axis whose unit nobody knows says so.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from brim_cli.simulation.units import axis_label
 from brim_cli.sweeps.runner import read_results
 
 __all__ = ["METRIC_UNITS", "sweep_figures"]
@@ -55,10 +57,10 @@ def sweep_figures(folder: str | Path) -> dict[str, bytes]:
     units = manifest.get("units") or {}
 
     def label(name: str) -> str:
-        return f"{name} [{units.get(name) or 'unit not known'}]"
+        return axis_label(name, units.get(name))
 
     def metric_label(metric: str) -> str:
-        return f"{metric.replace('_', ' ')} [{METRIC_UNITS.get(metric, 'unit not known')}]"
+        return axis_label(metric.replace("_", " "), METRIC_UNITS.get(metric))
 
     first = np.array([r["variables"][names[0]] for r in done])
     title = f"{manifest['model_file']}: {len(done)} point(s)"

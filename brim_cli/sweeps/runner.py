@@ -25,13 +25,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from brim_cli.naming import symbol_name
 from brim_cli.store import default_file_mode, write_bytes, write_text
 from brim_cli.sweeps.dataset import column_units, sweep_dataset_bytes
 from brim_cli.sweeps.points import SweepPlan
 from brim_cli.sweeps.work import SweepPayload, init_local_worker, run_local_point, run_point
 
 __all__ = ["SweepError", "SweepOutcome", "manifest_for", "read_results", "run_sweep",
-           "summary_csv"]
+           "set_units", "summary_csv"]
 
 METRICS = {
     "eigenvalues": ["weave_speed", "capsize_speed", "stable_from", "stable_to"],
@@ -55,7 +56,13 @@ def manifest_for(derived: Any, plan: SweepPlan) -> dict[str, Any]:
 
 
 def _units(derived: Any, names: list[str]) -> dict[str, str | None]:
-    """Units of the swept names, for the axes of the pictures (None: not known)."""
+    """Units of the swept names, for the axes of the pictures (None: not known).
+
+    A parameter has the unit its model declares; a coordinate or speed of the
+    initial conditions the one of the equations (`brim_cli.simulation.units`); a
+    name that only the ``set`` expressions use, the unit of the parameters it
+    shifts (`set_units`).
+    """
     units: dict[str, str | None] = {name: None for name in names}
     try:
         from brim_cli.dynamics import parameter_vector
@@ -66,6 +73,11 @@ def _units(derived: Any, names: list[str]) -> dict[str, str | None]:
         known = signal_units(numeric, parameter_vector(numeric, values))
     except Exception:  # noqa: BLE001 - labels only
         known = {}
+    parameters = {symbol_name(s): s for s in derived.numeric.parameters}
+    declared = {name: derived.unit(symbol) for name, symbol in parameters.items()}
+    sweep = derived.file.data.get("sweep") or {}
+    shifted = set_units(sweep.get("set") or {}, declared,
+                        [n for n in names if n not in parameters])
     for name in names:
         if name == "duration":
             units[name] = "s"
@@ -73,7 +85,48 @@ def _units(derived: Any, names: list[str]) -> dict[str, str | None]:
             units[name] = "m/s"
         elif name.startswith("initial_conditions."):
             units[name] = known.get(name.partition(".")[2])
+        elif name in parameters:
+            units[name] = declared[name]
+        else:
+            units[name] = shifted.get(name)
     return units
+
+
+def set_units(expressions: dict[str, Any], units: dict[str, str | None],
+              names: list[str]) -> dict[str, str]:
+    """Units of swept ``names`` that are no parameters, from the ``set`` expressions.
+
+    A name that each expression it appears in shifts by a pure number times itself
+    (``d1 = cos(pi/10) * (1.02 + trail)``: the derivative is a number) has the
+    unit of the parameters it sets (``units``), when they agree; a name that
+    appears otherwise (``cos(lam)``, ``trail * lam``) or sets parameters of
+    different units gets none.
+
+    Examples
+    --------
+    >>> set_units({"d1": "cos(pi/10) * (1 + trail)", "d3": "-trail"},
+    ...           {"d1": "m", "d3": "m"}, ["trail"])
+    {'trail': 'm'}
+    """
+    import sympy as sm
+
+    from brim_cli.model_files.expressions import ExpressionError, parse_expression
+
+    found: dict[str, set[str | None]] = {name: set() for name in names}
+    for target, text in expressions.items():
+        try:
+            expr = parse_expression(text)
+        except (ExpressionError, TypeError, ValueError):
+            continue
+        for name in names:
+            variable = sm.Symbol(name)
+            if variable not in expr.free_symbols:
+                continue
+            slope = sm.diff(expr, variable)
+            found[name].add(units.get(str(target)) if slope.is_number and slope != 0
+                            else None)
+    return {name: next(iter(seen)) for name, seen in found.items()
+            if len(seen) == 1 and None not in seen}
 
 
 def _same_sweep(existing: Any, manifest: dict[str, Any]) -> bool:
