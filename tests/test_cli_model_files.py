@@ -137,7 +137,7 @@ def test_describe_symbols_flags_missing_values(tmp_path, capsys):
     assert main(["describe-symbols", str(tmp_path / "no_values.yaml"), "--csv"]) == 0
     out, err = capsys.readouterr()
     assert out.splitlines()[0] == ("symbol,kind,component,description,value,source,missing,"
-                                   "why_missing")
+                                   "why_missing,unit")
     assert "3 constant(s) without a value: front_frame_c, front_frame_d9, front_frame_k" in err
 
 

@@ -142,19 +142,30 @@ def test_a_swept_name_gets_the_unit_of_what_it_shifts():
     assert set_units(text, units, ["trail", "lam", "mass"]) == {"trail": "m"}
 
 
-def test_a_simulation_has_a_unit_for_every_column(tmp_path):
+def test_a_simulation_has_a_unit_for_every_column(tmp_path, monkeypatch):
     import json
+
+    import matplotlib.axes
 
     from brim_cli.cli.main import main
 
+    labels = []
+    original = matplotlib.axes.Axes.set_ylabel
+
+    def record(self, text, *args, **kwargs):
+        labels.append(text)
+        return original(self, text, *args, **kwargs)
+
+    monkeypatch.setattr(matplotlib.axes.Axes, "set_ylabel", record)
     out = tmp_path / "run"
     assert main(["simulate", str(MODELS / "whipple_tutorial.yaml"), "-o", str(out),
-                 "--no-animation", "--no-plots", "--duration", "0.2"]) == 0
+                 "--no-animation", "--duration", "0.2"]) == 0
     columns = json.loads((out / "metadata.json").read_text())["columns"]
     units = {c["name"]: c["unit"] for c in columns}
     assert units["disturbance"] == "N"  # a force load of the file
     assert units["steer_torque"] == "N m"  # an actuator of the file
     assert None not in units.values(), units
+    assert labels and not [text for text in labels if "not known" in text], labels
 
 
 def test_a_sweep_over_a_parameter_labels_its_axis(tmp_path):
@@ -170,3 +181,20 @@ def test_a_sweep_over_a_parameter_labels_its_axis(tmp_path):
     units = manifest_for(model, Plan())["units"]
     assert units == {"rear_frame_d1": "m", "trail": "m",
                      "initial_conditions.forward_speed": "m/s"}
+
+
+def test_describe_symbols_gives_units(capsys):
+    import json
+
+    from brim_cli.cli.main import main
+
+    assert main(["describe-symbols", str(MODELS / "whipple_tutorial.yaml"), "--json"]) == 0
+    rows = {r["symbol"]: r for r in json.loads(capsys.readouterr().out)}
+    assert rows["Rr"]["unit"] == "m" and rows["g"]["unit"] == "m/s^2"
+    assert rows["rear_frame_izx"]["unit"] == "kg m^2"
+    assert rows["disturbance(t)"]["unit"] == "N" and rows["steer_torque(t)"]["unit"] == "N m"
+    constants = [r for r in rows.values() if r["kind"] in ("constant", "input")]
+    assert constants and all(r["unit"] for r in constants)
+    assert main(["describe-symbols", str(MODELS / "whipple_tutorial.yaml")]) == 0
+    header = capsys.readouterr().out.splitlines()[0].split()
+    assert header[:6] == ["symbol", "kind", "component", "value", "unit", "from"]

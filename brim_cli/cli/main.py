@@ -346,11 +346,12 @@ def _symbol_rows(built) -> list[dict[str, Any]]:
         value = built.values.get(symbol)
         missing = kind == "constant" and value is None
         unit = built.unit(symbol) or states.get(symbol_name(symbol))
-        rows.append({"symbol": str(symbol), "kind": kind, "component": owner, "unit": unit,
+        rows.append({"symbol": str(symbol), "kind": kind, "component": owner,
                      "description": built.describe(symbol),
                      "value": value, "source": built.sources.get(symbol) if not missing
                      else None, "missing": missing,
-                     "why_missing": built.values.why_missing(symbol) if missing else None})
+                     "why_missing": built.values.why_missing(symbol) if missing else None,
+                     "unit": unit})
     return rows
 
 
