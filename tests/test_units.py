@@ -198,3 +198,22 @@ def test_describe_symbols_gives_units(capsys):
     assert main(["describe-symbols", str(MODELS / "whipple_tutorial.yaml")]) == 0
     header = capsys.readouterr().out.splitlines()[0].split()
     assert header[:6] == ["symbol", "kind", "component", "value", "unit", "from"]
+
+
+def test_list_components_gives_units(capsys):
+    import json
+
+    from brim_cli.cli.main import main
+
+    assert main(["list-components", "--json"]) == 0
+    entries = {e["type"]: e for e in json.loads(capsys.readouterr().out)}
+    rows = {r["name"]: r for r in entries["SuspensionRigidFrontFrame"]["symbols"]}
+    assert rows["suspension_rigid_front_frame_k"]["unit"] == "N/m"
+    assert rows["suspension_rigid_front_frame_body_mass"]["unit"] == "kg"
+    coordinate = rows["suspension_rigid_front_frame_q"]
+    assert coordinate["kind"] == "coordinate" and coordinate["unit"] is None
+    names = [r["name"] for r in entries["SuspensionRigidFrontFrame"]["symbols"]]
+    assert names.count("suspension_rigid_front_frame_q") == 1  # not again as a parameter
+    constants = [r for e in entries.values() for r in e.get("symbols", [])
+                 if r["kind"] in ("parameter", "input", "reaction")]
+    assert constants and all(r["unit"] for r in constants)

@@ -103,7 +103,9 @@ def _example_root(cls: type) -> tuple[ModelBase, BrimBase]:
 
 
 def describe_component(cls: type) -> list[dict[str, Any]]:
-    """The symbols, coordinates and speeds a component creates, with descriptions."""
+    """The symbols, coordinates and speeds a component creates, with descriptions and
+    units (`brim_cli.core.units`; None for a coordinate or speed, whose unit the
+    equations tell)."""
     try:
         instance = example_component(cls)
     except Exception:  # noqa: BLE001 - an unusual component: list no symbols
@@ -111,18 +113,21 @@ def describe_component(cls: type) -> list[dict[str, Any]]:
     rows = []
     for key, info in instance._symbol_info.items():
         rows.append({"key": key, "name": str(instance.symbols[key]), "kind": info.kind,
-                     "description": info.description})
+                     "description": info.description, "unit": info.unit})
     for kind, states in (("coordinate", instance.q), ("speed", instance.u),
                          ("auxiliary speed", instance.u_aux)):
         for state in states:
             rows.append({"key": state.func.__name__[len(instance.name) + 1:],
                          "name": state.func.__name__, "kind": kind,
-                         "description": instance._state_descriptions.get(state, "")})
+                         "description": instance._state_descriptions.get(state, ""),
+                         "unit": None})
     for body in instance.bodies:
         for symbol, text in instance.descriptions.items():
+            if symbol in instance._states():  # listed above, as a coordinate or speed
+                continue
             if symbol in body.mass.free_symbols or str(symbol).startswith(instance.name):
                 if not any(r["name"] == str(symbol) for r in rows):
                     rows.append({"key": str(symbol)[len(instance.name) + 1:],
                                  "name": str(symbol), "kind": "parameter",
-                                 "description": text})
+                                 "description": text, "unit": instance.get_unit(symbol)})
     return rows
