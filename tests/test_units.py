@@ -217,3 +217,16 @@ def test_list_components_gives_units(capsys):
     constants = [r for e in entries.values() for r in e.get("symbols", [])
                  if r["kind"] in ("parameter", "input", "reaction")]
     assert constants and all(r["unit"] for r in constants)
+
+
+def test_a_notebook_shows_units():
+    import brim_cli as bc
+
+    wheel = bc.KnifeEdgeWheel("wheel")
+    wheel.define_all()
+    html = wheel.to_html()
+    assert "<th>value</th><th>unit</th>" in html
+    row = html[html.index("<td>wheel_r</td>"):].split("</tr>")[0]
+    assert row.endswith("<td>m</td>")
+    row = html[html.index("<td>wheel_ixx</td>"):].split("</tr>")[0]
+    assert row.endswith("<td>kg m^2</td>")

@@ -3,7 +3,7 @@
 `component_html` is what ``BrimBase._repr_html_`` shows: the tree of submodels,
 connections and load groups (each with its slot, type and name; empty slots
 marked), then one row per symbol of the whole tree: name, kind, component,
-description and value. A value is known when the component fixed it (a seat's
+description, value and unit. A value is known when the component fixed it (a seat's
 ``symbols["yaw"] = 0``) or when ``values`` (e.g. what `get_param_values`
 returned) holds it. Only the standard library and sympy: the display costs
 nothing to import.
@@ -57,10 +57,12 @@ def _number(value: Any) -> str:
 
 
 def symbol_rows(component: Any, values: dict | None = None) -> list[tuple[str, ...]]:
-    """One row per symbol of the tree: ``(name, kind, component, description, value)``.
+    """One row per symbol of the tree: ``(name, kind, component, description, value,
+    unit)``.
 
-    ``value`` is ``""`` when not known. Fixed symbols (a key the user set to a
-    number) come with their number.
+    ``value`` is ``""`` when not known, ``unit`` when the component declares none
+    (coordinates and speeds: the equations tell theirs). Fixed symbols (a key the
+    user set to a number) come with their number.
     """
     values = values or {}
     rows: list[tuple[str, ...]] = []
@@ -73,7 +75,7 @@ def symbol_rows(component: Any, values: dict | None = None) -> list[tuple[str, .
             seen.add(symbol)
             value = values.get(symbol)
             rows.append((symbol_name(symbol), entry.kind, comp.name, entry.description,
-                         "" if value is None else _number(value)))
+                         "" if value is None else _number(value), entry.unit or ""))
         for key, value in comp.symbols.items():  # keys fixed to a value
             entry = comp._symbol_info.get(key)
             if entry is None or comp.symbols[key] in info:
@@ -81,14 +83,16 @@ def symbol_rows(component: Any, values: dict | None = None) -> list[tuple[str, .
             if isinstance(value, sm.Basic) and value.free_symbols:
                 continue
             rows.append((f"{comp.name}_{key}", f"{entry.kind} (fixed)", comp.name,
-                         entry.description, _number(value)))
+                         entry.description, _number(value), entry.unit or ""))
+        units = comp.units
         for symbol, description in comp.descriptions.items():
             if symbol in seen:
                 continue
             seen.add(symbol)
             value = values.get(symbol)
             rows.append((symbol_name(symbol), _state_kind(comp, symbol), comp.name,
-                         description, "" if value is None else _number(value)))
+                         description, "" if value is None else _number(value),
+                         units.get(symbol, "")))
     return rows
 
 
@@ -112,7 +116,7 @@ def component_html(component: Any, values: dict | None = None,
                      "(or <code>define_all()</code>).</p>")
     else:
         parts.append(f"<p>{len(rows)} symbols</p><table><tr><th>symbol</th><th>kind</th>"
-                     "<th>component</th><th>description</th><th>value</th></tr>")
+                     "<th>component</th><th>description</th><th>value</th><th>unit</th></tr>")
         for row in rows[:max_rows]:
             parts.append("<tr>" + "".join(f"<td>{esc(cell)}</td>" for cell in row) + "</tr>")
         parts.append("</table>")
