@@ -171,14 +171,13 @@ def test_a_simulation_has_a_unit_for_every_column(tmp_path, monkeypatch):
 def test_a_sweep_over_a_parameter_labels_its_axis(tmp_path):
     from brim_cli.sweeps.runner import manifest_for
 
-    class Plan:
-        variables = ["rear_frame_d1", "trail", "initial_conditions.forward_speed"]
-        compute, speeds, points = "eigenvalues", [1.0], []
-
     from brim_cli.pipeline import open_model
+    from brim_cli.sweeps.points import SweepPlan
 
+    plan = SweepPlan("eigenvalues", [1.0], ["rear_frame_d1", "trail",
+                                            "initial_conditions.forward_speed"], [], False)
     model = open_model(MODELS / "benchmark_trail_sweep.yaml", need="motion")
-    units = manifest_for(model, Plan())["units"]
+    units = manifest_for(model, plan)["units"]
     assert units == {"rear_frame_d1": "m", "trail": "m",
                      "initial_conditions.forward_speed": "m/s"}
 
