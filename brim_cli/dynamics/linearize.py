@@ -185,13 +185,13 @@ class LinearizedModel:
         Raises
         ------
         ImportError
-            When python-control is not installed (``pip install control``).
+            When python-control is not installed (``pip install "brim_cli[control]"``).
         """
         try:
             import control
         except ImportError:
             raise ImportError("LinearizedModel.to_control needs python-control: pip "
-                              "install control") from None
+                              "install \"brim_cli[control]\"") from None
         n, m = self.B.shape
         states = self.state_names or [f"x{i}" for i in range(n)]
         inputs = self.input_names or [f"r{i}" for i in range(m)]

@@ -40,7 +40,7 @@ CONVENTIONS = "CF-1.10"
 ENERGY_LONG_NAMES = {"kinetic_energy": "kinetic energy",
                      "potential_energy": "potential energy (gravity and springs)"}
 
-INSTALL = 'pip install "brim_cli[labelled]"'
+INSTALL = "a dependency of brim_cli: reinstall it (pip install brim_cli)"
 
 
 class LabelledImportError(ImportError):
@@ -56,9 +56,9 @@ def require(package: str) -> Any:
         elif package == "pandas":
             import pandas as module
         else:
-            raise ValueError(f"not a package of the labelled extra: {package!r}")
+            raise ValueError(f"not a package of labelled results: {package!r}")
     except ImportError:
-        raise LabelledImportError(f"labelled results need {package}: {INSTALL}") from None
+        raise LabelledImportError(f"labelled results need {package}, {INSTALL}") from None
     return module
 
 

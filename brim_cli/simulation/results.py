@@ -92,7 +92,7 @@ class SimulationResult:
 
     def to_xarray(self, descriptions: Callable[[Any], str] | Mapping[Any, str] | None = None
                   ) -> Any:
-        """The result as an ``xarray.Dataset`` (needs ``pip install "brim_cli[labelled]"``).
+        """The result as an ``xarray.Dataset`` (xarray, a dependency, imported by this call).
 
         Dimension ``time`` (s); one variable per coordinate, speed, input, reaction
         and energy, each with CF attributes ``long_name`` and (where the model
