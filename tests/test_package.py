@@ -110,6 +110,8 @@ def test_constraints_pin_every_declared_dependency():
     for requirement in [*project["dependencies"],
                         *(r for group in project["optional-dependencies"].values()
                           for r in group)]:
+        if _name(requirement) == "brim-cli":  # an extra that brings other extras
+            continue
         assert _name(requirement) in pins, requirement
         # packaging comes with pytest
         from packaging.requirements import Requirement
