@@ -249,6 +249,20 @@ class Plotter:
                                     for x, r in zip(states.T, inputs.T)]).reshape(
                 self._function.n_outputs, n_frames)
 
+    def circles(self, states: np.ndarray, inputs: np.ndarray, p: Sequence[float]
+                ) -> np.ndarray:
+        """The circles of the drawing (the wheels) over many frames:
+        ``(n_circles, 7, n_frames)``, each its centre (3), axis (3) and radius."""
+        values = self.evaluate_frames(states, inputs, p)
+        pos, found = 0, []
+        for item in self.items:
+            if isinstance(item, Line):
+                pos += 3 * len(item.points)
+            else:
+                found.append(values[pos:pos + 7])
+                pos += 7
+        return np.array(found).reshape(len(found), 7, values.shape[1])
+
     def _geometry(self) -> tuple[list[np.ndarray], list[tuple[np.ndarray, np.ndarray]]]:
         values = self._values
         if values is None:

@@ -30,7 +30,6 @@ from brim_cli.model_files.sources import Diagnostic, FileError
 from brim_cli.naming import symbol_name
 from brim_cli.simulation.controllers import (
     ControllerError, SignalContext, bind_inputs, controller_from_dict)
-from brim_cli.simulation.figures import margins_in_inches
 from brim_cli.simulation.simulator import InitializationError, SimulationResult, Simulator
 from brim_cli.simulation.tables import csv_text, trajectory_table
 
@@ -260,50 +259,13 @@ def column_descriptions(run: PreparedRun, columns: list[str]) -> list[dict[str, 
     return out
 
 
-def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun) -> list[str]:
-    import matplotlib
+def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun,
+           options: Any = None) -> list[str]:
+    """The figures of a run (`brim_cli.simulation.plots.simulation_figures`), with the
+    ``options`` (a `PlotOptions`) of ``--plot-format``, ``--dpi`` and ``--angles``."""
+    from brim_cli.simulation.plots import simulation_figures
 
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
-    from brim_cli.simulation.units import UNKNOWN, signal_units
-
-    numeric = run.simulator.numeric
-    units = signal_units(numeric, run.simulator._p)
-    groups = {"coordinates.png": [symbol_name(s) for s in numeric.q],
-              "speeds.png": [symbol_name(s) for s in numeric.u],
-              "inputs.png": [symbol_name(r) for r in numeric.inputs]}
-    written = []
-    t = table[0]
-    for filename, names in groups.items():
-        if not names:
-            continue
-        # One small panel per signal, each with its own scale: positions, angles and
-        # wheel rotations differ by orders of magnitude.
-        columns_ = min(4, len(names))
-        rows = -(-len(names) // columns_)
-        figure, axes = plt.subplots(rows, columns_, figsize=(3.2 * columns_, 1.9 * rows + 0.6),
-                                    sharex=True, squeeze=False)
-        for ax, name in zip(axes.flat, names):
-            ax.plot(t, table[columns.index(name)], lw=1.2)
-            ax.set_title(name, fontsize=8)
-            ax.set_ylabel(f"[{units.get(name) or UNKNOWN}]", fontsize=7)
-            ax.tick_params(labelsize=7)
-            ax.grid(alpha=0.3)
-        for ax in axes.flat[len(names):]:
-            ax.set_axis_off()
-        for ax in axes[-1]:
-            ax.set_xlabel("time [s]", fontsize=8)
-        figure.suptitle(f"{filename[:-4].capitalize()} of {run.model.model_name}",
-                        fontsize=10)
-        # Margins in inches instead of tight_layout, which measures every tick label
-        # (half the plotting time) to arrive at nearly the same margins every time.
-        margins_in_inches(figure, rows, columns_, left=0.62, right=0.12, bottom=0.42,
-                          top=0.5, between_columns=0.72, between_rows=0.4)
-        figure.savefig(folder / filename, dpi=90)
-        plt.close(figure)
-        written.append(filename)
-    return written
+    return simulation_figures(folder, columns, table, run, options)
 
 
 def _animation(folder: Path, run: PreparedRun, result: SimulationResult,
@@ -422,9 +384,9 @@ def _write_mp4(path: Path, plotter: Any, frames: np.ndarray, states: np.ndarray,
 
 
 def _plots_in_background(folder: Path, columns: list[str], table: np.ndarray,
-                         run: PreparedRun) -> forked.Job | None:
+                         run: PreparedRun, options: Any = None) -> forked.Job | None:
     """The plots drawn by a forked child (None where there is no fork, or one core)."""
-    return forked.start(lambda: _plots(folder, columns, table, run))
+    return forked.start(lambda: _plots(folder, columns, table, run, options))
 
 
 class OutputError(RuntimeError):
@@ -437,13 +399,16 @@ class OutputError(RuntimeError):
 
 def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult, *,
                   animation: bool = True, plots: bool = True,
-                  progress: Callable[[str], None] | None = None) -> list[str]:
+                  progress: Callable[[str], None] | None = None,
+                  plot_options: Any = None) -> list[str]:
     """Make the results in ``folder`` (an empty scratch folder); returns the file names.
 
     ``brim simulate`` gives a scratch folder beside its output folder and moves
     the files into place only when this returns (`brim_cli.cli.common.StagedOutputs`),
     so a run that fails leaves earlier results untouched. Notes on what could
-    not be drawn go to ``progress`` and into metadata.json.
+    not be drawn go to ``progress`` and into metadata.json. ``plot_options`` (a
+    `brim_cli.simulation.figures.PlotOptions`) chooses the plots' format,
+    resolution and angle unit.
 
     Raises
     ------
@@ -477,11 +442,12 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
     animate = animation and settings.get("animation", {}).get("enabled", True)
     # The plots and the animation are independent drawings of about the same cost: with
     # both, the plots are drawn by a forked copy of this process, beside the animation.
-    background = _plots_in_background(scratch, columns, table, run) if plots and animate \
-        else None
+    background = _plots_in_background(scratch, columns, table, run, plot_options) \
+        if plots and animate else None
     try:
         if plots and background is None:
-            made += optional("plots", lambda: _plots(scratch, columns, table, run))
+            made += optional("plots", lambda: _plots(scratch, columns, table, run,
+                                                     plot_options))
         if animate:
             fps = float(settings.get("animation", {}).get("fps", 25.0))
             drawn = optional("animation", lambda: _animation(scratch, run, result, fps, notes))
