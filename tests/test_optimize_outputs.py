@@ -235,7 +235,8 @@ def test_the_figures_and_the_animation_are_written(lane_change, replayed, tmp_pa
                                  lane_change.numeric, lane_change.tracking, replay=replayed,
                                  fps=10.0)
     assert notes == []
-    assert files == ["states.png", "inputs.png", "path.png", "animation.gif"]
+    assert files == ["states.png", "inputs.png", "path.png", "convergence.png",
+                     "animation.gif"]
     for name in files:
         assert (tmp_path / name).stat().st_size > 5000
     with Image.open(tmp_path / "states.png") as image:
@@ -255,11 +256,11 @@ def test_a_tracking_term_without_against_or_target_draws_what_it_can(lane_change
                  "against": None}]
     files, notes = write_figures(tmp_path, solution, lane_change.model, lane_change.numeric,
                                  tracking, animation=False)
-    assert files == ["states.png", "inputs.png", "path.png"]
+    assert files == ["states.png", "inputs.png", "path.png", "convergence.png"]
     assert len(notes) == 1 and "'bad'" in notes[0] and "not drawn" in notes[0]
     files, notes = write_figures(tmp_path / "none", solution, lane_change.model,
                                  lane_change.numeric, [], animation=False)
-    assert files == ["states.png", "inputs.png"] and notes == []
+    assert files == ["states.png", "inputs.png", "convergence.png"] and notes == []
 
 
 def test_inputs_are_drawn_as_backward_euler_holds_them(lane_change):

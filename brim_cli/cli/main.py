@@ -20,6 +20,7 @@ from brim_cli.cli.common import (  # noqa: F401  (parse_speeds re-exported)
     Findings, MetadataJson, NoAnimation, NoCache, NoPlots, SimulationStopped, StagedOutputs,
     UsageError, app, check_input_file, check_output_folder, finite, handle_errors,
     load_and_build, open_model, parse_speeds, progress, read_file, write_outputs)
+from brim_cli.cli.plot_options import Angles, Dpi, PlotFormat, plot_options
 
 __all__ = ["app", "main", "run"]
 
@@ -199,6 +200,9 @@ def simulate(
     no_cache: NoCache = False,
     no_animation: NoAnimation = False,
     no_plots: NoPlots = False,
+    plot_format: PlotFormat = "png",
+    dpi: Dpi = 150,
+    angles: Angles = "rad",
     as_json: MetadataJson = False,
 ) -> None:
     """Simulate a model file: trajectory.csv, metadata.json, plots and an animation.
@@ -218,6 +222,7 @@ def simulate(
     from brim_cli.simulation.run import OutputError, prepare, write_results
 
     finite(duration, "--duration", positive=True, unit="seconds")
+    figures = plot_options(plot_format, dpi, angles)
     if max_rows is not None and max_rows < 1:
         raise UsageError(f"--max-rows must be 1 or more, not {max_rows}")
     limits.set_limits(output_rows=max_rows)
@@ -264,7 +269,7 @@ def simulate(
         try:
             made, failure = write_results(outputs.scratch, run, result,
                                           animation=not no_animation, plots=not no_plots,
-                                          progress=progress), None
+                                          progress=progress, plot_options=figures), None
         except OutputError as exc:
             made, failure = exc.written, exc
         except OSError as exc:

@@ -13,6 +13,7 @@ import typer
 from brim_cli.cli.common import (
     Findings, MetadataJson, NoAnimation, NoCache, NoPlots, SimulationStopped, StagedOutputs, app,
     check_input_file, check_output_folder, handle_errors, open_model, progress)
+from brim_cli.cli.plot_options import Angles, Dpi, PlotFormat, plot_options
 
 __all__ = ["optimize"]
 
@@ -91,6 +92,9 @@ def optimize(
     no_cache: NoCache = False,
     no_animation: NoAnimation = False,
     no_plots: NoPlots = False,
+    plot_format: PlotFormat = "png",
+    dpi: Dpi = 150,
+    angles: Angles = "rad",
     as_json: MetadataJson = False,
 ) -> None:
     """Solve a model file's optimal control problem with IPOPT (direct collocation).
@@ -104,6 +108,7 @@ def optimize(
     from brim_cli.optimal_control.model_file import problem_from_file
     from brim_cli.optimal_control.problem import ProblemError
 
+    figures = plot_options(plot_format, dpi, angles)
     check_input_file(file)
     check_output_folder(output, inputs=(file,))
     timings: dict[str, float] = {}
@@ -166,7 +171,8 @@ def optimize(
             try:
                 made, notes = write_figures(outputs.scratch, solution, derived,
                                             derived.numeric, tracking, replay=replay_result,
-                                            plots=not no_plots, animation=not no_animation)
+                                            plots=not no_plots, animation=not no_animation,
+                                            options=figures)
                 for name in made:
                     outputs.path(name)
             except Exception as exc:  # noqa: BLE001 - the solution is written regardless

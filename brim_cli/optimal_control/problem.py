@@ -179,6 +179,10 @@ class OptimalControlSolution:
     multipliers: np.ndarray
     collocation: str
     history: list[tuple[int, float, float]] = field(default_factory=list)
+    convergence: dict[str, list[float]] = field(default_factory=dict)
+    """IPOPT's log per iteration (``solver.stats()["iterations"]``): ``obj`` (the
+    objective), ``inf_pr`` (primal infeasibility), ``inf_du`` (dual infeasibility)
+    and ``mu`` (the barrier parameter), iteration 0 first."""
 
     def trajectory(self, name: str) -> np.ndarray:
         """A state or input by name."""
@@ -579,7 +583,9 @@ class OptimalControlProblem:
                                                   if self.collocation == "backward_euler"
                                                   else None, duration=duration),
             timings=dict(self.timings),
-            multipliers=parts["z"], collocation=self.collocation, history=history)
+            multipliers=parts["z"], collocation=self.collocation, history=history,
+            convergence={key: [float(v) for v in stats.get("iterations", {}).get(key, [])]
+                         for key in ("obj", "inf_pr", "inf_du", "mu")})
 
     def node_residuals(self, x: np.ndarray, function: Any = None, *,
                        duration: float | None = None) -> np.ndarray:

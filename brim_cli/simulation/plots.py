@@ -31,8 +31,8 @@ from typing import Any
 import numpy as np
 
 from brim_cli.naming import symbol_name
-from brim_cli.simulation.figures import PlotOptions, Signal, panel_title, reader_order, \
-    signal_panels
+from brim_cli.simulation.figures import PanelGrids, PlotOptions, Signal, panel_title, \
+    reader_order, signal_panels
 
 __all__ = ["constraint_residuals", "simulation_figures", "wheel_contacts"]
 
@@ -77,9 +77,11 @@ def simulation_figures(folder: str | Path, columns: list[str], table: np.ndarray
     written: list[str] = []
     failures: list[str] = []
 
+    described = {n: model.describe(s) for n, s in symbols.items()}
+
     def signals(names: list[str]) -> list[Signal]:
-        return [Signal(panel_title(n, model.describe(symbols[n]) if n in symbols else "",
-                                   model.model_name), column[n], units.get(n))
+        return [Signal(panel_title(n, described.get(n, ""), model.model_name,
+                                   descriptions=described), column[n], units.get(n))
                 for n in names]
 
     def make(stem: str, draw: Callable[[Path], list[str] | None]) -> None:
@@ -101,10 +103,11 @@ def simulation_figures(folder: str | Path, columns: list[str], table: np.ndarray
               ("inputs", [symbol_name(r) for r in numeric.inputs], f"Inputs of {name}"),
               ("contact_forces", [symbol_name(r) for r in numeric.reactions],
                f"Contact forces of {name}")]
-    for stem, names, title in groups:
-        if names:
-            make(stem, lambda path, names=names, title=title: signal_panels(
-                path, t, signals(names), title, options))
+    with PanelGrids() as grids:
+        for stem, names, title in groups:
+            if names:
+                make(stem, lambda path, names=names, title=title: signal_panels(
+                    path, t, signals(names), title, options, grids=grids))
     if "kinetic_energy" in column:
         make("energy", lambda path: _energy(path, t, column, name, options))
     make("residual", lambda path: _residual(path, t, table[1:1 + len(numeric.state)],
@@ -142,7 +145,7 @@ def _energy(path: Path, t: np.ndarray, column: dict[str, np.ndarray], name: str,
                   "change of the total energy since t = 0 (the work of inputs, damping "
                   "and friction)"]
         for ax, title in zip((top, bottom), titles):
-            ax.set_title(title, fontsize=8)
+            ax.set_title(title, fontsize=8, y=1.0, pad=4)  # y: placed, not searched
             ax.set_ylabel("[J]", fontsize=7)
             ax.tick_params(labelsize=7)
             ax.grid(alpha=0.3)
@@ -189,15 +192,18 @@ def _residual(path: Path, t: np.ndarray, x: np.ndarray, simulator: Any, name: st
     try:
         for kind, values in residuals.items():
             ax.semilogy(t, np.maximum(values, floor), lw=1.2, label=units[kind])
+        from matplotlib.ticker import NullLocator
+
+        ax.yaxis.set_minor_locator(NullLocator())  # a log scale's minor ticks: many artists
         ax.axhline(np.finfo(float).eps, color="0.5", lw=0.8, ls=":",
                    label="machine epsilon")
         ax.legend(fontsize=7, loc="best")
         title = "largest constraint residual at each output time"
-        ax.set_title(title, fontsize=8)
+        ax.set_title(title, fontsize=8, y=1.0, pad=4)  # y: placed, not searched
         ax.set_ylabel("largest |residual| (exact zeros at the bottom)", fontsize=7)
         ax.set_xlabel("time [s]", fontsize=8)
         ax.tick_params(labelsize=7)
-        ax.grid(alpha=0.3, which="both")
+        ax.grid(alpha=0.3)
         figure.suptitle(f"Constraint residual of {name}", fontsize=10)
         margins_in_inches(figure, 1, 1, left=0.75, right=0.15, bottom=0.45, top=0.5,
                           between_columns=0.0, between_rows=0.0)
@@ -289,7 +295,7 @@ def _ground_track(path: Path, run: Any, table: np.ndarray, options: PlotOptions
         ax.legend(fontsize=7, loc="best", title="o start, \u25a1 end", title_fontsize=7)
         title = "contact points on the ground" + (", seen from above (z down)" if down
                                                   else "")
-        ax.set_title(title, fontsize=8)
+        ax.set_title(title, fontsize=8, y=1.0, pad=4)  # y: placed, not searched
         ax.set_xlabel("x [m]", fontsize=8)
         ax.set_ylabel("y [m]", fontsize=8)
         ax.tick_params(labelsize=7)
