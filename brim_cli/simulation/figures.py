@@ -272,9 +272,9 @@ def _panel_grid(count: int, rows: int, columns: int, lines: int) -> tuple[Any, A
     for ax in axes.flat[:count]:
         ax.tick_params(labelsize=7)
         ax.grid(alpha=0.3)
-        # at most five ticks a side: enough on a small panel, and each tick is
+        # at most five ticks up the side: enough on a small panel, and each tick is
         # several artists (with the others, most of the drawing time)
-        ax.yaxis.set_major_locator(MaxNLocator(5))
+        ax.yaxis.set_major_locator(MaxNLocator(4))
     axes[0, 0].xaxis.set_major_locator(MaxNLocator(6))  # shared by every panel
     for ax in axes.flat[count:]:
         ax.set_axis_off()

@@ -118,6 +118,22 @@ def simulation_figures(folder: str | Path, columns: list[str], table: np.ndarray
     return written
 
 
+def _quick_axes(figure: Any, *axes: Any, ticks: int = 5, log: bool = False) -> None:
+    """Fewer ticks and axis labels at fixed distances (0.55 in left, 0.32 in below):
+    each tick is several artists, and placing labels clear of the tick labels
+    measures every one of them at each draw."""
+    from matplotlib.ticker import MaxNLocator
+
+    width, height = figure.get_size_inches()
+    for ax in axes:
+        box = ax.get_position()
+        ax.xaxis.set_major_locator(MaxNLocator(ticks))
+        if not log:
+            ax.yaxis.set_major_locator(MaxNLocator(ticks))
+        ax.yaxis.set_label_coords(-0.55 / (box.width * width), 0.5)
+        ax.xaxis.set_label_coords(0.5, -0.32 / (box.height * height))
+
+
 def _pyplot() -> Any:
     import matplotlib
 
@@ -153,6 +169,7 @@ def _energy(path: Path, t: np.ndarray, column: dict[str, np.ndarray], name: str,
         figure.suptitle(f"Energy of {name}", fontsize=10)
         margins_in_inches(figure, 2, 1, left=0.75, right=0.15, bottom=0.45, top=0.5,
                           between_columns=0.0, between_rows=0.45)
+        _quick_axes(figure, top, bottom)
         options.save(figure, path)
     finally:
         plt.close(figure)
@@ -207,6 +224,7 @@ def _residual(path: Path, t: np.ndarray, x: np.ndarray, simulator: Any, name: st
         figure.suptitle(f"Constraint residual of {name}", fontsize=10)
         margins_in_inches(figure, 1, 1, left=0.75, right=0.15, bottom=0.45, top=0.5,
                           between_columns=0.0, between_rows=0.0)
+        _quick_axes(figure, ax, log=True)
         options.save(figure, path)
     finally:
         plt.close(figure)
@@ -303,6 +321,7 @@ def _ground_track(path: Path, run: Any, table: np.ndarray, options: PlotOptions
         figure.suptitle(f"Ground track of {run.model.model_name}", fontsize=10)
         margins_in_inches(figure, 1, 1, left=0.75, right=0.15, bottom=0.5, top=0.55,
                           between_columns=0.0, between_rows=0.0)
+        _quick_axes(figure, ax)
         options.save(figure, path)
     finally:
         plt.close(figure)
