@@ -274,3 +274,35 @@ def test_inputs_are_drawn_as_backward_euler_holds_them(lane_change):
     np.testing.assert_array_equal(r[:, 0], solution.r[:, 1])
     trapezoid = dataclasses.replace(solution, collocation="trapezoidal")
     assert _held(trapezoid)[2] is None
+
+
+def test_the_convergence_figure_draws_ipopts_own_log(lane_change, tmp_path):
+    from dataclasses import dataclass
+
+    from brim_cli.optimal_control.outputs import write_figures
+    from brim_cli.simulation.figures import PlotOptions
+
+    solution = lane_change.solution
+    log = solution.convergence
+    # IPOPT's log has iteration 0 and one entry per iteration; its last objective is
+    # the solution's, its last primal infeasibility below the tolerance
+    assert len(log["obj"]) == len(log["inf_pr"]) == solution.iterations + 1
+    assert log["obj"][-1] == pytest.approx(solution.objective, rel=1e-9)
+    assert log["inf_pr"][-1] < 1e-8 and log["inf_pr"][0] > log["inf_pr"][-1]
+    seen = {}
+
+    @dataclass(frozen=True)
+    class Capturing(PlotOptions):
+        def save(self, figure, path):
+            seen[path.name] = [(ax.get_yscale(), [line.get_ydata() for line in ax.lines])
+                               for ax in figure.axes]
+            super().save(figure, path)
+
+    files, notes = write_figures(tmp_path, solution, lane_change.model, lane_change.numeric,
+                                 [], animation=False, options=Capturing(format="svg"))
+    assert files == ["states.svg", "inputs.svg", "convergence.svg"] and notes == []
+    (objective_scale, objective), (scale, lines) = seen["convergence.svg"]
+    assert objective_scale in ("log", "symlog") and scale == "log"
+    np.testing.assert_allclose(objective[0], log["obj"])
+    np.testing.assert_allclose(lines[0], np.maximum(log["inf_pr"], 1e-20))
+    np.testing.assert_allclose(lines[1], np.maximum(log["inf_du"], 1e-20))

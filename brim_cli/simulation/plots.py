@@ -45,6 +45,7 @@ def simulation_figures(folder: str | Path, columns: list[str], table: np.ndarray
     Parameters
     ----------
     folder : path
+        Made if missing.
     columns, table
         trajectory.csv's columns and values (`brim_cli.simulation.tables`).
     run : PreparedRun
@@ -65,6 +66,7 @@ def simulation_figures(folder: str | Path, columns: list[str], table: np.ndarray
 
     options = options or PlotOptions()
     folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
     simulator = run.simulator
     numeric = simulator.numeric
     model = run.model
