@@ -74,7 +74,7 @@ def _save(figure: Any, path: Path, rows: int, columns: int, options: Any,
 
     # brim simulate's margins (in inches, not tight_layout: see margins_in_inches)
     margins_in_inches(figure, rows, columns, left=0.72, right=0.12, bottom=0.42,
-                      top=0.38 + 0.12 * lines, between_columns=0.8,
+                      top=0.46 + 0.12 * lines, between_columns=0.8,
                       between_rows=0.33 + 0.12 * lines)
     options.save(figure, path)
 
@@ -254,7 +254,8 @@ def _convergence(path: Path, solution: Any, title: str, options: Any) -> bool:
         else:  # an objective that crosses zero: log scale beyond a linear band
             top.set_yscale("symlog", linthresh=max(1e-12, float(np.min(np.abs(
                 objective[objective != 0]), initial=1.0))))
-        _style(top, "objective", "[objective]")
+        _style(top, "objective", "objective")
+        top.tick_params(which="minor", labelsize=6)  # a log scale labels some minor ticks
         floor = 1e-20  # an exact zero at the bottom of the log scale
         for key, label, color in (("inf_pr", "primal infeasibility (constraints)", "C3"),
                                   ("inf_du", "dual infeasibility (optimality)", "C2")):
@@ -269,7 +270,7 @@ def _convergence(path: Path, solution: Any, title: str, options: Any) -> bool:
                         f"{solution.iterations} iterations", fontsize=10)
         from brim_cli.simulation.figures import margins_in_inches
 
-        margins_in_inches(figure, 2, 1, left=0.8, right=0.15, bottom=0.45, top=0.5,
+        margins_in_inches(figure, 2, 1, left=0.9, right=0.15, bottom=0.45, top=0.5,
                           between_columns=0.0, between_rows=0.45)
         options.save(figure, path)
     finally:

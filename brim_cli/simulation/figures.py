@@ -284,7 +284,7 @@ def _panel_grid(count: int, rows: int, columns: int, lines: int) -> tuple[Any, A
         ax.set_xlabel("time [s]", fontsize=8)
         ax.xaxis.set_tick_params(labelbottom=True)
     margins_in_inches(figure, rows, columns, left=0.72, right=0.12, bottom=0.45,
-                      top=0.38 + 0.12 * lines, between_columns=0.8,
+                      top=0.46 + 0.12 * lines, between_columns=0.8,
                       between_rows=0.28 + 0.12 * lines)
     # Labels at fixed distances (0.6 in left of the axes, 0.27 in below), not placed
     # clear of every sibling's tick labels at each draw; five ticks of seven points
