@@ -141,11 +141,11 @@ def test_the_ground_track_follows_the_contact_points(whipple_run):
     touches the ground (the holonomic constraint) one wheelbase ahead."""
     from brim_cli.simulation.plots import wheel_contacts
 
-    run, result, columns, table = whipple_run
+    run, result, _, table = whipple_run
     numeric = run.simulator.numeric
     n = len(numeric.state)
-    contacts, centres = wheel_contacts(run.model, numeric, table[1:1 + n],
-                                       table[1 + n:1 + n + len(numeric.inputs)])
+    contacts, _ = wheel_contacts(run.model, numeric, table[1:1 + n],
+                                 table[1 + n:1 + n + len(numeric.inputs)])
     assert contacts.shape == (2, 3, len(result.t))
     state = {symbol_name(s): result.x[i] for i, s in enumerate(numeric.state)}
     np.testing.assert_allclose(contacts[0, 0], state["my_bike_q1"], atol=1e-9)

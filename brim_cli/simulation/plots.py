@@ -18,8 +18,8 @@
     The path of each wheel's contact point on the ground (x-y, equal axes),
     from the drawing's wheels (`wheel_contacts`).
 
-Each figure is worth less than the others together: one that fails is a note,
-the rest are drawn.
+Each figure is worth less than the others together: one that fails does not
+stop the others, and the error raised afterwards names each that failed.
 """
 
 from __future__ import annotations
@@ -31,8 +31,14 @@ from typing import Any
 import numpy as np
 
 from brim_cli.naming import symbol_name
-from brim_cli.simulation.figures import PanelGrids, PlotOptions, Signal, panel_title, \
-    reader_order, signal_panels
+from brim_cli.simulation.figures import (
+    PanelGrids,
+    PlotOptions,
+    Signal,
+    panel_title,
+    reader_order,
+    signal_panels,
+)
 
 __all__ = ["constraint_residuals", "simulation_figures", "wheel_contacts"]
 
@@ -160,8 +166,8 @@ def _energy(path: Path, t: np.ndarray, column: dict[str, np.ndarray], name: str,
         top.legend(fontsize=7, loc="best")
         bottom.plot(t, total - total[0], lw=1.2, color="C3")
         titles = ["kinetic, potential and total energy",
-                  "change of the total energy since t = 0 (the work of inputs, damping "
-                  "and friction)"]
+                  ("change of the total energy since t = 0 (the work of inputs, damping "
+                   "and friction)")]
         for ax, title in zip((top, bottom), titles):
             ax.set_title(title, fontsize=8, y=1.0, pad=4)  # y: placed, not searched
             ax.set_ylabel("[J]", fontsize=7)
