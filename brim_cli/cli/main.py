@@ -19,7 +19,8 @@ from brim_cli import limits
 from brim_cli.cli.common import (  # noqa: F401  (parse_speeds re-exported)
     Findings, MetadataJson, NoAnimation, NoCache, NoPlots, SimulationStopped, StagedOutputs,
     UsageError, app, check_input_file, check_output_folder, finite, handle_errors,
-    load_and_build, open_model, parse_speeds, progress, read_file, write_outputs)
+    load_and_build, open_model, parse_speeds, progress, progress_bars, read_file,
+    write_outputs)
 from brim_cli.cli.plot_options import Angles, Dpi, PlotFormat, plot_options
 
 __all__ = ["app", "main", "run"]
@@ -28,15 +29,17 @@ __all__ = ["app", "main", "run"]
 @handle_errors
 def validate(
     files: Annotated[list[str], typer.Argument(help="Model files (.yaml, .yml, .toml).")],
+    no_cache: NoCache = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
 ) -> None:
     """Check model files: schema, names, paths, symbols, parameter sets.
 
-    Prints every problem as file:line:column: error: key: message. Exit code 0
-    when all files are valid, 1 when some are not, 2 for unreadable files.
+    Prints every problem as file:line:column: error: key: message, of every
+    phase that can still run: a problem of the schema in one section does not
+    hide a misspelt name in another. Exit code 0 when all files are valid, 1
+    when some are not, 2 for unreadable files.
     """
-    from brim_cli.model_files import FileError
-    from brim_cli.pipeline import build
+    from brim_cli.pipeline import diagnose
 
     report, invalid, unreadable = [], 0, 0
     for path in files:
@@ -49,26 +52,26 @@ def validate(
                 print(f"brim validate: error: {exc}", file=sys.stderr)
             continue
         try:
-            build(path)
-            report.append({"file": path, "valid": True, "diagnostics": []})
+            problems = diagnose(path)
         except OSError as exc:
             unreadable += 1
             message = f"{path}: cannot read: {exc.strerror or exc}"
             report.append({"file": path, "valid": False, "error": message, "diagnostics": []})
             if not as_json:
                 print(f"brim validate: error: {message}", file=sys.stderr)
-        except FileError as exc:
+            continue
+        report.append({"file": path, "valid": not problems,
+                       "diagnostics": [d.to_json() for d in problems]})
+        if problems:
             invalid += 1
-            report.append({"file": path, "valid": False,
-                           "diagnostics": [d.to_json() for d in exc.diagnostics]})
             if not as_json:
-                for diagnostic in exc.diagnostics:
+                for diagnostic in problems:
                     print(diagnostic)
     if as_json:
         print(json.dumps(report, indent=2))
     else:
         valid = len(files) - invalid - unreadable
-        print(f"{valid} of {len(files)} model file(s) valid", file=sys.stderr)
+        progress(f"{valid} of {len(files)} model file(s) valid")
     if unreadable:
         raise typer.Exit(2)
     if invalid:
@@ -212,9 +215,10 @@ def simulate(
     there untouched. Exit codes: 0 complete; 1 stopped by an event (the
     bicycle fell: the trajectory up to then is written, marked incomplete) or
     an invalid file; 2 the run cannot start (nothing is written) or the solver
-    failed (the trajectory it reached is written, marked ``"status": "failed"``
-    in metadata.json; nothing when it failed at the start); 3 complete, but the plots or the animation could not be made
-    (the rest is written); 130 interrupted (nothing is written).
+    failed (the trajectory it reached is written, marked "status": "failed" in
+    metadata.json; nothing when it failed at the start); 3 complete, but the
+    plots or the animation could not be made (the rest is written); 130
+    interrupted (nothing is written).
     """
     from brim_cli.model_files import FileError
     from brim_cli.pipeline import remember
@@ -255,7 +259,8 @@ def simulate(
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     with Progress(TextColumn("simulated"), BarColumn(), TextColumn("{task.fields[t]:7.3f} s"),
-                  TimeElapsedColumn(), console=Console(stderr=True), transient=True) as bar:
+                  TimeElapsedColumn(), console=Console(stderr=True), transient=True,
+                  disable=not progress_bars()) as bar:
         task = bar.add_task("t", total=end, t=0.0)
         result = run.solve(duration, progress=lambda t: bar.update(task, completed=t, t=t))
     settings["duration"] = end
@@ -316,8 +321,30 @@ def _owners(built) -> dict[Any, tuple[str, str]]:
     return owners
 
 
+def _state_units(built) -> dict[str, str | None]:
+    """Units of the coordinates and speeds, from the equations when they are in the
+    cache (`brim_cli.simulation.units`); none otherwise (the model declares none)."""
+    from brim_cli.dynamics import NumericEquationsOfMotion, parameter_vector
+    from brim_cli.model_files.derive import cache_key, read_numeric
+    from brim_cli.simulation.units import signal_units
+    from brim_cli.store import DERIVATIONS
+
+    record = read_numeric(DERIVATIONS.path(key=cache_key(built)))
+    if record is None:
+        return {}
+    try:
+        numeric = NumericEquationsOfMotion.from_dict(record)
+        values = {s: built.values.get(s, 0.1) for s in numeric.parameters}
+        return signal_units(numeric, parameter_vector(numeric, values))
+    except Exception:  # noqa: BLE001 - a label: without it the table still prints
+        return {}
+
+
 def _symbol_rows(built) -> list[dict[str, Any]]:
+    from brim_cli.naming import symbol_name
+
     owners = _owners(built)
+    states = _state_units(built)
     rows = []
     symbols = set(built.symbols) | set(built.system.q) | set(built.system.u) | \
         set(built.system.u_aux)
@@ -328,11 +355,13 @@ def _symbol_rows(built) -> list[dict[str, Any]]:
                                           "constant", "(model file)"))
         value = built.values.get(symbol)
         missing = kind == "constant" and value is None
+        unit = built.unit(symbol) or states.get(symbol_name(symbol))
         rows.append({"symbol": str(symbol), "kind": kind, "component": owner,
                      "description": built.describe(symbol),
                      "value": value, "source": built.sources.get(symbol) if not missing
                      else None, "missing": missing,
-                     "why_missing": built.values.why_missing(symbol) if missing else None})
+                     "why_missing": built.values.why_missing(symbol) if missing else None,
+                     "unit": unit})
     return rows
 
 
@@ -340,10 +369,15 @@ def _symbol_rows(built) -> list[dict[str, Any]]:
 @handle_errors
 def describe_symbols(
     file: Annotated[str, typer.Argument(help="Model file.")],
+    no_cache: NoCache = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
     as_csv: Annotated[bool, typer.Option("--csv", help="Print CSV only.")] = False,
 ) -> None:
-    """Every symbol of a model: kind, component, description and value."""
+    """Every symbol of a model: kind, component, unit, description and value.
+
+    A unit is SI ("1" for a pure number); "?" when it is not known: coordinates and
+    speeds have theirs once the equations were derived (brim derive, simulate).
+    """
     if as_json and as_csv:
         raise UsageError("choose one of --json and --csv")
     built = load_and_build(file)
@@ -365,14 +399,16 @@ def describe_symbols(
         return
     width = max((len(r["symbol"]) for r in rows), default=6)
     from_width = max((len(r["source"] or "") for r in rows), default=0) or 1
+    unit_width = max((len(r["unit"] or "?") for r in rows), default=4)
     print(f"{'symbol':{width}s}  {'kind':15s}  {'component':18s}  {'value':>14s}  "
-          f"{'from':{from_width}s}  description")
+          f"{'unit':{unit_width}s}  {'from':{from_width}s}  description")
     for r in rows:
         value = "MISSING" if r["missing"] else ("" if r["value"] is None
                                                 else f"{r['value']:.8g}")
         why = f" [no value: {r['why_missing']}]" if r["why_missing"] else ""
         print(f"{r['symbol']:{width}s}  {r['kind']:15s}  {r['component']:18s}  {value:>14s}  "
-              f"{r['source'] or '':{from_width}s}  {r['description']}{why}")
+              f"{r['unit'] or '?':{unit_width}s}  {r['source'] or '':{from_width}s}  "
+              f"{r['description']}{why}")
 
 
 @app.command("schema")
