@@ -392,7 +392,9 @@ def test_a_failing_plot_keeps_the_simulation(tmp_path, monkeypatch, capsys):
     assert main(["simulate", str(MODELS / "rolling_disc.yaml"), "-o", str(out),
                  "--no-animation"]) == 3
     assert "the plots could not be made: RuntimeError: no fonts" in capsys.readouterr().err
-    assert {p.name for p in out.iterdir()} == {"trajectory.csv", "metadata.json"}
+    # the data (trajectory.csv and its NetCDF and MATLAB copies) is kept
+    assert {p.name for p in out.iterdir()} == {"trajectory.csv", "trajectory.nc",
+                                               "trajectory.mat", "metadata.json"}
     metadata = json.loads((out / "metadata.json").read_text())
     assert metadata["complete"] and "no fonts" in metadata["notes"][0]
 
@@ -411,7 +413,8 @@ def test_plots_drawn_beside_the_animation_report_their_failure(tmp_path, monkeyp
     assert main(["simulate", str(MODELS / "rolling_disc.yaml"), "-o", str(out),
                  "--duration", "0.3"]) == 3
     assert "the plots could not be made: RuntimeError: no fonts" in capsys.readouterr().err
-    assert {p.name for p in out.iterdir()} == {"trajectory.csv", "animation.gif",
+    assert {p.name for p in out.iterdir()} == {"trajectory.csv", "trajectory.nc",
+                                               "trajectory.mat", "animation.gif",
                                                "metadata.json"}
 
 
