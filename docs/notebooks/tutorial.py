@@ -373,4 +373,28 @@ ax.set_xlabel("time [s]")
 ax.set_ylabel("my_bike_q4 [rad]")
 ax.legend()
 fig.tight_layout()
+
+# %% [markdown]
+# ## Labelled results
+#
+# A result knows its signals' names, units and descriptions: `to_xarray()` gives a dataset
+# along `time` with CF attributes (`units`, `long_name`), `to_dataframe()` a table; a
+# notebook shows the result itself as a summary. `brim simulate` writes the same dataset as
+# `trajectory.nc` (and `trajectory.mat` for MATLAB).
+
+# %%
+result
+
+# %%
+ds = result.to_xarray()
+print(ds["my_bike_q4"].attrs)
+ds
+
+# %%
+fig, ax = plt.subplots(figsize=(6, 3))
+ds["my_bike_q4"].plot(ax=ax)  # xarray labels the axes from long_name and units
+fig.tight_layout()
+result.to_dataframe().head()
+
+# %%
 print(f"notebook ran in {time.perf_counter() - started:.0f} s")
