@@ -218,3 +218,14 @@ def test_bad_plot_options_exit_2_before_any_work(tmp_path, capsys, option, value
 def test_panel_titles_without_a_description_are_the_name():
     assert panel_title("steer_torque", "", "my_bike") == "steer_torque"
     assert panel_title("my_bike_q1", "", "my_bike") == "q1"
+
+
+def test_the_ground_track_is_drawn_from_the_record_too(tmp_path, monkeypatch):
+    """A run without the animation keeps the drawing in the model's record, so the next
+    run, served by that record, draws the ground track as the first did."""
+    monkeypatch.setenv("BRIM_CACHE_DIR", str(tmp_path / "cache"))
+    for run in ("first", "second"):
+        out = tmp_path / run
+        assert main(["simulate", str(MODELS / "rolling_disc.yaml"), "-o", str(out),
+                     "--no-animation", "--duration", "0.2"]) == 0
+        assert (out / "ground_track.png").is_file(), run

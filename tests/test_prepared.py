@@ -135,10 +135,11 @@ def test_a_corrupt_or_stale_record_falls_back_to_the_whole_path_silently(
     path.write_text(path.read_text().replace("duration: 2.5", "duration: 2.4"))  # own record
     before = set(_records(_private_cache))
     built = _no_model(monkeypatch)
-    assert _simulate(capsys, path, tmp_path / "whole", "--no-animation")[0] == 0
+    assert _simulate(capsys, path, tmp_path / "whole", "--no-animation", "--no-plots")[0] == 0
     (record,) = set(_records(_private_cache)) - before
     good = json.loads(record.read_text())
-    assert good["simulation"]["drawing"] is None  # no animation made, none recorded
+    # nothing drawn (the animation and the ground track draw the model), none recorded
+    assert good["simulation"]["drawing"] is None
     _, reference = _table(tmp_path / "whole")
     drawing_needed = _simulate(capsys, path, tmp_path / "drawn")
     assert drawing_needed[0] == 0 and len(built) == 2  # the animation needs the drawing

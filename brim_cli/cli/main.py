@@ -236,7 +236,8 @@ def simulate(
     unchanged = f"nothing was written to {output}"
     # a file that went through before: no symbolic model (see brim_cli.pipeline)
     loaded = read_file(file)
-    drawing = not no_animation and _animation_enabled(loaded.data)
+    # the animation and the ground track among the plots draw the model
+    drawing = not no_plots or (not no_animation and _animation_enabled(loaded.data))
     model = open_model(loaded, "drawing" if drawing else "simulation", use_cache=not no_cache)
     try:
         run = prepare(model)

@@ -251,24 +251,12 @@ def wheel_contacts(model: Any, numeric: Any, x: np.ndarray, inputs: np.ndarray
     toroidal one. Returns ``(contacts, centres)``, each ``(n_wheels, 3, n_t)``,
     or None for a model that draws no wheel.
     """
-    from brim_cli.simulation.plotter import Plotter
+    from brim_cli.simulation.plotter import model_plotter
 
-    values = model.values
-    parameters = sorted(values, key=str)  # as the animation's drawing takes them
-    p = [values[s] for s in parameters]
-    if model.drawing is not None:
-        plotter = Plotter.from_record(model.drawing, None)
-    elif model.built is not None:
-        from matplotlib.figure import Figure
-
-        from brim_cli.core.drawing import Circle
-
-        plotter = Plotter(model.built.root, Figure().add_subplot(projection="3d"))
-        plotter.items = [item for item in plotter.items if isinstance(item, Circle)]
-        plotter.lambdify_system((numeric.state, numeric.inputs, parameters),
-                                skip_unknown=True)
-    else:
-        return None
+    if model.drawing is None and model.built is None:
+        return None  # a record without a drawing: the CLI asks for one (need="drawing")
+    p = [model.values[s] for s in sorted(model.values, key=str)]  # as the drawing takes them
+    plotter = model_plotter(model, numeric, None)
     circles = plotter.circles(x, inputs, p)
     if not len(circles):
         return None

@@ -27,7 +27,7 @@ from brim_cli.dynamics.codegen import NumericFunction
 
 # Line and Circle are the components' drawing primitives (brim_cli.core.drawing); they are
 # importable from here too, where the plotter that draws them is.
-__all__ = ["Circle", "InlineAnimation", "Line", "Plotter", "write_gif"]
+__all__ = ["Circle", "InlineAnimation", "Line", "Plotter", "model_plotter", "write_gif"]
 
 # The generated code's functions on whole arrays: one call evaluates all frames.
 _ARRAY_NAMESPACE: dict[str, Any] = {
@@ -469,6 +469,37 @@ class InlineAnimation:
         from pathlib import Path
 
         Path(path).write_bytes(self.gif)
+
+
+def model_plotter(model: Any, numeric: Any, ax: Any, *, keep_drawing: bool = False
+                  ) -> Plotter:
+    """The `Plotter` of a model file's model (a `brim_cli.model_files.artifact.ModelArtifact`)
+    on ``ax`` (None: no axes, to evaluate only).
+
+    From the model's ``drawing`` (read from its prepared record, or made by an earlier
+    call), else from its component tree with the simulation section's vectors; with
+    ``keep_drawing`` the drawing made is kept as ``model.drawing``
+    (`Plotter.drawing_record`) for the model's record. The animation and the ground
+    track (`brim_cli.simulation.plots.wheel_contacts`) draw from it.
+    """
+    if model.drawing is not None:
+        return Plotter.from_record(model.drawing, ax)
+    if ax is None:
+        from matplotlib.figure import Figure
+
+        ax = Figure().add_subplot(projection="3d")
+    plotter = Plotter(model.require_built().root, ax)
+    # the animation vectors, resolved and checked by the simulation section
+    for vector in model.section_data.get("simulation", []):
+        plotter.add_vector(vector["vector"], vector["point"], vector["name"],
+                           vector["color"], vector["scale"])
+    # Geometry the equations do not need may lack values (the Benchmark bicycle has no
+    # saddle or hand-grip positions): draw what can be drawn and say what was left out.
+    plotter.lambdify_system((numeric.state, numeric.inputs, sorted(model.values, key=str)),
+                            skip_unknown=True)
+    if keep_drawing:
+        model.drawing = plotter.drawing_record()
+    return plotter
 
 
 def write_gif(path: Any, frames: Sequence[np.ndarray], fps: float, colors: int = 256) -> None:

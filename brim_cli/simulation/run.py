@@ -272,27 +272,13 @@ def write_animation(folder: Path, model: ModelArtifact, numeric: Any, t: np.ndar
     matplotlib.use("Agg", force=True)
     import matplotlib.pyplot as plt
 
-    from brim_cli.simulation.plotter import Plotter, write_gif
+    from brim_cli.simulation.plotter import model_plotter, write_gif
 
     values = model.values
     parameters = sorted(values, key=str)
     p = [values[s] for s in parameters]
     figure, ax = plt.subplots(subplot_kw={"projection": "3d"}, figsize=(7, 6))
-    if model.drawing is not None:
-        plotter = Plotter.from_record(model.drawing, ax)
-    else:
-        plotter = Plotter(model.require_built().root, ax)
-        # the animation vectors, resolved and checked by the simulation section
-        for vector in model.section_data.get("simulation", []):
-            plotter.add_vector(vector["vector"], vector["point"], vector["name"],
-                               vector["color"], vector["scale"])
-        # Geometry the equations do not need may lack values (the Benchmark bicycle has
-        # no saddle or hand-grip positions): draw what can be drawn and say what was left
-        # out.
-        plotter.lambdify_system((numeric.state, numeric.inputs, parameters),
-                                skip_unknown=True)
-        if keep_drawing:
-            model.drawing = plotter.drawing_record()
+    plotter = model_plotter(model, numeric, ax, keep_drawing=keep_drawing)
     if plotter.skipped:
         notes.append("animation: parts that need values for "
                      f"{', '.join(plotter.skipped)} are not drawn")
@@ -439,6 +425,13 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
     # both, the plots are drawn by a forked copy of this process, beside the animation.
     background = _plots_in_background(scratch, columns, table, run, plot_options) \
         if plots and animate else None
+    if plots and not animate and model.drawing is None and model.built is not None:
+        # The ground track draws the model: its drawing is made here, as the animation
+        # would make it, so that the model's record keeps it for the next run.
+        from brim_cli.simulation.plotter import model_plotter
+
+        optional("plots", lambda: model_plotter(model, run.simulator.numeric, None,
+                                                keep_drawing=True) and [])
     try:
         if plots and background is None:
             made += optional("plots", lambda: _plots(scratch, columns, table, run,
