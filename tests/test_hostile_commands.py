@@ -662,3 +662,218 @@ def test_non_finite_values_in_the_simulation_section_write_nothing(capsys, tmp_p
     assert "nan" in (captured.err + captured.out).lower() or \
         "inf" in (captured.err + captured.out).lower() or "finite" in captured.err
     assert snapshot(earlier) == before
+
+
+# 9. Optimization sections ----------------------------------------------------------------
+# Problem 1 of the SymBRiM paper on 60 nodes. Every case is refused before IPOPT runs: the
+# documented exit code (docs/optimal_control.md: 1 an invalid file, 2 a problem that cannot
+# start), the key of the section it is about, no traceback and an earlier output folder
+# left exactly as it was.
+LANE_CHANGE = MODELS / "paper_lane_change_1.yaml"
+BICYCLES = ROOT / "brim_cli" / "parameters" / "data" / "bicycleparameters"
+END = "values: {bicycle_q1: 18, bicycle_q2: 1, bicycle_q3: 0, bicycle_q4: 0, bicycle_q7: 0}"
+FIXED_DRIVE = ("  inputs: [drive_torque, steer_torque]\n",
+               "  inputs: [steer_torque]\n  fixed_inputs: {drive_torque: {type: constant, "
+               "value: 0}}\n")
+
+
+def _lane_change(tmp_path: Path, *edits: tuple[str, str]) -> Path:
+    text = LANE_CHANGE.read_text().replace("bicycle: Browser",
+                                           f"bicycle: Browser\n    data: {BICYCLES}")
+    for old, new in (("nodes: 180", "nodes: 60"), *edits):
+        assert old in text, old
+        text = text.replace(old, new, 1)
+    path = tmp_path / "lane_change.yaml"
+    path.write_text(text)
+    return path
+
+
+def _guess(entry: str) -> tuple[str, str]:
+    return ("  constraints:\n", f"  initial_guess: {entry}\n  constraints:\n")
+
+
+@pytest.fixture
+def earlier_solution(tmp_path):
+    """An output folder holding an earlier solution."""
+    folder = tmp_path / "results"
+    folder.mkdir()
+    (folder / "solution.csv").write_text("t,bicycle_q1\n0.0,0.0\n")
+    (folder / "metadata.json").write_text('{"status": "solved"}\n')
+    return folder
+
+
+OPTIMIZATION_CASES = {
+    # nodes
+    "nodes one": (("nodes: 60", "nodes: 1"), 1, "optimization.nodes", "2"),
+    "nodes negative": (("nodes: 60", "nodes: -5"), 1, "optimization.nodes", "2"),
+    "nodes fraction": (("nodes: 60", "nodes: 2.5"), 1, "optimization.nodes", "integer"),
+    "nodes text": (("nodes: 60", "nodes: many"), 1, "optimization.nodes", "number"),
+    "nodes too many": (("nodes: 60", "nodes: 1000000000"), 1, "optimization.nodes",
+                       "100000"),
+    # durations
+    "duration zero": (("  duration: 3.6\n  nodes", "  duration: 0\n  nodes"), 1,
+                      "optimization.duration", "greater than 0"),
+    "duration nan": (("  duration: 3.6\n  nodes", "  duration: .nan\n  nodes"), 1,
+                     "optimization.duration", "finite"),
+    "duration infinite": (("  duration: 3.6\n  nodes", "  duration: .inf\n  nodes"), 1,
+                          "optimization.duration", "finite"),
+    "duration with a unit": (("  duration: 3.6\n  nodes", "  duration: 3.6 s\n  nodes"), 1,
+                             "optimization.duration", "number"),
+    "free duration reversed": (("  duration: 3.6\n  nodes",
+                                "  duration: {min: 3.7, max: 3.5}\n  nodes"), 1,
+                               "optimization.duration", "above max"),
+    "free duration without max": (("  duration: 3.6\n  nodes",
+                                   "  duration: {min: 3.5}\n  nodes"), 1,
+                                  "optimization.duration", "max"),
+    "free duration negative guess": (("  duration: 3.6\n  nodes",
+                                      "  duration: {min: 3.5, max: 3.7, guess: -1}\n  nodes"),
+                                     1, "optimization.duration", "greater than 0"),
+    # bounds
+    "bounds reversed": (("bicycle_q1: [-0.1, 18.1]", "bicycle_q1: [18.1, -0.1]"), 1,
+                        "optimization.bounds.bicycle_q1", "above the upper bound"),
+    "bounds one number": (("bicycle_q1: [-0.1, 18.1]", "bicycle_q1: [-0.1]"), 1,
+                          "optimization.bounds.bicycle_q1", "2"),
+    "bounds nan": (("bicycle_q1: [-0.1, 18.1]", "bicycle_q1: [.nan, 18.1]"), 1,
+                   "optimization.bounds.bicycle_q1[0]", "finite"),
+    "bounds unknown name": (("bicycle_q1: [-0.1, 18.1]", "bicycle_qq1: [-0.1, 18.1]"), 1,
+                            "optimization.bounds.bicycle_qq1", "did you mean 'bicycle_q1'"),
+    "bounds of a fixed input": (FIXED_DRIVE, 1, "optimization.bounds.drive_torque",
+                                "fixed input"),
+    # targets and objective terms
+    "target unknown name": (('target: "lane_change(bicycle_q1, 7, 11, 1)"',
+                             'target: "lane_change(bicycle_qq1, 7, 11, 1)"'), 1,
+                            "optimization.objective[0].target", "bicycle_qq1"),
+    "target code": (('target: "lane_change(bicycle_q1, 7, 11, 1)"',
+                     'target: "__import__(1)"'), 1, "optimization.objective[0].target",
+                    "not allowed"),
+    "target empty": (('target: "lane_change(bicycle_q1, 7, 11, 1)"', 'target: ""'), 1,
+                     "optimization.objective[0].target", ""),
+    "tracking an unknown signal": (("signal: bicycle_q2", "signal: bicycle_qq2"), 1,
+                                   "optimization.objective[0].signal",
+                                   "did you mean 'bicycle_q2'"),
+    "objective without terms": (("  objective:\n    - {type: tracking, name: path, signal: "
+                                 "bicycle_q2,\n       target: \"lane_change(bicycle_q1, 7, "
+                                 "11, 1)\", weight: 0.9975}\n    - {type: effort, name: "
+                                 "inputs, weight: 0.0025}\n", "  objective: []\n"), 1,
+                                "optimization.objective", "1"),
+    "two terms of one name": (("name: inputs, weight", "name: path, weight"), 1,
+                              "optimization.objective[1].name", "two objective terms"),
+    # weights
+    "weight negative": (("weight: 0.0025", "weight: -0.0025"), 1,
+                        "optimization.objective[1].weight", "greater than or equal to 0"),
+    "weight nan": (("weight: 0.0025", "weight: .nan"), 1, "optimization.objective[1].weight",
+                   "finite"),
+    "weight text": (("weight: 0.0025", "weight: heavy"), 1,
+                    "optimization.objective[1].weight", "number"),
+    # constraints
+    "constraint outside its bounds": ((END, END.replace("q1: 18,", "q1: 18.5,")), 1,
+                                      "optimization.constraints[1].values.bicycle_q1",
+                                      "outside its bounds [-0.1, 18.1]"),
+    "constraint twice at a node": (("- at: end\n", "- {node: -1, values: {bicycle_q1: 17}}\n"
+                                                   "    - at: end\n"), 1,
+                                   "optimization.constraints[2].values.bicycle_q1",
+                                   "fixed to 17 at node 59 by constraints[1] already"),
+    "constraint node outside": (("- node: 1", "- node: 60"), 1,
+                                "optimization.constraints[0].node", "outside the 60"),
+    "constraint at nowhere": (("- at: end", "- at: middle"), 1,
+                              "optimization.constraints[1].at", "start"),
+    "constraint node and at": (("- at: end\n", "- at: end\n      node: 3\n"), 1,
+                               "optimization.constraints[1]", "give one of node, at and time"),
+    "constraint after the end": (("- at: end", "- time: 4"), 1,
+                                 "optimization.constraints[1].time", "after the end"),
+    "constraint at a time of a free duration": (
+        ("  duration: 3.6\n  nodes", "  duration: {min: 3.5, max: 3.7}\n  nodes"),
+        ("- at: end", "- time: 3.5"), 1, "optimization.constraints[1].time",
+        "fixed duration"),
+    "constraint of an unknown name": ((END, END.replace("bicycle_q7: 0", "bicycle_q77: 0")),
+                                      1, "optimization.constraints[1].values.bicycle_q77",
+                                      "did you mean"),
+    "constraint value nan": ((END, END.replace("q2: 1,", "q2: .nan,")), 1,
+                             "optimization.constraints[1].values.bicycle_q2", "finite"),
+    "periodic unknown name": (("- at: end\n", "- periodic: [bicycle_q99]\n    - at: end\n"),
+                              1, "optimization.constraints[1].periodic[0]", "bicycle_q99"),
+    "constraint of a fixed input": (FIXED_DRIVE, (END, END[:-1] + ", drive_torque: 0}"), 1,
+                                    "optimization.constraints[1].values.drive_torque",
+                                    "fixed input"),
+    "periodic fixed input": (FIXED_DRIVE, ("- at: end\n", "- periodic: [drive_torque]\n"
+                                                          "    - at: end\n"), 1,
+                             "optimization.constraints[1].periodic[0]", "fixed input"),
+    "dependent coordinate against the constraints": (
+        ("bicycle_q7: 0, bicycle_q8: 0}", "bicycle_q7: 0, bicycle_q8: 0, bicycle_q5: 1.2}"),
+        2, "optimization.constraints[0].values", "holonomic"),
+    # initial guesses
+    "guess of an unknown type": (_guess("{type: magic}"), 1,
+                                 "optimization.initial_guess.type", "magic"),
+    "guess csv missing": (_guess("{type: csv, file: nowhere.csv}"), 1,
+                          "optimization.initial_guess.file", "nowhere.csv"),
+    "guess csv without states": (_guess("{type: csv, file: few.csv}"), 1,
+                                 "optimization.initial_guess.file", "no column(s)"),
+    "guess csv not numbers": (_guess("{type: csv, file: words.csv}"), 1,
+                              "optimization.initial_guess.file", "not a number"),
+    "guess csv backwards": (_guess("{type: csv, file: backwards.csv}"), 1,
+                            "optimization.initial_guess.file", "increase"),
+    "guess solution folder missing": (_guess("{type: solution, folder: nothing_here}"), 1,
+                                      "optimization.initial_guess.folder", "nothing_here"),
+    "guess constant of an unknown name": (_guess("{type: constant, values: {bicycle_q0: 1}}"),
+                                          1, "optimization.initial_guess.values.bicycle_q0",
+                                          "bicycle_q0"),
+    "guess initial condition unknown": (
+        _guess("{type: simulation, initial_conditions: {bicycle_u0: 1}}"), 1,
+        "optimization.initial_guess.initial_conditions.bicycle_u0", "bicycle_u0"),
+    # collocations
+    "collocation unknown": (("collocation: backward_euler", "collocation: euler"), 1,
+                            "optimization.collocation", "trapezoidal"),
+    "collocation a number": (("collocation: backward_euler", "collocation: 3"), 1,
+                             "optimization.collocation", "backward_euler"),
+    "free first node of a trapezoid": (("collocation: backward_euler",
+                                        "collocation: trapezoidal"), 1,
+                                       "optimization.consistent_start", "backward_euler option"),
+    # tolerances and the solver
+    "tolerance zero": (("  constraints:\n", "  solver: {tolerance: 0}\n  constraints:\n"), 1,
+                       "optimization.solver.tolerance", "greater than 0"),
+    "tolerance negative": (("  constraints:\n", "  solver: {tolerance: -1e-8}\n"
+                                                "  constraints:\n"), 1,
+                           "optimization.solver.tolerance", "greater than 0"),
+    "tolerance nan": (("  constraints:\n", "  solver: {tolerance: .nan}\n  constraints:\n"), 1,
+                      "optimization.solver.tolerance", "finite"),
+    "no iterations": (("  constraints:\n", "  solver: {max_iterations: 0}\n  constraints:\n"),
+                      1, "optimization.solver.max_iterations", "greater than or equal to 1"),
+    "hessian unknown": (("  constraints:\n", "  solver: {hessian: approximate}\n"
+                                             "  constraints:\n"), 1,
+                        "optimization.solver.hessian", "limited-memory"),
+    "solver setting unknown": (("  constraints:\n", "  solver: {linear_solver: ma57}\n"
+                                                    "  constraints:\n"), 1,
+                               "optimization.solver.linear_solver", "linear_solver"),
+}
+
+
+@pytest.mark.parametrize("case", list(OPTIMIZATION_CASES))
+def test_bad_optimization_sections_write_nothing(case, capsys, tmp_path, earlier_solution):
+    *edits, code, key, words = OPTIMIZATION_CASES[case]
+    path = _lane_change(tmp_path, *edits)
+    (tmp_path / "few.csv").write_text("t,bicycle_q1\n0,0\n3.6,18\n")
+    states = ",".join(f"bicycle_q{i}" for i in range(1, 9)) + "," + \
+        ",".join(f"bicycle_u{i}" for i in range(1, 9))
+    (tmp_path / "words.csv").write_text(f"t,{states}\n0{',0' * 16}\n3.6{',zero' * 16}\n")
+    (tmp_path / "backwards.csv").write_text(f"t,{states}\n3.6{',0' * 16}\n0{',0' * 16}\n")
+    before = snapshot(earlier_solution)
+    out = refused(capsys, ["optimize", str(path), "-o", str(earlier_solution), "--no-plots",
+                           "--no-animation"], code, key, words)
+    assert "nothing was written" in out or code == 1 and "problem(s)" in out
+    assert snapshot(earlier_solution) == before
+    # a file problem is one for brim validate too, located at the same key (the guess's
+    # files and two constraints of one node are found when the problem is made)
+    if code == 1 and not any(word in case for word in ("csv", "folder", "twice")):
+        refused(capsys, ["validate", str(path)], 1, f"error: {key}: ")
+
+
+def test_a_periodic_constraint_needs_no_node(tmp_path):
+    """``{periodic: [names]}`` ties the first and last node: no node, at or time."""
+    from brim_cli.optimal_control.model_file import problem_from_file
+    from brim_cli.pipeline import open_model
+
+    path = _lane_change(tmp_path, ("- at: end\n", "- periodic: [bicycle_q4, steer_torque]\n"
+                                                  "    - at: end\n"))
+    assert main(["validate", str(path)]) == 0
+    problem = problem_from_file(open_model(path)).problem
+    assert problem.constraints[1].periodic == ["bicycle_q4", "steer_torque"]

@@ -401,12 +401,27 @@ def check_section(data: dict[str, Any], states: list[str], signals: list[str],
     inputs = [n for n in signals if n not in states]
     for i, name in enumerate(data.get("inputs") or []):
         known(name, ("inputs", i), inputs, "an input")
-    for name in data.get("fixed_inputs") or {}:
+    fixed_inputs = data.get("fixed_inputs") or {}
+    for name in fixed_inputs:
         known(name, ("fixed_inputs", name), inputs, "an input")
+    fixed = [n for n in fixed_inputs if n in inputs and n not in (data.get("inputs") or [])] \
+        if isinstance(fixed_inputs, dict) else []
+
+    def not_fixed(name: Any, key: tuple, what: str) -> None:
+        if name in fixed:
+            locate(key, f"{name} is a fixed input: it cannot be {what}")
+
+    names: dict[str, int] = {}
     for i, term in enumerate(data.get("objective") or []):
         if not isinstance(term, dict):
             continue
         key = ("objective", i)
+        name = term.get("name")
+        if isinstance(name, str):
+            if name in names:
+                locate((*key, "name"), f"two objective terms are named {name!r} (objective"
+                       f"[{names[name]}] and [{i}]); give each a different name")
+            names.setdefault(name, i)
         known(term.get("signal"), (*key, "signal"), signals, "a state or input")
         for j, name in enumerate(term.get("inputs") or []):
             known(name, (*key, "inputs", j), inputs, "an input")
@@ -415,6 +430,7 @@ def check_section(data: dict[str, Any], states: list[str], signals: list[str],
                 expression(term[part], (*key, part))
     for name, pair in (data.get("bounds") or {}).items():
         known(name, ("bounds", name), signals, "a state or input")
+        not_fixed(name, ("bounds", name), "bounded (remove it from bounds, or optimize it)")
         if isinstance(pair, list | tuple) and len(pair) == 2 and all(
                 isinstance(v, int | float) for v in pair) and pair[0] > pair[1]:
             locate(("bounds", name), f"the lower bound {pair[0]:g} is above the upper bound "
@@ -424,10 +440,21 @@ def check_section(data: dict[str, Any], states: list[str], signals: list[str],
         if not isinstance(entry, dict):
             continue
         key = ("constraints", i)
-        for name in entry.get("values") or {}:
+        for name, value in (entry.get("values") or {}).items():
             known(name, (*key, "values", name), signals, "a state or input")
+            not_fixed(name, (*key, "values", name), "constrained")
+            pair = (data.get("bounds") or {}).get(name)
+            if isinstance(value, int | float) and isinstance(pair, list | tuple) and \
+                    len(pair) == 2:
+                low, high = (v if isinstance(v, int | float) else None for v in pair)
+                if (low is not None and value < low) or (high is not None and value > high):
+                    locate((*key, "values", name), f"{name} = {value:g} is outside its bounds "
+                           f"[{'-inf' if low is None else format(low, 'g')}, "
+                           f"{'inf' if high is None else format(high, 'g')}]: widen "
+                           f"bounds.{name} or change the value")
         for j, name in enumerate(entry.get("periodic") or []):
             known(name, (*key, "periodic", j), signals, "a state or input")
+            not_fixed(name, (*key, "periodic", j), "periodic")
         given = [k for k in ("node", "at", "time") if entry.get(k) is not None]
         if len(given) > 1:
             locate(key, f"give one of node, at and time, not {' and '.join(given)}")
@@ -442,6 +469,9 @@ def check_section(data: dict[str, Any], states: list[str], signals: list[str],
         if isinstance(time_, int | float) and isinstance(duration, int | float) and \
                 time_ > duration:
             locate((*key, "time"), f"time {time_:g} s is after the end, {duration:g} s")
+        elif isinstance(time_, int | float) and isinstance(duration, dict):
+            locate((*key, "time"), "a constraint at a time needs a fixed duration (give a "
+                                   "node instead)")
     duration = data.get("duration")
     if isinstance(duration, dict) and isinstance(duration.get("min"), int | float) and \
             isinstance(duration.get("max"), int | float) and duration["min"] > duration["max"]:

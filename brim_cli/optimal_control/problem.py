@@ -321,11 +321,49 @@ class OptimalControlProblem:
             raise ProblemError("the objective has no terms", ("objective",))
         fixed_duration = None if isinstance(self.duration, tuple) else float(self.duration)
         for c in self.constraints:
-            c.node_index(self.nodes, fixed_duration)
+            if c.values or c.node is not None or c.at is not None or c.time is not None:
+                c.node_index(self.nodes, fixed_duration)  # a periodic entry needs none
             for name in c.values:
                 self._known(name, (*c.key, "values", name))
             for j, name in enumerate(c.periodic):
                 self._known(name, (*c.key, "periodic", j))
+        self._check_consistent(fixed_duration)
+
+    def _check_consistent(self, fixed_duration: float | None) -> None:
+        """Settings that contradict each other (a problem of the file, not of the
+        solve): a fixed input bounded, constrained or periodic, a constrained value
+        outside its own bounds, one value fixed twice at a node to different numbers."""
+        fixed = [n for n in self.input_names if n not in self.free_inputs]
+        for name in self.bounds:
+            if name in fixed:
+                raise ProblemError(f"{name} is a fixed input: it cannot be bounded (remove "
+                                   "it from bounds, or optimize it)", ("bounds", name))
+        given: dict[tuple[str, int], tuple[float, tuple]] = {}
+        for c in self.constraints:
+            k = c.node_index(self.nodes, fixed_duration) if c.values else 0
+            for name, value in c.values.items():
+                key = (*c.key, "values", name)
+                if name in fixed:
+                    raise ProblemError(f"{name} is a fixed input: it cannot be constrained",
+                                       key)
+                low, high = self.bounds.get(name, (None, None))
+                if (low is not None and value < low - 1e-12) or \
+                        (high is not None and value > high + 1e-12):
+                    raise ProblemError(
+                        f"{name} = {value:g} at node {k} is outside its bounds ["
+                        f"{'-inf' if low is None else format(low, 'g')}, "
+                        f"{'inf' if high is None else format(high, 'g')}]: widen "
+                        f"bounds.{name} or change the value", key)
+                earlier = given.setdefault((name, k), (value, c.key))
+                if earlier[0] != value:
+                    where = "".join(f"[{part}]" if isinstance(part, int) else f".{part}"
+                                    for part in earlier[1]).lstrip(".") or "another constraint"
+                    raise ProblemError(f"{name} is fixed to {earlier[0]:g} at node {k} by "
+                                       f"{where} already, here to {value:g}", key)
+            for j, name in enumerate(c.periodic):
+                if name in fixed:
+                    raise ProblemError(f"{name} is a fixed input: it cannot be periodic",
+                                       (*c.key, "periodic", j))
 
     # The NLP ----------------------------------------------------------------------------
     @property
@@ -400,6 +438,8 @@ class OptimalControlProblem:
             upper[row[name]] = np.inf if high is None else high
         fixed_duration = None if isinstance(self.duration, tuple) else float(self.duration)
         for c in self.constraints:
+            if not c.values:
+                continue
             k = c.node_index(nodes, fixed_duration)
             for name, value in c.values.items():
                 if name not in row:
