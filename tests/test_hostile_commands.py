@@ -673,8 +673,8 @@ LANE_CHANGE = MODELS / "paper_lane_change_1.yaml"
 BICYCLES = ROOT / "brim_cli" / "parameters" / "data" / "bicycleparameters"
 END = "values: {bicycle_q1: 18, bicycle_q2: 1, bicycle_q3: 0, bicycle_q4: 0, bicycle_q7: 0}"
 FIXED_DRIVE = ("  inputs: [drive_torque, steer_torque]\n",
-               "  inputs: [steer_torque]\n  fixed_inputs: {drive_torque: {type: constant, "
-               "value: 0}}\n")
+               ("  inputs: [steer_torque]\n  fixed_inputs: {drive_torque: {type: constant, "
+                "value: 0}}\n"))
 
 
 def _lane_change(tmp_path: Path, *edits: tuple[str, str]) -> Path:
@@ -690,6 +690,15 @@ def _lane_change(tmp_path: Path, *edits: tuple[str, str]) -> Path:
 
 def _guess(entry: str) -> tuple[str, str]:
     return ("  constraints:\n", f"  initial_guess: {entry}\n  constraints:\n")
+
+
+def _solver(entry: str) -> tuple[str, str]:
+    return ("  constraints:\n", f"  solver: {entry}\n  constraints:\n")
+
+
+def _before_end(entry: str) -> tuple[str, str]:
+    """A constraint entry before the one at the end (which becomes constraints[2])."""
+    return ("- at: end\n", f"- {entry}\n    - at: end\n")
 
 
 @pytest.fixture
@@ -751,10 +760,10 @@ OPTIMIZATION_CASES = {
     "tracking an unknown signal": (("signal: bicycle_q2", "signal: bicycle_qq2"), 1,
                                    "optimization.objective[0].signal",
                                    "did you mean 'bicycle_q2'"),
-    "objective without terms": (("  objective:\n    - {type: tracking, name: path, signal: "
-                                 "bicycle_q2,\n       target: \"lane_change(bicycle_q1, 7, "
-                                 "11, 1)\", weight: 0.9975}\n    - {type: effort, name: "
-                                 "inputs, weight: 0.0025}\n", "  objective: []\n"), 1,
+    "objective without terms": ((("  objective:\n    - {type: tracking, name: path, signal: "
+                                  "bicycle_q2,\n       target: \"lane_change(bicycle_q1, 7, "
+                                  "11, 1)\", weight: 0.9975}\n    - {type: effort, name: "
+                                  "inputs, weight: 0.0025}\n"), "  objective: []\n"), 1,
                                 "optimization.objective", "1"),
     "two terms of one name": (("name: inputs, weight", "name: path, weight"), 1,
                               "optimization.objective[1].name", "two objective terms"),
@@ -769,8 +778,7 @@ OPTIMIZATION_CASES = {
     "constraint outside its bounds": ((END, END.replace("q1: 18,", "q1: 18.5,")), 1,
                                       "optimization.constraints[1].values.bicycle_q1",
                                       "outside its bounds [-0.1, 18.1]"),
-    "constraint twice at a node": (("- at: end\n", "- {node: -1, values: {bicycle_q1: 17}}\n"
-                                                   "    - at: end\n"), 1,
+    "constraint twice at a node": (_before_end("{node: -1, values: {bicycle_q1: 17}}"), 1,
                                    "optimization.constraints[2].values.bicycle_q1",
                                    "fixed to 17 at node 59 by constraints[1] already"),
     "constraint node outside": (("- node: 1", "- node: 60"), 1,
@@ -790,13 +798,12 @@ OPTIMIZATION_CASES = {
                                       "did you mean"),
     "constraint value nan": ((END, END.replace("q2: 1,", "q2: .nan,")), 1,
                              "optimization.constraints[1].values.bicycle_q2", "finite"),
-    "periodic unknown name": (("- at: end\n", "- periodic: [bicycle_q99]\n    - at: end\n"),
+    "periodic unknown name": (_before_end("periodic: [bicycle_q99]"),
                               1, "optimization.constraints[1].periodic[0]", "bicycle_q99"),
     "constraint of a fixed input": (FIXED_DRIVE, (END, END[:-1] + ", drive_torque: 0}"), 1,
                                     "optimization.constraints[1].values.drive_torque",
                                     "fixed input"),
-    "periodic fixed input": (FIXED_DRIVE, ("- at: end\n", "- periodic: [drive_torque]\n"
-                                                          "    - at: end\n"), 1,
+    "periodic fixed input": (FIXED_DRIVE, _before_end("periodic: [drive_torque]"), 1,
                              "optimization.constraints[1].periodic[0]", "fixed input"),
     "dependent coordinate against the constraints": (
         ("bicycle_q7: 0, bicycle_q8: 0}", "bicycle_q7: 0, bicycle_q8: 0, bicycle_q5: 1.2}"),
@@ -829,20 +836,17 @@ OPTIMIZATION_CASES = {
                                         "collocation: trapezoidal"), 1,
                                        "optimization.consistent_start", "backward_euler option"),
     # tolerances and the solver
-    "tolerance zero": (("  constraints:\n", "  solver: {tolerance: 0}\n  constraints:\n"), 1,
+    "tolerance zero": (_solver("{tolerance: 0}"), 1,
                        "optimization.solver.tolerance", "greater than 0"),
-    "tolerance negative": (("  constraints:\n", "  solver: {tolerance: -1e-8}\n"
-                                                "  constraints:\n"), 1,
+    "tolerance negative": (_solver("{tolerance: -1e-8}"), 1,
                            "optimization.solver.tolerance", "greater than 0"),
-    "tolerance nan": (("  constraints:\n", "  solver: {tolerance: .nan}\n  constraints:\n"), 1,
+    "tolerance nan": (_solver("{tolerance: .nan}"), 1,
                       "optimization.solver.tolerance", "finite"),
-    "no iterations": (("  constraints:\n", "  solver: {max_iterations: 0}\n  constraints:\n"),
+    "no iterations": (_solver("{max_iterations: 0}"),
                       1, "optimization.solver.max_iterations", "greater than or equal to 1"),
-    "hessian unknown": (("  constraints:\n", "  solver: {hessian: approximate}\n"
-                                             "  constraints:\n"), 1,
+    "hessian unknown": (_solver("{hessian: approximate}"), 1,
                         "optimization.solver.hessian", "limited-memory"),
-    "solver setting unknown": (("  constraints:\n", "  solver: {linear_solver: ma57}\n"
-                                                    "  constraints:\n"), 1,
+    "solver setting unknown": (_solver("{linear_solver: ma57}"), 1,
                                "optimization.solver.linear_solver", "linear_solver"),
 }
 
@@ -872,8 +876,7 @@ def test_a_periodic_constraint_needs_no_node(tmp_path):
     from brim_cli.optimal_control.model_file import problem_from_file
     from brim_cli.pipeline import open_model
 
-    path = _lane_change(tmp_path, ("- at: end\n", "- periodic: [bicycle_q4, steer_torque]\n"
-                                                  "    - at: end\n"))
+    path = _lane_change(tmp_path, _before_end("periodic: [bicycle_q4, steer_torque]"))
     assert main(["validate", str(path)]) == 0
     problem = problem_from_file(open_model(path)).problem
     assert problem.constraints[1].periodic == ["bicycle_q4", "steer_torque"]
