@@ -50,5 +50,6 @@ def test_optimal_control_python_example_runs(capsys):
     assert solution.status == "solved"
     assert solution.trajectory("bicycle_q1")[-1] == pytest.approx(18.0, abs=1e-8)
     assert solution.trajectory("bicycle_q2")[-1] == pytest.approx(1.0, abs=1e-8)
-    # the same lane change as the paper's problem 1, coarser and from rest-free start
-    assert 1.5e-3 < solution.objective < 5e-3
+    # the same lane change as the paper's problem 1 on 60 nodes, the start at node 0:
+    # docs/optimal_control.md gives its cost as 2.1e-3 (two digits, so within 0.05e-3)
+    assert solution.objective == pytest.approx(2.1e-3, abs=0.05e-3)

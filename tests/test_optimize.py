@@ -99,17 +99,24 @@ def _variant(tmp_path: Path, replace: list[tuple[str, str]], name: str = "varian
     return path
 
 
-def test_a_coarser_problem_converges_with_a_consistent_start(tmp_path):
+@pytest.mark.parametrize(("consistent", "cost"), [(True, 1.26), (False, 0.77)])
+def test_a_coarser_problem_costs_what_the_docs_say(consistent, cost, tmp_path):
+    """docs/optimal_control.md: on 60 nodes the paper's start (q1 >= -0.1 one node
+    before q1 = 0) limits the starting speed to 0.1 m / h = 1.6 m/s, so problem 1 costs
+    0.77, and 1.26 with a consistent start (the costs as the docs round them, to two
+    decimals), nearly all of it drive torque to accelerate: not the table's 1.579e-3."""
     path = _variant(tmp_path, [("nodes: 180", "nodes: 60"),
-                               ("consistent_start: false", "consistent_start: true")])
+                               ("consistent_start: false",
+                                f"consistent_start: {str(consistent).lower()}")])
     code, metadata = _optimize(path, tmp_path / "o")
     assert code == 0, metadata.get("ipopt_message")
-    # every node meets the constraints when the start is consistent
-    assert metadata["start_constraint_residual"] < 1e-6
+    assert metadata["consistent_start"] is consistent
+    if consistent:  # every node meets the constraints when the start is consistent
+        assert metadata["start_constraint_residual"] < 1e-6
     assert metadata["max_imposed_constraint_residual"] < 1e-8
-    # the lane change costs more when the first state must be reachable (the paper's
-    # free first node gives a free initial kick, docs/optimal_control.md)
-    assert metadata["objective"] > 1.579e-3
+    assert metadata["objective"] == pytest.approx(cost, abs=0.005)
+    # the effort of accelerating from below 1.6 m/s dominates the tracking
+    assert metadata["objective_terms"]["inputs"] > 0.9 * metadata["objective"]
 
 
 def test_a_limited_memory_hessian_reaches_the_same_optimum(lane_change_1, tmp_path):

@@ -96,6 +96,13 @@ def _state_names(numeric: Any) -> list[str]:
 
 
 def _samples(derived: ModelArtifact) -> list[dict[str, Any]]:
+    return [_sample(derived, k) for k in range(SAMPLES)]
+
+
+def _sample(derived: ModelArtifact, k: int) -> dict[str, Any]:
+    """Sample ``k``: seeded parameter values, a consistent state near upright and seeded
+    inputs, or ``{"error": ...}`` when no consistent state is found (the same for the
+    same model: `compare` makes it again to check that it still fails so)."""
     numeric, root = derived.numeric, derived.require_built().root
     nominal = _nominal_parameters(derived)
     try:
@@ -104,34 +111,54 @@ def _samples(derived: ModelArtifact) -> list[dict[str, Any]]:
     except NoForwardSpeedError:
         speed = 0.0
     dependent = {*numeric.q_dep, *numeric.u_dep}
-    samples = []
-    for k in range(SAMPLES):
-        values = {s: v * (1 + 0.05 * _uniform(k, "p", s)) for s, v in nominal.items()}
-        upright = dict(root.steady_state_guess(speed, values))
-        x, error = None, ""
-        # A rider's closed loops (hands on the grips, feet on the pedals) may have no
-        # solution for a large random posture: shrink the perturbation until they do.
-        for size in (1.0, 0.5, 0.25, 0.1):
-            guess = dict(upright)
-            for s in numeric.state:
-                if s not in dependent:
-                    spread = size * (0.1 if s in numeric.q else 0.3)
-                    guess[s] = guess.get(s, 0.0) + spread * _uniform(k, "x", s)
-            try:
-                x = steady_state(numeric, guess, values)
-                break
-            except SteadyStateError as exc:
-                error = str(exc)
-        if x is None:
-            samples.append({"error": f"no consistent state: {error}"})
-            continue
-        inputs = {r: _uniform(k, "r", r) for r in numeric.inputs}
-        samples.append({
-            "parameters": {symbol_name(s): v for s, v in values.items()},
-            "state": dict(zip(_state_names(numeric), x.tolist())),
-            "inputs": {symbol_name(r): v for r, v in inputs.items()},
-        })
-    return samples
+    values = {s: v * (1 + 0.05 * _uniform(k, "p", s)) for s, v in nominal.items()}
+    upright = dict(root.steady_state_guess(speed, values))
+    x, error = None, ""
+    # A rider's closed loops (hands on the grips, feet on the pedals) may have no
+    # solution for a large random posture: shrink the perturbation until they do.
+    for size in (1.0, 0.5, 0.25, 0.1):
+        guess = dict(upright)
+        for s in numeric.state:
+            if s not in dependent:
+                spread = size * (0.1 if s in numeric.q else 0.3)
+                guess[s] = guess.get(s, 0.0) + spread * _uniform(k, "x", s)
+        try:
+            x = steady_state(numeric, guess, values)
+            break
+        except SteadyStateError as exc:
+            error = str(exc)
+    if x is None:
+        return {"error": f"no consistent state: {error}"}
+    inputs = {r: _uniform(k, "r", r) for r in numeric.inputs}
+    return {
+        "parameters": {symbol_name(s): v for s, v in values.items()},
+        "state": dict(zip(_state_names(numeric), x.tolist())),
+        "inputs": {symbol_name(r): v for r, v in inputs.items()},
+    }
+
+
+def _error_kind(message: str) -> str:
+    """A sample's error without its numbers (a residual's last digits may move): what
+    failed and for which names.
+
+    >>> _error_kind("no consistent state: ... for bicycle_q5(t) (residual 1.97e-02)")
+    'no consistent state: ... for bicycle_q5(t) (residual #)'
+    """
+    import re
+
+    return re.sub(r"(?<![\w.])[-+]?\d+(\.\d*)?([eE][-+]?\d+)?(?![\w.])", "#", message)
+
+
+def _compare_error_sample(derived: ModelArtifact, k: int, stored: str,
+                          out: list[Difference]) -> None:
+    """A golden sample that holds an error: the same sample must fail the same way."""
+    again = _sample(derived, k)
+    if "error" not in again:
+        out.append(Difference(f"samples[{k}]", f"an error ({stored})",
+                              "a consistent state", "the sample must fail as stored"))
+    elif _error_kind(again["error"]) != _error_kind(stored):
+        out.append(Difference(f"samples[{k}] error", stored, again["error"],
+                              "the same error, its numbers aside"))
 
 
 def _evaluate(derived: ModelArtifact, sample: dict[str, Any]) -> dict[str, Any]:
@@ -326,6 +353,8 @@ def _shape_problem(data: Any) -> str | None:
         if not isinstance(sample, dict):
             return f"{where} is not a mapping"
         if "error" in sample:
+            if not isinstance(sample["error"], str):
+                return f"{where}.error is not a text"
             continue
         for key in ("parameters", "state", "inputs", "xdot"):
             problem = numbers(sample.get(key), f"{where}.{key}")
@@ -406,9 +435,12 @@ def compare(golden: dict[str, Any], derived: ModelArtifact) -> list[Difference]:
     _compare_data(golden["structure"], _structure(derived), "structure", out)
     values = {symbol_name(s): float(v) for s, v in derived.values.items()}
     _compare_data(golden["parameter_values"], values, "parameter_values", out)
+    evaluable = 0
     for k, sample in enumerate(golden["samples"]):
         if "error" in sample:
+            _compare_error_sample(derived, k, sample["error"], out)
             continue
+        evaluable += 1
         result = _evaluate(derived, sample)
         if "error" in result:
             out.append(Difference(f"samples[{k}]", "evaluable", result["error"]))
@@ -424,6 +456,11 @@ def compare(golden: dict[str, Any], derived: ModelArtifact) -> list[Difference]:
             elif not _close(expected, got, RTOL_NUMBERS, scale):
                 out.append(Difference(f"samples[{k}].xdot.{name}", expected, got,
                                       f"{RTOL_NUMBERS:g} of {scale:.3g}"))
+    if not evaluable:
+        count = len(golden["samples"])
+        out.append(Difference("samples", "at least one consistent state",
+                              f"none of {count} (all errors)" if count else "none",
+                              "a golden file must check the state derivatives somewhere"))
     _compare_eigenvalues(golden.get("eigenvalues"), _eigenvalues(derived), out)
     simulation = derived.file.data.get("simulation")
     _compare_data(golden.get("simulation"),
