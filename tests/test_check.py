@@ -134,3 +134,70 @@ def test_an_invalid_model_file_fails_the_check(models, capsys):
     code, out = _check(capsys, path)
     assert code == 1
     assert "did you mean 'KnifeEdgeWheel'" in out and "invalid model file" in out
+
+
+def _golden(path: Path) -> dict:
+    return json.loads(golden_path(path).read_text())
+
+
+def test_a_golden_file_of_error_samples_checks_nothing_and_fails(models, capsys):
+    """Samples that hold an error are checked too (the same sample must fail again), and
+    a golden file with no consistent sample left would check no dynamics at all."""
+    path = models / "whipple_tutorial.yaml"
+    golden = _golden(path)
+    golden["samples"] = [{"error": "no consistent state: made up"}] * len(golden["samples"])
+    golden_path(path).write_text(json.dumps(golden))
+    code, out = _check(capsys, path)
+    assert code == 1
+    assert "samples: expected at least one consistent state, got none of 3 (all errors)" in out
+    # the whipple bicycle's samples have consistent states: each stored error is wrong
+    for k in range(3):
+        assert f"samples[{k}]: expected an error (no consistent state: made up), got a " \
+               "consistent state" in out
+    golden["samples"] = []
+    golden_path(path).write_text(json.dumps(golden))
+    code, out = _check(capsys, path)
+    assert code == 1 and "samples: expected at least one consistent state, got none" in out
+
+
+def test_an_error_sample_must_fail_the_same_way(models, capsys, monkeypatch):
+    """A sample stored as an error is made again: the same failure passes (its numbers
+    aside), another failure or a consistent state is a difference. Here sample 0 of the
+    whipple bicycle is made to fail as a rider's closed loops can."""
+    from brim_cli.dynamics import SteadyStateError
+    from brim_cli.model_files import check
+
+    def failing(residual: str):
+        def steady_state(*args):
+            raise SteadyStateError("The holonomic constraints could not be solved for "
+                                   f"my_bike_q5(t) (residual {residual}); give a better guess.")
+        return steady_state
+
+    path = models / "whipple_tutorial.yaml"
+    golden = _golden(path)
+    stored = "no consistent state: The holonomic constraints could not be solved for " \
+        "my_bike_q5(t) (residual 1.97e-02); give a better guess."
+    golden["samples"][0] = {"error": stored}
+    golden_path(path).write_text(json.dumps(golden))
+    # as stored: a consistent state found now is a difference
+    code, out = _check(capsys, path)
+    assert code == 1 and "samples[0]: expected an error (no consistent state: " in out
+    assert out.count("samples[") == 1  # the consistent samples still match
+    monkeypatch.setattr(check, "steady_state", failing("2.03e-02"))
+    code, out = _check(capsys, path)
+    assert code == 0, out
+    golden["samples"][0]["error"] = stored.replace("my_bike_q5(t)", "my_bike_q4(t)")
+    golden_path(path).write_text(json.dumps(golden))
+    code, out = _check(capsys, path)
+    assert code == 1
+    assert "samples[0] error: expected no consistent state: " in out
+    assert "(tolerance: the same error, its numbers aside)" in out
+
+
+def test_an_error_sample_must_be_text(models, capsys):
+    path = models / "rolling_disc.yaml"
+    golden = _golden(path)
+    golden["samples"][0] = {"error": 3}
+    golden_path(path).write_text(json.dumps(golden))
+    code, out = _check(capsys, path)
+    assert code == 1 and "samples[0].error is not a text" in out
