@@ -880,3 +880,25 @@ def test_a_periodic_constraint_needs_no_node(tmp_path):
     assert main(["validate", str(path)]) == 0
     problem = problem_from_file(open_model(path)).problem
     assert problem.constraints[1].periodic == ["bicycle_q4", "steer_torque"]
+
+
+def test_optimize_and_sweep_refuse_files_and_folders_as_documented(capsys, tmp_path,
+                                                                   earlier_solution):
+    """Usage (2): no such file, an output that is a file or the input; an invalid file
+    (1): no optimization section, an optimization file with no sweep section."""
+    path = _lane_change(tmp_path)
+    plain = tmp_path / "plain.txt"
+    plain.write_text("not a folder\n")
+    before = snapshot(earlier_solution)
+    for argv, code, words in (
+            (["optimize", str(tmp_path / "none.yaml"), "-o", str(earlier_solution)], 2,
+             ("none.yaml",)),
+            (["optimize", str(path), "-o", str(plain)], 2, ("is a file",)),
+            (["optimize", str(path), "-o", str(path)], 2, ("is the input file",)),
+            (["optimize", str(WHIPPLE), "-o", str(earlier_solution)], 1,
+             ("no 'optimization' section", "nothing was written")),
+            (["sweep", str(path), "-o", str(earlier_solution), "--workers", "0"], 1,
+             ("no 'sweep' section",))):
+        refused(capsys, argv, code, *words)
+    assert snapshot(earlier_solution) == before
+    assert plain.read_text() == "not a folder\n"
