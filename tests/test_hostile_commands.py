@@ -741,7 +741,7 @@ OPTIMIZATION_CASES = {
     "bounds reversed": (("bicycle_q1: [-0.1, 18.1]", "bicycle_q1: [18.1, -0.1]"), 1,
                         "optimization.bounds.bicycle_q1", "above the upper bound"),
     "bounds one number": (("bicycle_q1: [-0.1, 18.1]", "bicycle_q1: [-0.1]"), 1,
-                          "optimization.bounds.bicycle_q1", "2"),
+                          "optimization.bounds.bicycle_q1[1]", "missing"),
     "bounds nan": (("bicycle_q1: [-0.1, 18.1]", "bicycle_q1: [.nan, 18.1]"), 1,
                    "optimization.bounds.bicycle_q1[0]", "finite"),
     "bounds unknown name": (("bicycle_q1: [-0.1, 18.1]", "bicycle_qq1: [-0.1, 18.1]"), 1,
