@@ -24,7 +24,7 @@ stop the others, and the error raised afterwards names each that failed.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from pathlib import Path
 from typing import Any
 
@@ -40,12 +40,17 @@ from brim_cli.simulation.figures import (
     signal_panels,
 )
 
-__all__ = ["constraint_residuals", "simulation_figures", "wheel_contacts"]
+__all__ = ["FIGURES", "constraint_residuals", "simulation_figures", "wheel_contacts"]
+
+
+FIGURES = ("coordinates", "speeds", "inputs", "contact_forces", "energy", "residual",
+           "ground_track")
 
 
 def simulation_figures(folder: str | Path, columns: list[str], table: np.ndarray, run: Any,
                        options: PlotOptions | None = None,
-                       titles: dict[str, list[str]] | None = None) -> list[str]:
+                       titles: dict[str, list[str]] | None = None,
+                       figures: Collection[str] = FIGURES) -> list[str]:
     """Draw the figures of a simulation in ``folder``; returns the file names.
 
     Parameters
@@ -61,6 +66,9 @@ def simulation_figures(folder: str | Path, columns: list[str], table: np.ndarray
     titles : dict, optional
         Filled with the panel titles of each file, by file name (for tests and
         notebooks: what a reader sees, without reading pixels).
+    figures : collection of str
+        The figures to draw, by the stems of `FIGURES` (all by default; a model
+        without reactions, energies or wheels has no such figure).
 
     Raises
     ------
@@ -93,6 +101,8 @@ def simulation_figures(folder: str | Path, columns: list[str], table: np.ndarray
                 for n in names]
 
     def make(stem: str, draw: Callable[[Path], list[str] | None]) -> None:
+        if stem not in figures:
+            return
         filename = options.filename(stem)
         try:
             drawn = draw(folder / filename)
@@ -113,7 +123,7 @@ def simulation_figures(folder: str | Path, columns: list[str], table: np.ndarray
                f"Contact forces of {name}")]
     with PanelGrids() as grids:
         for stem, names, title in groups:
-            if names:
+            if names and stem in figures:
                 make(stem, lambda path, names=names, title=title: signal_panels(
                     path, t, signals(names), title, options, grids=grids))
     if "kinetic_energy" in column:

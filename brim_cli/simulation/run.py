@@ -238,12 +238,14 @@ def simulator_for(numeric: Any, motion: Any, values: dict[sm.Basic, float],
 
 
 def _plots(folder: Path, columns: list[str], table: np.ndarray, run: PreparedRun,
-           options: Any = None) -> list[str]:
-    """The figures of a run (`brim_cli.simulation.plots.simulation_figures`), with the
-    ``options`` (a `PlotOptions`) of ``--plot-format``, ``--dpi`` and ``--angles``."""
-    from brim_cli.simulation.plots import simulation_figures
+           options: Any = None, figures: tuple[str, ...] | None = None) -> list[str]:
+    """The figures of a run (`brim_cli.simulation.plots.simulation_figures`; ``figures``
+    by name, all by default), with the ``options`` (a `PlotOptions`) of
+    ``--plot-format``, ``--dpi`` and ``--angles``."""
+    from brim_cli.simulation.plots import FIGURES, simulation_figures
 
-    return simulation_figures(folder, columns, table, run, options)
+    return simulation_figures(folder, columns, table, run, options,
+                              figures=FIGURES if figures is None else figures)
 
 
 def _animation(folder: Path, run: PreparedRun, result: SimulationResult,
@@ -347,10 +349,20 @@ def _write_mp4(path: Path, plotter: Any, frames: np.ndarray, states: np.ndarray,
         raise RuntimeError(f"ffmpeg exited with {encoder.returncode}")
 
 
+# Drawn beside the animation by this process, not by the plots' child: the ground track
+# draws the model as the animation does (its drawing made or compiled once more), and
+# the child's other figures take about as long as the animation alone.
+BESIDE_THE_ANIMATION = ("ground_track",)
+
+
 def _plots_in_background(folder: Path, columns: list[str], table: np.ndarray,
                          run: PreparedRun, options: Any = None) -> forked.Job | None:
-    """The plots drawn by a forked child (None where there is no fork, or one core)."""
-    return forked.start(lambda: _plots(folder, columns, table, run, options))
+    """The plots but `BESIDE_THE_ANIMATION` drawn by a forked child (None where there is
+    no fork, or one core)."""
+    from brim_cli.simulation.plots import FIGURES
+
+    figures = tuple(f for f in FIGURES if f not in BESIDE_THE_ANIMATION)
+    return forked.start(lambda: _plots(folder, columns, table, run, options, figures))
 
 
 def write_exports(folder: Path, labelled: LabelledTable) -> list[str]:
@@ -440,6 +452,8 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
             fps = float(settings.get("animation", {}).get("fps", 25.0))
             drawn = optional("animation", lambda: _animation(scratch, run, result, fps, notes))
         if background is not None:
+            made += optional("plots", lambda: _plots(scratch, columns, table, run,
+                                                     plot_options, BESIDE_THE_ANIMATION))
             made += optional("plots", background.join)
         if animate:
             made += drawn
