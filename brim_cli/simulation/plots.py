@@ -35,6 +35,7 @@ from brim_cli.simulation.figures import (
     PanelGrids,
     PlotOptions,
     Signal,
+    margins_in_inches,
     panel_title,
     reader_order,
     signal_panels,
@@ -161,9 +162,27 @@ def _pyplot() -> Any:
     return plt
 
 
+def _finish(figure: Any, axes: list[Any], path: Path, options: PlotOptions, *,
+            titles: list[str], ylabels: list[str], xlabel: str, suptitle: str,
+            bottom: float = 0.45, top: float = 0.5, log: bool = False) -> None:
+    """The style of the one-column figures (energy, residual, ground track), one axes
+    above the other: titles placed (not searched), small labels, a light grid, margins
+    in inches, and the figure saved."""
+    for ax, title, ylabel in zip(axes, titles, ylabels):
+        ax.set_title(title, fontsize=8, y=1.0, pad=4)  # y: placed, not searched
+        ax.set_ylabel(ylabel, fontsize=7)
+        ax.tick_params(labelsize=7)
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel(xlabel, fontsize=8)
+    figure.suptitle(suptitle, fontsize=10)
+    margins_in_inches(figure, len(axes), 1, left=0.75, right=0.15, bottom=bottom, top=top,
+                      between_columns=0.0, between_rows=0.45)
+    _quick_axes(figure, *axes, log=log)
+    options.save(figure, path)
+
+
 def _energy(path: Path, t: np.ndarray, column: dict[str, np.ndarray], name: str,
             options: PlotOptions) -> list[str]:
-    from brim_cli.simulation.figures import margins_in_inches
 
     plt = _pyplot()
     kinetic, potential = column["kinetic_energy"], column["potential_energy"]
@@ -178,17 +197,8 @@ def _energy(path: Path, t: np.ndarray, column: dict[str, np.ndarray], name: str,
         titles = ["kinetic, potential and total energy",
                   ("change of the total energy since t = 0 (the work of inputs, damping "
                    "and friction)")]
-        for ax, title in zip((top, bottom), titles):
-            ax.set_title(title, fontsize=8, y=1.0, pad=4)  # y: placed, not searched
-            ax.set_ylabel("[J]", fontsize=7)
-            ax.tick_params(labelsize=7)
-            ax.grid(alpha=0.3)
-        bottom.set_xlabel("time [s]", fontsize=8)
-        figure.suptitle(f"Energy of {name}", fontsize=10)
-        margins_in_inches(figure, 2, 1, left=0.75, right=0.15, bottom=0.45, top=0.5,
-                          between_columns=0.0, between_rows=0.45)
-        _quick_axes(figure, top, bottom)
-        options.save(figure, path)
+        _finish(figure, [top, bottom], path, options, titles=titles,
+                ylabels=["[J]", "[J]"], xlabel="time [s]", suptitle=f"Energy of {name}")
     finally:
         plt.close(figure)
     return titles
@@ -218,7 +228,6 @@ def _residual(path: Path, t: np.ndarray, x: np.ndarray, simulator: Any, name: st
     if not residuals:
         return None  # nothing to keep: no constraints
     plt = _pyplot()
-    from brim_cli.simulation.figures import margins_in_inches
 
     figure, ax = plt.subplots(figsize=(6.4, 3.2))
     floor = 1e-18  # an exact zero is drawn at the bottom of the log scale
@@ -234,16 +243,9 @@ def _residual(path: Path, t: np.ndarray, x: np.ndarray, simulator: Any, name: st
                    label="machine epsilon")
         ax.legend(fontsize=7, loc="best")
         title = "largest constraint residual at each output time"
-        ax.set_title(title, fontsize=8, y=1.0, pad=4)  # y: placed, not searched
-        ax.set_ylabel("largest |residual| (exact zeros at the bottom)", fontsize=7)
-        ax.set_xlabel("time [s]", fontsize=8)
-        ax.tick_params(labelsize=7)
-        ax.grid(alpha=0.3)
-        figure.suptitle(f"Constraint residual of {name}", fontsize=10)
-        margins_in_inches(figure, 1, 1, left=0.75, right=0.15, bottom=0.45, top=0.5,
-                          between_columns=0.0, between_rows=0.0)
-        _quick_axes(figure, ax, log=True)
-        options.save(figure, path)
+        _finish(figure, [ax], path, options, titles=[title],
+                ylabels=["largest |residual| (exact zeros at the bottom)"],
+                xlabel="time [s]", suptitle=f"Constraint residual of {name}", log=True)
     finally:
         plt.close(figure)
     return [title]
@@ -303,7 +305,6 @@ def _ground_track(path: Path, run: Any, table: np.ndarray, options: PlotOptions
         return None
     contacts, centres = found
     plt = _pyplot()
-    from brim_cli.simulation.figures import margins_in_inches
 
     figure, ax = plt.subplots(figsize=(6.4, 5.0))
     try:
@@ -319,16 +320,9 @@ def _ground_track(path: Path, run: Any, table: np.ndarray, options: PlotOptions
         ax.legend(fontsize=7, loc="best", title="o start, \u25a1 end", title_fontsize=7)
         title = "contact points on the ground" + (", seen from above (z down)" if down
                                                   else "")
-        ax.set_title(title, fontsize=8, y=1.0, pad=4)  # y: placed, not searched
-        ax.set_xlabel("x [m]", fontsize=8)
-        ax.set_ylabel("y [m]", fontsize=8)
-        ax.tick_params(labelsize=7)
-        ax.grid(alpha=0.3)
-        figure.suptitle(f"Ground track of {run.model.model_name}", fontsize=10)
-        margins_in_inches(figure, 1, 1, left=0.75, right=0.15, bottom=0.5, top=0.55,
-                          between_columns=0.0, between_rows=0.0)
-        _quick_axes(figure, ax)
-        options.save(figure, path)
+        _finish(figure, [ax], path, options, titles=[title], ylabels=["y [m]"],
+                xlabel="x [m]", suptitle=f"Ground track of {run.model.model_name}",
+                bottom=0.5, top=0.55)
     finally:
         plt.close(figure)
     return [title]
