@@ -232,3 +232,20 @@ def simulate(numeric, x0, p, duration, r=None, rtol=1e-10, atol=1e-10, samples=4
     return solve_ivp(lambda t, x: numeric.rhs(t, x, r, p), (0.0, duration), x0,
                      method="DOP853", rtol=rtol, atol=atol,
                      t_eval=np.linspace(0.0, duration, samples))
+
+
+@pytest.fixture
+def ylabels(monkeypatch) -> list[str]:
+    """Every y-axis label a figure is given while the test runs (what a reader sees on
+    the plots, without reading pixels)."""
+    import matplotlib.axes
+
+    labels: list[str] = []
+    original = matplotlib.axes.Axes.set_ylabel
+
+    def record(self, text, *args, **kwargs):
+        labels.append(text)
+        return original(self, text, *args, **kwargs)
+
+    monkeypatch.setattr(matplotlib.axes.Axes, "set_ylabel", record)
+    return labels

@@ -562,17 +562,8 @@ def test_units_come_from_what_each_signal_does(benchmark_numeric):
     assert units["kinetic_energy"] == "J" and units["t"] == "s"
 
 
-def test_simulation_plots_label_units(tmp_path, monkeypatch):
-    import matplotlib.axes
-
-    labels = []
-    original = matplotlib.axes.Axes.set_ylabel
-
-    def record(self, text, *args, **kwargs):
-        labels.append(text)
-        return original(self, text, *args, **kwargs)
-
-    monkeypatch.setattr(matplotlib.axes.Axes, "set_ylabel", record)
+def test_simulation_plots_label_units(tmp_path, ylabels):
+    labels = ylabels
     assert main(["simulate", str(DISC), "-o", str(tmp_path / "out"), "--no-animation",
                  "--duration", "0.1"]) == 0
     assert "[rad]" in labels and "[m]" in labels and "[rad/s]" in labels

@@ -142,21 +142,12 @@ def test_a_swept_name_gets_the_unit_of_what_it_shifts():
     assert set_units(text, units, ["trail", "lam", "mass"]) == {"trail": "m"}
 
 
-def test_a_simulation_has_a_unit_for_every_column(tmp_path, monkeypatch):
+def test_a_simulation_has_a_unit_for_every_column(tmp_path, ylabels):
     import json
-
-    import matplotlib.axes
 
     from brim_cli.cli.main import main
 
-    labels = []
-    original = matplotlib.axes.Axes.set_ylabel
-
-    def record(self, text, *args, **kwargs):
-        labels.append(text)
-        return original(self, text, *args, **kwargs)
-
-    monkeypatch.setattr(matplotlib.axes.Axes, "set_ylabel", record)
+    labels = ylabels
     out = tmp_path / "run"
     assert main(["simulate", str(MODELS / "whipple_tutorial.yaml"), "-o", str(out),
                  "--no-animation", "--duration", "0.2"]) == 0

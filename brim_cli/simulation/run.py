@@ -442,8 +442,11 @@ def write_results(folder: str | Path, run: PreparedRun, result: SimulationResult
         # would make it, so that the model's record keeps it for the next run.
         from brim_cli.simulation.plotter import model_plotter
 
-        optional("plots", lambda: model_plotter(model, run.simulator.numeric, None,
-                                                keep_drawing=True) and [])
+        def keep_the_drawing() -> list[str]:
+            model_plotter(model, run.simulator.numeric, None, keep_drawing=True)
+            return []  # no file: the drawing goes into the model's record
+
+        optional("plots", keep_the_drawing)
     try:
         if plots and background is None:
             made += optional("plots", lambda: _plots(scratch, columns, table, run,
